@@ -551,6 +551,19 @@ def _check_str(data: bytes, spec: CommandSpec | None, raw: bool) -> None:
         )
 
 
+def _check_working_value(spec: CommandSpec, arg: int) -> None:
+    """A change-working-value command is held to the safe range ``robot push`` uses."""
+    from p2cfg.flash import working_value_problems
+
+    problems = working_value_problems(spec.number, arg)
+    if problems:
+        raise RefusedCommand(
+            f"{spec.name} {arg} refused, nothing was sent: " + "; ".join(problems),
+            hint="robot push refuses the same value (the safe ranges are in "
+            "schemas/flash-image.schema.json); --raw sends it anyway",
+        )
+
+
 def _text_bytes(text: str) -> bytes:
     try:
         data = text.encode("ascii")
@@ -640,6 +653,8 @@ def prepare(
         elif two is None:
             _check_int(arg, spec, raw)
 
+    if spec is not None and spec.working and isinstance(arg, int) and two is None and not raw:
+        _check_working_value(spec, arg)
     if spec is not None and spec.danger and not raw:
         raise RefusedCommand(
             f"{spec.name} ({spec.number}) needs --raw: {spec.danger}",

@@ -36,6 +36,13 @@ class P2cfgError(Exception):
         if hint:
             self.hint = hint
 
+    @property
+    def code(self) -> str:
+        """A stable name for scripts: the class name in kebab case (``link-timeout``)."""
+        name = type(self).__name__
+        return "".join("-" + c.lower() if c.isupper() and i else c.lower()
+                       for i, c in enumerate(name))
+
 
 # -- protocol -----------------------------------------------------------------
 

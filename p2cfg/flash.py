@@ -563,19 +563,51 @@ class Plan:
         return [s for s in self.steps if s.sends]
 
 
+def safe_range(spec: FieldSpec) -> tuple[int | None, int | None]:
+    """The working values p2cfg sends for a field: the schema's push range, else its range.
+
+    The one table of safe ranges: ``robot push`` and the change-working-value
+    commands of ``command`` and ``console`` are all checked against it.
+    """
+    lo = spec.push_minimum if spec.push_minimum is not None else spec.minimum
+    hi = spec.push_maximum if spec.push_maximum is not None else spec.maximum
+    return lo, hi
+
+
+def _safe_range_problems(spec: FieldSpec, value: int) -> list[str]:
+    lo, hi = safe_range(spec)
+    unit = f" {spec.unit}" if spec.unit else ""
+    out = []
+    if lo is not None and value < lo:
+        out.append(f"{spec.name}: {value}{unit} is below the minimum p2cfg sends ({lo})")
+    if hi is not None and value > hi:
+        out.append(f"{spec.name}: {value}{unit} is above the maximum of {hi}")
+    return out
+
+
+def working_value_problems(number: int, arg: int) -> list[str]:
+    """Why command ``number`` with integer ``arg`` would set a working value out of its safe range.
+
+    The field it sets is found through the schema's ``x-command``/``x-arg``
+    (SETA +N sets TransAccel, SETA -N TransDecel); commands that set no
+    CONFIG field give no problems.
+    """
+    specs = [s for s in field_specs().values() if s.settable and s.command == number]
+    if not specs:
+        return []
+    spec = next((s for s in specs if s.arg == "negative"), None) if arg < 0 else None
+    if spec is None:
+        spec = next((s for s in specs if s.arg != "negative"), specs[0])
+    return _safe_range_problems(spec, -arg if spec.arg == "negative" else arg)
+
+
 def _range_problems(spec: FieldSpec, value: Any, live: dict[str, Value]) -> list[str]:
     if spec.is_string:
         return []
     if isinstance(value, bool) or not isinstance(value, int):
         return [f"{spec.name}: {value!r} is not an integer"]
-    out = []
-    lo = spec.push_minimum if spec.push_minimum is not None else spec.minimum
-    hi = spec.push_maximum if spec.push_maximum is not None else spec.maximum
+    out = _safe_range_problems(spec, value)
     unit = f" {spec.unit}" if spec.unit else ""
-    if lo is not None and value < lo:
-        out.append(f"{spec.name}: {value}{unit} is below the minimum p2cfg pushes ({lo})")
-    if hi is not None and value > hi:
-        out.append(f"{spec.name}: {value}{unit} is above the maximum of {hi}")
     if spec.top and spec.top in live:
         top = int(live[spec.top])
         if value > top:

@@ -53,6 +53,25 @@ class LazyGroup(click.Group):
         command: click.Command = getattr(module, entry[1])
         return command
 
+    def make_context(self, info_name: str | None, args: list[str],
+                     parent: click.Context | None = None, **extra: Any) -> click.Context:
+        try:
+            return super().make_context(info_name, args, parent=parent, **extra)
+        except click.UsageError as exc:
+            _usage_json(exc, args)
+            raise
+
+    def invoke(self, ctx: click.Context) -> Any:
+        try:
+            return super().invoke(ctx)
+        except click.UsageError as exc:
+            _usage_json(exc, ctx.meta.get("p2cfg.argv", []))
+            raise
+
+    def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
+        ctx.meta["p2cfg.argv"] = list(args)
+        return super().parse_args(ctx, args)
+
     def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
         rows = [(name, COMMANDS[name][2]) for name in self.list_commands(ctx)]
         if rows:
@@ -60,11 +79,26 @@ class LazyGroup(click.Group):
                 formatter.write_dl(rows)
 
 
+def _usage_json(exc: click.UsageError, args: list[str]) -> None:
+    """With ``-o json``, a usage error is one JSON document on stdout too (exit 2)."""
+    from p2cfg.cli._context import emit_error_json, json_wanted_in
+
+    ctx = click.get_current_context(silent=True)
+    wanted = ctx.find_root().meta.get("p2cfg.json_wanted") if ctx is not None else None
+    if wanted is None:
+        wanted = json_wanted_in(args)
+    if wanted:
+        from p2cfg.text import safe
+
+        emit_error_json("usage", safe(exc.format_message()), exc.exit_code, wanted=True)
+
+
 def _baud(value: str) -> str:
     return value
 
 
 @click.group(
+    "p2cfg",
     cls=LazyGroup,
     context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100},
 )

@@ -87,16 +87,25 @@ def get_app(ctx: click.Context | None = None) -> AppContext:
 
 
 def handle_errors(func: F) -> F:
-    """Turn library errors into a message and their documented exit code."""
+    """Turn library errors into a message and their documented exit code.
+
+    With ``-o json`` the error is also printed on stdout as the command's one
+    JSON document (see :func:`error_document`), unless the command already
+    printed its document.
+    """
 
     @functools.wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
+        fmt = kwargs.get("output") or kwargs.get("fmt")
+        if fmt is not None:
+            _root_meta()[_JSON_WANTED] = fmt == "json"
         try:
             return func(*args, **kwargs)
         except P2cfgError as exc:
             fail(exc)
         except KeyboardInterrupt:
             click.echo("p2cfg: interrupted", err=True)
+            emit_error_json("interrupted", "interrupted (Ctrl-C)", 130)
             sys.exit(130)
 
     return wrapper  # type: ignore[return-value]
@@ -105,10 +114,66 @@ def handle_errors(func: F) -> F:
 def fail(exc: P2cfgError) -> None:
     from p2cfg.text import safe
 
-    click.echo(f"p2cfg: error: {safe(str(exc), keep_newlines=True)}", err=True)
-    if exc.hint:
-        click.echo(f"  hint: {safe(exc.hint, keep_newlines=True)}", err=True)
+    message = safe(str(exc), keep_newlines=True)
+    hint = safe(exc.hint, keep_newlines=True) if exc.hint else ""
+    click.echo(f"p2cfg: error: {message}", err=True)
+    if hint:
+        click.echo(f"  hint: {hint}", err=True)
+    emit_error_json(exc.code, message, exc.exit_code, hint)
     sys.exit(exc.exit_code)
+
+
+# ---------------------------------------------------------------- one JSON document
+
+_JSON_WANTED = "p2cfg.json_wanted"
+_JSON_PRINTED = "p2cfg.json_printed"
+
+
+def _root_meta() -> dict[str, Any]:
+    ctx = click.get_current_context(silent=True)
+    return ctx.find_root().meta if ctx is not None else {}
+
+
+def json_wanted_in(args: list[str]) -> bool:
+    """Whether command-line ``args`` ask for ``-o json`` (or validate's ``-f json``).
+
+    Used only when click refuses the arguments, before any command has seen
+    its own ``--output``.
+    """
+    for i, arg in enumerate(args):
+        if arg == "--":
+            break
+        if arg in ("-o", "--output", "-f", "--format"):
+            if i + 1 < len(args) and args[i + 1] == "json":
+                return True
+        elif arg in ("-ojson", "-fjson", "--output=json", "--format=json"):
+            return True
+    return False
+
+
+def error_document(code: str, message: str, exit_code: int, hint: str = "") -> dict[str, Any]:
+    """The JSON document of a command that failed or was refused."""
+    error: dict[str, Any] = {"code": code, "message": message, "exit": exit_code}
+    if hint:
+        error["hint"] = hint
+    return {"ok": False, "error": error}
+
+
+def outcome(ok: bool, code: str = "", message: str = "", exit_code: int = 1) -> dict[str, Any]:
+    """``ok`` and, when not ok, the error object: for a command's own result document."""
+    if ok:
+        return {"ok": True}
+    return error_document(code, message, exit_code)
+
+
+def emit_error_json(code: str, message: str, exit_code: int, hint: str = "",
+                    *, wanted: bool | None = None) -> None:
+    """Print the error document on stdout if JSON is wanted and none was printed yet."""
+    meta = _root_meta()
+    if wanted is None:
+        wanted = bool(meta.get(_JSON_WANTED))
+    if wanted and not meta.get(_JSON_PRINTED):
+        echo_json(error_document(code, message, exit_code, hint))
 
 
 def output_option(func: F) -> F:
@@ -138,5 +203,6 @@ def _finite(data: Any) -> Any:
 
 def echo_json(data: Any) -> None:
     """Print one JSON document (strict JSON: no NaN/Infinity, ASCII only)."""
+    _root_meta()[_JSON_PRINTED] = True
     click.echo(json.dumps(_finite(data), indent=2, sort_keys=False, ensure_ascii=True,
                           allow_nan=False))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import click
 
-from p2cfg.cli._context import echo_json, get_app, handle_errors, output_option
+from p2cfg.cli._context import echo_json, get_app, handle_errors, outcome, output_option
 
 
 @click.group()
@@ -54,7 +54,10 @@ def _run(convert, files: tuple[str, ...], to: str, output: str, **kwargs) -> Non
                 app.info(f"warning: {safe(w)}")
             click.echo(f"{result.status}: {safe(result.target)} ({result.kind})")
     if output == "json":
-        echo_json({"files": done, "failed": failures})
+        echo_json({"files": done, "failed": failures,
+                   **outcome(not failures, last_error.code if last_error else "",
+                             f"{failures} of {len(files)} files failed",
+                             last_error.exit_code if last_error else 1)})
     if failures:
         raise SystemExit(last_error.exit_code if last_error else 1)
 

@@ -9,7 +9,7 @@ from typing import Any
 
 import click
 
-from p2cfg.cli._context import AppContext, echo_json, get_app, handle_errors, output_option
+from p2cfg.cli._context import AppContext, echo_json, get_app, handle_errors, outcome, output_option
 
 
 @contextmanager
@@ -208,6 +208,9 @@ def pull(file: str | None, force: bool, output: str) -> None:
     from p2cfg.text import safe
 
     app = get_app()
+    if file == "-" and output == "json":
+        raise click.UsageError("FILE '-' and -o json both write to stdout; give a FILE name "
+                               "or leave out -o json")
     if file not in (None, "-") and os.path.lexists(file) and not force:
         raise ParamFileError("already exists; not overwriting it", path=file,
                              hint="give --force to replace it, or another file name")
@@ -224,7 +227,10 @@ def pull(file: str | None, force: bool, output: str) -> None:
         write_new(target, text, force=force)
     if output == "json":
         echo_json({"file": target, "robot": info.as_dict(), "fields": len(image.values),
-                   "absent": image.absent, "problems": problems})
+                   "absent": image.absent, "problems": problems,
+                   **outcome(not problems, "invalid",
+                             f"the robot's values do not validate ({len(problems)} problems); "
+                             "the file is written anyway")})
     elif target != "-":
         click.echo(f"wrote {safe(target)}: {len(image.values)} CONFIG fields from {_robot_line(info)}")
         if image.absent:
@@ -335,10 +341,13 @@ def push(file: str, dry_run: bool, force: bool, output: str) -> None:
     sim, _why = info.simulator
     tool = cf_tool(info.identity.subclass, info.firmware, simulator=sim)
     cf = report.cf_values()
+    bad = [s.name for s in report.steps if s.status not in ("changed", "unchanged", "would-send")]
+    why = report.error or f"not verified: {', '.join(bad)}"
     if output == "json":
         echo_json({
             "robot": info.as_dict(), "file": wanted.path, "kind": wanted.kind, "dry_run": dry_run,
-            "ok": report.ok, "error": report.error or None,
+            **outcome(report.ok, "link-lost" if report.error else "not-verified",
+                      f"push incomplete; {why}"),
             "fields": [s.as_dict() for s in report.steps],
             "sent": report.sent, "counts": report.counts(), "notes": wanted.notes,
             "warnings": report.warnings, "working_values_note": WORKING_NOTE,
@@ -380,7 +389,5 @@ def push(file: str, dry_run: bool, force: bool, output: str) -> None:
             for s in cf:
                 click.echo(f"  {s.name:<24} {_val(s.wanted)}")
     if not report.ok:
-        bad = [s.name for s in report.steps if s.status not in ("changed", "unchanged", "would-send")]
-        why = report.error or f"not verified: {', '.join(bad)}"
         click.echo(f"p2cfg: error: push incomplete; {safe(why)}", err=True)
         sys.exit(1)

@@ -7,7 +7,7 @@ import sys
 
 import click
 
-from p2cfg.cli._context import get_app, handle_errors
+from p2cfg.cli._context import echo_json, get_app, handle_errors, outcome
 
 
 @click.command("validate")
@@ -72,7 +72,9 @@ def validate(
     quiet = quiet or app.verbosity < 0
     result = validate_paths(paths, schema_file=schema_file, jobs=jobs)
     if fmt == "json":
-        click.echo(render.json_text(result))
+        n = sum(1 for r in result.results if any(p.severity == "error" for p in r.problems))
+        echo_json({**render.as_json(result),
+                   **outcome(result.ok, "invalid", f"{n} of {result.files_checked} files are invalid")})
     elif fmt == "github":
         for line in render.github_lines(result):
             click.echo(line)

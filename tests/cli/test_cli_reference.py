@@ -13,3 +13,10 @@ def test_cli_reference_is_current() -> None:
     result = subprocess.run([sys.executable, str(ROOT / "tools" / "gen_cli_reference.py"), "--check"],
                             capture_output=True, text=True, cwd=ROOT)
     assert result.returncode == 0, result.stderr
+
+
+def test_cli_reference_names_the_program_p2cfg() -> None:
+    text = (ROOT / "docs" / "cli.md").read_text()
+    usages = [line for line in text.splitlines() if line.startswith("Usage: ")]
+    assert usages and all(line.startswith("Usage: p2cfg") for line in usages), [
+        u for u in usages if not u.startswith("Usage: p2cfg")]

@@ -193,6 +193,7 @@ def test_aria_import_json(tmp_path, aria_data):
             }
         ],
         "failed": 0,
+        "ok": True,
     }
 
 

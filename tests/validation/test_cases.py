@@ -79,9 +79,12 @@ def test_json_format(monkeypatch):
                 "message": "-5.0 must be greater than 0 (mm)",
             }
         ],
+        "ok": False,
+        "error": {"code": "invalid", "message": "1 of 1 files are invalid", "exit": 1},
     }
     ok = CliRunner().invoke(cli, ["validate", "-o", "json", str(CASES / "valid")])
     assert ok.exit_code == 0 and json.loads(ok.output)["valid"] is True
+    assert json.loads(ok.output)["ok"] is True
 
 
 def test_github_format(monkeypatch):
