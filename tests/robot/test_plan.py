@@ -101,7 +101,7 @@ def test_lateral_velocity_limit_is_never_sent():
 def test_plan_refuses_a_motion_command_even_if_the_schema_allows_it(monkeypatch):
     import dataclasses
 
-    import p2cfg.flash as flash
+    import p2cfg.flash.push as flash
 
     specs = dict(flash.field_specs())
     specs["TransVelMax"] = dataclasses.replace(specs["TransVelMax"], command=11,
@@ -183,7 +183,7 @@ def test_values_to_enter_in_the_cf_tool_leave_out_read_only_fields():
 def test_plan_refuses_a_decel_sent_with_the_accel_sign(monkeypatch):
     import dataclasses
 
-    import p2cfg.flash as flash
+    import p2cfg.flash.push as flash
 
     specs = dict(flash.field_specs())
     specs["TransDecel"] = dataclasses.replace(specs["TransDecel"], arg="positive")  # SETA +: accel

@@ -1,0 +1,155 @@
+"""FLASH images and the robot's CONFIG values: show, pull, push, rename.
+
+The controller reports its FLASH parameters (or the *working* values a client
+changed in this session) in the CONFIG packet.  This package
+
+* describes every CONFIG field from ``schemas/flash-image.schema.json``, the
+  single source of truth for their types, units, ranges, groups and the
+  client commands that change their working values (:func:`field_specs`);
+* reads, validates and writes FLASH image files (YAML, one per robot;
+  format in ``docs/flash-images.md``);
+* plans and runs a *push*: the change-working-value commands for the fields
+  that differ, range-checked against the schema and the robot's own Top
+  limits before anything is sent, then verified by reading CONFIG back;
+* renames a robot in an image and its parameter override file.
+
+What it never does: write a real controller's FLASH.  No public source
+documents how the vendor tools (ARCOScf, uARCScf, AROScf) do that, so p2cfg
+only sets working values -- a reset restores FLASH; whether a real
+controller keeps them after the client disconnects is not documented -- and
+prints the values to enter in the vendor's tool.
+
+Modules: :mod:`.fields` (the CONFIG field table from the schema), :mod:`.image`
+(FLASH image files), :mod:`.push` (wanted values, differences, push planning and
+running), :mod:`.rename` (naming), :mod:`.vendor` (the vendor's tools).  The names
+below are re-exported so callers import them from ``p2cfg.flash``.
+"""
+
+from __future__ import annotations
+
+from .fields import (
+    IMAGE_KIND,
+    IMAGE_VERSION,
+    SCHEMA_FILE,
+    FieldSpec,
+    Value,
+    field_specs,
+    groups,
+    image_problems,
+    image_schema,
+    iter_fields,
+    schema_path,
+)
+from .image import (
+    IMAGE_SUFFIX,
+    MAX_STEM,
+    Image,
+    atomic_write,
+    default_image_name,
+    image_from_data,
+    image_values,
+    pull_text,
+    read_image,
+    render_image,
+    safe_stem,
+    write_new,
+    yaml_str,
+)
+from .image import _parse_text as _parse_text
+from .push import (
+    OK_STATUSES,
+    PARAMS_KEYS,
+    PARAMS_MOVEMENT,
+    PARAMS_PID,
+    READBACKS,
+    STATUS_ABSENT,
+    STATUS_CHANGED,
+    STATUS_NOT_SENT,
+    STATUS_NOT_SETTABLE,
+    STATUS_ORDER,
+    STATUS_REFUSED,
+    STATUS_UNCHANGED,
+    STATUS_UNVERIFIED,
+    STATUS_WOULD_SEND,
+    WORKING_NOTE,
+    Difference,
+    Plan,
+    PushReport,
+    Step,
+    Wanted,
+    differences,
+    plan_push,
+    read_config,
+    read_wanted,
+    run_push,
+    wanted_from_params,
+)
+from .rename import (
+    MAX_NAME,
+    NAME_BYTES,
+    RenameResult,
+    check_robot_name,
+    rename,
+)
+from .vendor import (
+    cf_tool,
+)
+
+__all__ = [
+    "Difference",
+    "FieldSpec",
+    "IMAGE_KIND",
+    "IMAGE_SUFFIX",
+    "IMAGE_VERSION",
+    "Image",
+    "MAX_NAME",
+    "MAX_STEM",
+    "NAME_BYTES",
+    "OK_STATUSES",
+    "PARAMS_KEYS",
+    "PARAMS_MOVEMENT",
+    "PARAMS_PID",
+    "Plan",
+    "PushReport",
+    "READBACKS",
+    "RenameResult",
+    "SCHEMA_FILE",
+    "STATUS_ABSENT",
+    "STATUS_CHANGED",
+    "STATUS_NOT_SENT",
+    "STATUS_NOT_SETTABLE",
+    "STATUS_ORDER",
+    "STATUS_REFUSED",
+    "STATUS_UNCHANGED",
+    "STATUS_UNVERIFIED",
+    "STATUS_WOULD_SEND",
+    "Step",
+    "Value",
+    "WORKING_NOTE",
+    "Wanted",
+    "atomic_write",
+    "cf_tool",
+    "check_robot_name",
+    "default_image_name",
+    "differences",
+    "field_specs",
+    "groups",
+    "image_from_data",
+    "image_problems",
+    "image_schema",
+    "image_values",
+    "iter_fields",
+    "plan_push",
+    "pull_text",
+    "read_config",
+    "read_image",
+    "read_wanted",
+    "rename",
+    "render_image",
+    "run_push",
+    "safe_stem",
+    "schema_path",
+    "wanted_from_params",
+    "write_new",
+    "yaml_str",
+]

@@ -1,0 +1,150 @@
+"""The CONFIG fields of a FLASH image, from ``schemas/flash-image.schema.json``.
+
+The schema is the single source of truth for every field's type, unit, range, group
+and the client command that changes its working value (:func:`field_specs`).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+from p2cfg.errors import SchemaError
+
+SCHEMA_FILE = "flash-image.schema.json"
+IMAGE_KIND = "flash-image"
+IMAGE_VERSION = 1
+
+Value = Any  # int or str
+
+
+# ---------------------------------------------------------------- the schema
+
+
+@dataclass(frozen=True)
+class FieldSpec:
+    """One CONFIG field as the schema describes it."""
+
+    name: str
+    index: int
+    wire: str
+    minimum: int | None
+    maximum: int | None
+    max_length: int | None
+    unit: str | None
+    group: str
+    description: str
+    firmware: str
+    settable: bool
+    command: int | None = None
+    command_name: str | None = None
+    arg: str | None = None  # positive | negative | signed
+    push_minimum: int | None = None
+    push_maximum: int | None = None
+    top: str | None = None
+    command_since: str | None = None
+    not_settable: str | None = None
+    read_only: bool = False
+
+    @property
+    def is_string(self) -> bool:
+        return self.wire == "str"
+
+    def encode(self, value: int) -> int:
+        """The int argument of this field's command for ``value``."""
+        if self.arg == "negative":
+            return -int(value)
+        return int(value)
+
+
+@lru_cache(maxsize=4)
+def _load_schema(path: str) -> dict[str, Any]:
+    try:
+        with open(path, "rb") as fh:
+            data = json.loads(fh.read())
+    except FileNotFoundError as exc:
+        raise SchemaError(f"schema not found: {path}") from exc
+    except (OSError, ValueError) as exc:
+        raise SchemaError(f"cannot read schema {path}: {exc}") from exc
+    if not isinstance(data, dict):
+        raise SchemaError(f"schema {path} is not a JSON object")
+    return data
+
+
+def schema_path() -> Path:
+    from p2cfg.resources import schemas_dir
+
+    return schemas_dir() / SCHEMA_FILE
+
+
+def image_schema() -> dict[str, Any]:
+    """The FLASH image schema (``schemas/flash-image.schema.json``)."""
+    return _load_schema(str(schema_path()))
+
+
+@lru_cache(maxsize=4)
+def _specs(path: str) -> dict[str, FieldSpec]:
+    schema = _load_schema(path)
+    defs = schema.get("$defs", {})
+    props = schema["properties"]["flash"]["properties"]
+    out: dict[str, FieldSpec] = {}
+    for name in schema["x-config-order"]:
+        ref = props[name]["$ref"].rsplit("/", 1)[-1]
+        d = defs[ref]
+        out[name] = FieldSpec(
+            name=name,
+            index=d["x-index"],
+            wire=d["x-wire"],
+            minimum=d.get("minimum"),
+            maximum=d.get("maximum"),
+            max_length=d.get("maxLength"),
+            unit=d.get("x-unit"),
+            group=d["x-group"],
+            description=d.get("description", ""),
+            firmware=d.get("x-firmware", "all"),
+            settable=bool(d.get("x-settable")),
+            command=d.get("x-command"),
+            command_name=d.get("x-command-name"),
+            arg=d.get("x-arg"),
+            push_minimum=d.get("x-push-minimum"),
+            push_maximum=d.get("x-push-maximum"),
+            top=d.get("x-top"),
+            command_since=d.get("x-command-since"),
+            not_settable=d.get("x-not-settable"),
+            read_only=bool(d.get("x-read-only")),
+        )
+    return out
+
+
+def field_specs() -> dict[str, FieldSpec]:
+    """Every CONFIG field, in ARIA's order, from the schema."""
+    return _specs(str(schema_path()))
+
+
+def groups() -> list[tuple[str, str]]:
+    """``(group id, title)`` in display order."""
+    return list(image_schema()["x-groups"].items())
+
+
+# ---------------------------------------------------------------- validation
+
+
+def image_problems(data: Any) -> list[str]:
+    """Schema problems of a FLASH image document (empty when it is valid)."""
+    import jsonschema
+
+    validator = jsonschema.Draft202012Validator(image_schema())
+    out = []
+    for err in sorted(validator.iter_errors(data), key=lambda e: [str(p) for p in e.absolute_path]):
+        where = ".".join(str(p) for p in err.absolute_path) or "(top level)"
+        out.append(f"{where}: {err.message}")
+    return out
+
+
+def iter_fields(names: Iterable[str]) -> list[FieldSpec]:
+    specs = field_specs()
+    return [specs[n] for n in names if n in specs]

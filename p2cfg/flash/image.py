@@ -1,0 +1,230 @@
+"""FLASH image files (YAML, one per robot): read, validate, render, write, pull."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from p2cfg.errors import ParamFileError
+
+from .fields import IMAGE_KIND, IMAGE_VERSION, FieldSpec, Value, field_specs, groups, image_problems
+
+#: file names derived from robot names are capped at this many characters (before the suffix)
+MAX_STEM = 64
+IMAGE_SUFFIX = ".flash.yaml"
+
+
+@dataclass
+class Image:
+    """A FLASH image: CONFIG values, identity, where it came from."""
+
+    values: dict[str, Value]
+    identity: dict[str, str] = field(default_factory=dict)
+    source: dict[str, Any] = field(default_factory=dict)
+    path: str = ""
+    comment: str | None = None
+
+    @property
+    def name(self) -> str | None:
+        value = self.values.get("Name", self.identity.get("name"))
+        return value if isinstance(value, str) else None
+
+    @property
+    def absent(self) -> list[str]:
+        return list(self.source.get("absent", []))
+
+
+def _read_doc(path: str | os.PathLike[str]) -> Any:
+    from p2cfg.yamlio import read_yaml
+
+    where = str(path)
+    doc = read_yaml(path)
+    errors = [p for p in doc.problems if p.severity == "error"]
+    if errors:
+        first = errors[0]
+        raise ParamFileError(first.message, path=where, line=first.line, column=first.column)
+    return doc
+
+
+def image_from_data(data: Any, where: str = "<image>") -> Image:
+    """An :class:`Image` from a parsed document; invalid ones raise ParamFileError."""
+    problems = image_problems(data)
+    if problems:
+        more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
+        raise ParamFileError(
+            f"not a valid FLASH image: {problems[0]}{more}",
+            path=where,
+            hint="; ".join(problems[1:6]) if len(problems) > 1 else "",
+        )
+    return Image(
+        values=dict(data.get("flash", {})),
+        identity=dict(data.get("identity", {})),
+        source=dict(data.get("source", {})),
+        path=where,
+        comment=data.get("comment"),
+    )
+
+
+def read_image(path: str | os.PathLike[str]) -> Image:
+    """Read and validate a FLASH image file."""
+    doc = _read_doc(path)
+    return image_from_data(doc.data, str(path))
+
+
+# ---------------------------------------------------------------- writing images
+
+_PLAIN = re.compile(r"^[A-Za-z][A-Za-z0-9_.+/-]*$")
+_RESERVED = {"y", "n", "yes", "no", "on", "off", "true", "false", "null", "nan", "inf"}
+
+
+def yaml_str(text: str) -> str:
+    """``text`` as a YAML scalar every YAML 1.1 and 1.2 reader reads as this string."""
+    if _PLAIN.match(text) and text.lower() not in _RESERVED and not text.endswith((".", "-")):
+        return text
+    return json.dumps(text, ensure_ascii=True)
+
+
+def _scalar(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    return yaml_str(str(value))
+
+
+def _comment(text: str) -> str:
+    from p2cfg.text import safe
+
+    return safe(text).replace("\n", " ")
+
+
+def _field_comment(spec: FieldSpec) -> str:
+    parts = []
+    if spec.unit:
+        parts.append(spec.unit)
+    if spec.settable:
+        parts.append(f"push: {spec.command_name} {spec.command}")
+    elif spec.read_only:
+        parts.append("read-only")
+    else:
+        parts.append("FLASH only")
+    return ", ".join(parts)
+
+
+def render_image(
+    values: dict[str, Value],
+    *,
+    identity: dict[str, str] | None = None,
+    source: dict[str, Any] | None = None,
+    comment: str | None = None,
+) -> str:
+    """The text of a FLASH image file: deterministic, grouped, units as comments."""
+    specs = field_specs()
+    identity = identity or {}
+    source = source or {}
+    title_name = identity.get("name") or str(values.get("Name", "")) or "robot"
+    cls = identity.get("class") or str(values.get("Type", ""))
+    sub = identity.get("subclass") or str(values.get("SubType", ""))
+    lines = [f"# p2cfg FLASH image: {_comment(title_name)} ({_comment(cls)} {_comment(sub)})".rstrip()]
+    lines.append("# Values pushed with 'p2cfg robot push' are working values, not FLASH: a reset")
+    lines.append("# brings back the FLASH values (whether a disconnect does is not documented).")
+    lines.append("# FLASH itself is written only by the vendor's cf tool (ARCOScf for ARCOS).")
+    lines.append(f"kind: {IMAGE_KIND}")
+    lines.append(f"version: {IMAGE_VERSION}")
+    if comment is not None:
+        lines.append(f"comment: {json.dumps(comment, ensure_ascii=True)}")
+    if identity:
+        lines.append("identity:")
+        for key in ("name", "class", "subclass"):
+            if key in identity:
+                lines.append(f"  {key}: {_scalar(identity[key])}")
+    if source:
+        lines.append("source:")
+        for key in ("tool", "port", "date", "simulator"):
+            if key in source:
+                lines.append(f"  {key}: {_scalar(source[key])}")
+        if "absent" in source:
+            absent = [str(a) for a in source["absent"]]
+            lines.append(f"  absent: [{', '.join(absent)}]")
+    lines.append("flash:" + ("" if values else " {}"))
+    for gid, title in groups():
+        names = [n for n, s in specs.items() if s.group == gid and n in values]
+        if not names:
+            continue
+        lines.append(f"  # {title}")
+        for name in names:
+            text = f"  {name}: {_scalar(values[name])}"
+            lines.append(text.ljust(34) + f" # {_field_comment(specs[name])}")
+    unknown = [n for n in values if n not in specs]
+    for name in unknown:  # never produced by p2cfg; kept so nothing is lost silently
+        lines.append(f"  {yaml_str(name)}: {_scalar(values[name])}")
+    return "\n".join(lines) + "\n"
+
+
+def atomic_write(path: str | os.PathLike[str], text: str) -> None:
+    """Write ``text`` atomically (temporary file in the same directory, fsync, rename)."""
+    from p2cfg.yamlio import atomic_write as _write
+
+    _write(path, text)
+
+
+def write_new(path: str | os.PathLike[str], text: str, *, force: bool = False) -> None:
+    """Write a file atomically, refusing to replace an existing one unless ``force``."""
+    target = Path(path)
+    if os.path.lexists(target) and not force:
+        raise ParamFileError(
+            "already exists; not overwriting it",
+            path=str(target),
+            hint="give --force to replace it, or another file name",
+        )
+    if target.is_dir():
+        raise ParamFileError("is a directory", path=str(target))
+    atomic_write(target, text)
+
+
+_STEM_BAD = re.compile(r"[^A-Za-z0-9_.+-]+")
+
+
+def safe_stem(name: str, *, fallback: str = "robot") -> str:
+    """A file-name stem from an untrusted robot name: no separators, ``..``, NUL or controls."""
+    stem = _STEM_BAD.sub("_", name)
+    stem = re.sub(r"\.{2,}", "_", stem).strip("._-")
+    stem = stem[:MAX_STEM].rstrip("._-")
+    return stem or fallback
+
+
+def default_image_name(robot_name: str) -> str:
+    """``<name>.flash.yaml`` for a robot name, made safe."""
+    return safe_stem(robot_name) + IMAGE_SUFFIX
+
+
+# ---------------------------------------------------------------- pulling
+
+
+def image_values(config: Any) -> tuple[dict[str, Value], list[str]]:
+    """The CONFIG values the robot sent (in order) and the fields it did not send."""
+    values = {n: v for n, v in config.values.items() if n in field_specs()}
+    return values, list(config.absent)
+
+
+def pull_text(info: Any, config: Any, *, date: str, tool: str) -> tuple[str, Image]:
+    """The image text for a connected robot (``info``: a :class:`p2cfg.link.RobotInfo`)."""
+    values, absent = image_values(config)
+    ident = info.identity
+    identity = {"name": ident.name, "class": ident.robot_class, "subclass": ident.subclass}
+    sim, _why = info.simulator
+    source: dict[str, Any] = {"tool": tool, "port": info.port, "date": date, "simulator": sim}
+    if absent:
+        source["absent"] = absent
+    text = render_image(values, identity=identity, source=source)
+    return text, Image(values, identity, source)
+
+
+def _parse_text(text: str) -> Any:
+    from p2cfg.yamlio import load_yaml
+
+    return load_yaml(text).data
