@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import re
 import time
+import warnings
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
@@ -53,6 +54,12 @@ TraceFn = Callable[[str], None]
 PULSE_INTERVAL = 0.5
 #: the port's read timeout: how long one silent read waits before the deadline is checked
 READ_SLICE = 0.02
+#: a refused TCP connection is retried for up to this long (or --timeout, if shorter):
+#: AMRISim, MobileSim and some serial-to-TCP bridges stop listening for ~80 ms between clients
+REFUSED_RETRY_SECONDS = 1.0
+#: the first pause between tries of a refused connection; it doubles up to REFUSED_RETRY_MAX_PAUSE
+REFUSED_RETRY_PAUSE = 0.01
+REFUSED_RETRY_MAX_PAUSE = 0.16
 
 
 _HOST_PORT = re.compile(r"(?:[A-Za-z0-9][A-Za-z0-9.-]*|\[[0-9A-Fa-f:.]+\]):[0-9]{1,5}")
@@ -115,6 +122,19 @@ class RobotInfo:
         if firmware.startswith("SIM") or firmware.startswith("S."):
             return True, f"firmware version {firmware!r} is a simulator's"
         return False, "no simulator markers in SYNC2 or CONFIG"
+
+    @property
+    def p2cfg_simulator(self) -> bool:
+        """Whether this is p2cfg's own simulator (sim://, or ``p2cfg sim`` over TCP or a pty).
+
+        Told apart from AMRISim/MobileSim (serial number ``SIM``) by its identity:
+        serial ``SIMnnnn`` and firmware ``SIM-1.0``.
+        """
+        if scheme_of(self.port) == "sim":
+            return True
+        from p2cfg.sim.models import FIRMWARE_VERSION
+
+        return self.firmware == FIRMWARE_VERSION and re.fullmatch(r"SIM\d{4}", self.serial or "") is not None
 
     def as_dict(self) -> dict[str, Any]:
         sim, why = self.simulator
@@ -191,10 +211,13 @@ class Link:
         trace: TraceFn | None = None,
         clock: Callable[[], float] = time.monotonic,
         request_config: bool = True,
+        log: TraceFn | None = None,
     ) -> None:
         self.url = url = normalize_url(url)
         self.timeout = timeout
         self.trace = trace
+        #: where notes for ``-v`` go (retries of a refused connection)
+        self.log = log
         self.clock = clock
         self.config_on_connect = request_config
         self.serial_like = has_baud(url)
@@ -210,6 +233,8 @@ class Link:
         self.info: RobotInfo | None = None
         self._last_send = 0.0
         self._pending: list[Event] = []
+        #: until when a refused or reset-before-reply TCP connection is tried again
+        self._retry_until: float | None = None
         #: bytes written and read so far (for benchmarks and traces)
         self.bytes_out = 0
         self.bytes_in = 0
@@ -223,7 +248,7 @@ class Link:
 
         install()
         try:
-            port = serial.serial_for_url(self.url, do_not_open=True)
+            port = serial.serial_for_url(_bounded_url(self.url, self.timeout), do_not_open=True)
         except ValueError as exc:
             raise PortOpenError(
                 f"cannot open {self.url!r}: {exc}",
@@ -235,19 +260,56 @@ class Link:
         if self.bauds:
             port.baudrate = self.bauds[0]
         port.timeout = READ_SLICE
-        port.write_timeout = max(1.0, self.timeout)
+        if scheme_of(self.url) != "rfc2217":  # pyserial's rfc2217 cannot: NotImplementedError
+            port.write_timeout = max(1.0, self.timeout)
         if isinstance(port, serial.Serial) and hasattr(port, "exclusive"):
             try:
                 port.exclusive = True
             except (ValueError, AttributeError):  # pragma: no cover - platform dependent
                 pass
-        try:
-            port.open()
-        except (serial.SerialException, OSError, ValueError) as exc:
-            raise PortOpenError(
-                f"cannot open {self.url}: {_open_reason(self.url, exc)}", hint=_open_hint(self.url, exc)
-            ) from exc
+        self._open_port(port)
         self.port = port
+
+    def _open_port(self, port: Any) -> None:
+        """Open ``port``; a refused TCP connection is retried with a short backoff.
+
+        The retry bound is min(REFUSED_RETRY_SECONDS, timeout): long enough for a
+        server that re-listens between clients, short enough that nothing
+        listening at all is reported at once.
+        """
+        import serial
+
+        start = self.clock()
+        if self._retry_until is None:  # one bound per Link, reconnects included
+            self._retry_until = start + min(REFUSED_RETRY_SECONDS, self.timeout)
+        until = self._retry_until
+        pause = REFUSED_RETRY_PAUSE
+        tries = 0
+        while True:
+            tries += 1
+            try:
+                with warnings.catch_warnings():
+                    # pyserial's rfc2217 reader thread uses the deprecated setDaemon()
+                    warnings.simplefilter("ignore", DeprecationWarning)
+                    port.open()
+            except (serial.SerialException, OSError, ValueError) as exc:
+                left = until - self.clock()
+                if not (_refused(exc) and scheme_of(self.url) in ("socket", "rfc2217") and left > 0):
+                    spent = "" if tries == 1 else f" ({tries} tries in {self.clock() - start:.2f} s)"
+                    raise PortOpenError(
+                        f"cannot open {self.url}: {_open_reason(self.url, exc)}{spent}",
+                        hint=_open_hint(self.url, exc),
+                    ) from exc
+                if tries == 1 and self.log:
+                    self.log(f"note: {self.url}: connection refused; retrying for up to {left:.2g} s "
+                             "(some servers stop listening briefly between clients)")
+                time.sleep(min(pause, left))
+                pause = min(pause * 2, REFUSED_RETRY_MAX_PAUSE)
+                continue
+            if tries > 1 and self.log:
+                self.log(f"note: {self.url}: connected after {tries} tries in "
+                         f"{self.clock() - start:.2f} s")
+            return
 
     def close(self) -> None:
         """Send CLOSE if connected, then close the port.  Safe to call twice."""
@@ -370,9 +432,34 @@ class Link:
     # ------------------------------------------------------------ handshake
 
     def connect(self) -> RobotInfo:
-        """Run the handshake; return who the robot is.  Raises HandshakeError."""
+        """Run the handshake; return who the robot is.  Raises HandshakeError.
+
+        A TCP server that resets the connection before sending a byte (a server
+        closing its listening socket between clients, as AMRISim does, resets
+        connections still waiting in its backlog) is reconnected, within the
+        same bound as a refused connection.
+        """
         if self.port is None:
             self.open()
+        while True:
+            try:
+                return self._handshake()
+            except _ResetBeforeReply as exc:
+                if self.log:
+                    self.log(f"note: {self.url}: the server reset the connection before answering; "
+                             "connecting again")
+                self._reopen(exc)
+
+    def _reopen(self, exc: _ResetBeforeReply) -> None:
+        port, self.port = self.port, None
+        try:
+            _close_port(port)
+        except Exception:  # noqa: BLE001 - opening a new one anyway
+            pass
+        self.conn = Connection(Role.HOST)
+        self.open()
+
+    def _handshake(self) -> RobotInfo:
         start = self.clock()
         hs = ClientHandshake(
             self.conn,
@@ -397,6 +484,9 @@ class Link:
             try:
                 data = self._read(hs.wait_until)
             except ConnectionLost as exc:
+                if (self.bytes_in == 0 and scheme_of(self.url) in ("socket", "rfc2217")
+                        and self.clock() < (self._retry_until or 0.0)):
+                    raise _ResetBeforeReply(str(exc)) from exc
                 raise HandshakeError(
                     f"{exc} (after {hs.attempts.tries} tries; received: {hs.attempts.summary()})",
                     hint="the robot or the bridge closed the connection; check that nothing else "
@@ -526,9 +616,46 @@ def _close_port(port: Any) -> None:
     port.close()
 
 
+class _ResetBeforeReply(ConnectionLost):
+    """The TCP server closed the connection before sending a byte (retried by connect)."""
+
+
+def _bounded_url(url: str, timeout: float) -> str:
+    """``url`` with pyserial's own network timeouts bounded by ``timeout``.
+
+    pyserial's rfc2217 client waits up to 3 s (its ``timeout`` URL option) for
+    the Telnet/RFC 2217 negotiation and for each port setting; without this a
+    server that accepts and never negotiates costs 3 s or more whatever
+    --timeout says.  A ``timeout=`` already in the URL is kept.
+    """
+    if scheme_of(url) != "rfc2217":
+        return url
+    from urllib.parse import parse_qs, urlsplit
+
+    if "timeout" in parse_qs(urlsplit(url).query):
+        return url
+    return url + ("&" if "?" in url else "?") + f"timeout={timeout:g}"
+
+
+def _refused(exc: BaseException) -> bool:
+    """Whether opening failed because the TCP connection was refused (nobody listening)."""
+    seen: BaseException | None = exc
+    for _ in range(4):
+        if seen is None:
+            break
+        if isinstance(seen, ConnectionRefusedError):
+            return True
+        seen = seen.__cause__ or seen.__context__
+    return "connection refused" in str(exc).lower()
+
+
 def _open_reason(url: str, exc: BaseException) -> str:
     """pyserial's open error without its repeated "could not open port URL:" and errno tags."""
     text = re.sub(r"\[Errno -?\d+\] ", "", str(exc))
+    if "does not seem to support RFC2217" in text:
+        return "the server accepted the connection but did not negotiate RFC 2217 in time"
+    if "does not accept parameter change (RFC2217)" in text:
+        return "the RFC 2217 server did not accept the port settings (baud rate) in time"
     prefix = f"could not open port {url}: "
     if text.lower().startswith(prefix.lower()):
         text = text[len(prefix):]
@@ -545,6 +672,9 @@ def _open_hint(url: str, exc: BaseException) -> str:
         return "another program has the port open (ARIA, rosaria, a terminal?); close it first"
     if "inappropriate ioctl" in text or "not a tty" in text:
         return "that is not a serial device: give the robot's port (/dev/ttyUSB0, /dev/ttyS0, COM3)"
+    if "rfc2217" in text:
+        return ("is it an RFC 2217 server (ser2net with rfc2217, pyserial's rfc2217_server)? "
+                "For a raw TCP bridge or a simulator use socket://HOST:PORT")
     if "refused" in text or "timed out" in text or "unreachable" in text:
         return "nothing listens there: is the simulator or bridge running on that host and port?"
     if "no such file" in text or "could not open" in text or "not found" in text:
@@ -558,7 +688,8 @@ def identify_robot(
     baud_rates: list[int] | None = None,
     timeout: float = 5.0,
     trace: TraceFn | None = None,
+    log: TraceFn | None = None,
 ) -> RobotInfo:
     """Connect, read the identity and CONFIG, close.  The library call behind ``identify``."""
-    with Link(url, baud_rates=baud_rates, timeout=timeout, trace=trace) as link:
+    with Link(url, baud_rates=baud_rates, timeout=timeout, trace=trace, log=log) as link:
         return link.connect()

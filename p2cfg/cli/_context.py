@@ -67,6 +67,11 @@ class AppContext:
 
         return write
 
+    def link_options(self) -> dict[str, Any]:
+        """The keyword arguments of :class:`p2cfg.link.Link` from the global options."""
+        return {"baud_rates": self.baud_rates(), "timeout": self.timeout,
+                "trace": self.trace_writer(), "log": self.debug}
+
     def info(self, message: str) -> None:
         """A progress or context line on stderr (hidden by -q)."""
         if self.verbosity >= 0:

@@ -184,8 +184,7 @@ def _run(app: Any, prepared: Any, wanted: Any, sips: int | None,
 
     lines: list[str] = []
     out: dict[str, Any] = {}
-    link = Link(app.port_url, baud_rates=app.baud_rates(), timeout=app.timeout,
-                trace=app.trace_writer())
+    link = Link(app.port_url, **app.link_options())
     try:
         info = link.connect()
         ident = info.identity

@@ -348,8 +348,7 @@ def console(allow_motion: bool, raw: bool, history: str | None, sip_interval: fl
     from p2cfg.text import safe
 
     app = get_app()
-    link = Link(app.port_url, baud_rates=app.baud_rates(), timeout=app.timeout,
-                trace=app.trace_writer())
+    link = Link(app.port_url, **app.link_options())
     try:
         info = link.connect()
         rl = _setup_readline(history) if sys.stdin.isatty() else None

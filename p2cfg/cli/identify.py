@@ -31,12 +31,7 @@ def identify(output: str) -> None:
     from p2cfg.text import safe
 
     app = get_app()
-    info = identify_robot(
-        app.port_url,
-        baud_rates=app.baud_rates(),
-        timeout=app.timeout,
-        trace=app.trace_writer(),
-    )
+    info = identify_robot(app.port_url, **app.link_options())
     if output == "json":
         echo_json(info.as_dict())
         return

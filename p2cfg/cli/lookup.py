@@ -67,12 +67,7 @@ def lookup(
     if not subclass:
         from p2cfg.link import identify_robot
 
-        info = identify_robot(
-            app.port_url,
-            baud_rates=app.baud_rates(),
-            timeout=app.timeout,
-            trace=app.trace_writer(),
-        )
+        info = identify_robot(app.port_url, **app.link_options())
         # a RobotInfo, or anything shaped like an Identity (the tests pass one)
         ident = cast("Identity", getattr(info, "identity", info))
         subclass = ident.subclass

@@ -61,8 +61,7 @@ def name(new: str | None, image: str | None, params_dir: str | None, force: bool
             return
         from p2cfg.link import identify_robot
 
-        info = identify_robot(app.port_url, baud_rates=app.baud_rates(), timeout=app.timeout,
-                              trace=app.trace_writer())
+        info = identify_robot(app.port_url, **app.link_options())
         config_name = info.config.get("Name") if info.config is not None else None
         if output == "json":
             echo_json({"name": info.identity.name, "config_name": config_name,

@@ -139,8 +139,7 @@ def _show_robot(params_dir: str | None, output: str) -> None:
     from p2cfg.text import safe
 
     app = get_app()
-    info = identify_robot(app.port_url, baud_rates=app.baud_rates(), timeout=app.timeout,
-                          trace=app.trace_writer())
+    info = identify_robot(app.port_url, **app.link_options())
     ident = info.identity
     result = lookup(ident.robot_class, ident.subclass, ident.name, params_dir)
     for entry in result.files:

@@ -19,8 +19,7 @@ def robot_session(app: AppContext) -> Iterator[tuple[Any, Any, Any]]:
     from p2cfg.flash import read_config
     from p2cfg.link import Link
 
-    with Link(app.port_url, baud_rates=app.baud_rates(), timeout=app.timeout,
-              trace=app.trace_writer()) as link:
+    with Link(app.port_url, **app.link_options()) as link:
         info = link.connect()
         config = info.config
         if config is None:
@@ -339,7 +338,8 @@ def push(file: str, dry_run: bool, force: bool, output: str) -> None:
         except LinkError:
             pass
     sim, _why = info.simulator
-    tool = cf_tool(info.identity.subclass, info.firmware, simulator=sim)
+    own_sim = sim and info.p2cfg_simulator
+    tool = cf_tool(info.identity.subclass, info.firmware, simulator=sim, p2cfg_sim=own_sim)
     cf = report.cf_values()
     bad = [s.name for s in report.steps if s.status not in ("changed", "unchanged", "would-send")]
     why = report.error or f"not verified: {', '.join(bad)}"
@@ -380,10 +380,15 @@ def push(file: str, dry_run: bool, force: bool, output: str) -> None:
         if not dry_run and report.sent:
             click.echo(textwrap.fill(WORKING_NOTE, width=100))
         if cf and not dry_run:
-            if sim:
+            if own_sim:
                 click.echo(textwrap.fill(
                     "This is a simulator: to make these its FLASH values, boot it from an image "
                     "that holds them (sim://MODEL?flash=FILE). The values:", width=100))
+            elif sim:
+                click.echo(textwrap.fill(
+                    "This is a simulator, not p2cfg's: it has no FLASH that p2cfg or a vendor cf "
+                    "tool writes; to keep these values, change its robot's defaults the way its "
+                    "own documentation says. The values:", width=100))
             else:
                 click.echo(f"To keep these values after a reset, enter them in FLASH with {tool}:")
             for s in cf:

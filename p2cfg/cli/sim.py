@@ -48,14 +48,24 @@ def _parse_listen(value: str) -> tuple[str, int]:
               help="Keep values clients set (SETV, ROTKP, ...) across CLOSE; by default CLOSE "
                    "restores the FLASH values, as AMRISim does.  Which real controllers do is "
                    "not documented.")
+@click.option("--next-free", "next_free", is_flag=True,
+              help="If the --listen port is busy, serve on the next free one (with --count, "
+                   "on the next block of consecutive free ports) instead of failing.")
+@click.option("--relisten-delay", "relisten_delay", type=click.FloatRange(0, 60), default=0.0,
+              show_default=True, metavar="SECONDS",
+              help="After a TCP client leaves, stop listening for this long, as AMRISim does "
+                   "(about 0.08 s): clients connecting then are refused and must retry.")
 @handle_errors
 def sim(listen: str, use_pty: bool, model: str, name: str | None, flash: str | None,
-        faults: tuple[str, ...], count: int, seed: int, trace_flag: bool, keep_working: bool) -> None:
+        faults: tuple[str, ...], count: int, seed: int, trace_flag: bool, keep_working: bool,
+        next_free: bool, relisten_delay: float) -> None:
     """Serve simulated P2OS robots on TCP or a pseudo-terminal until Ctrl-C or SIGTERM.
 
     The first line of standard output is the address the robot listens on
     (HOST:PORT), or with --pty the pseudo-terminal's device path; with
-    --count N there is one line per robot.  Connections are logged to stderr.
+    --count N there is one line per robot, on consecutive ports.  A busy port
+    is an error unless --next-free is given.  Connections are logged to
+    stderr.
 
     \b
     Faults (combine with commas; R = rate 0.0-1.0, N = first N times):
@@ -69,6 +79,7 @@ def sim(listen: str, use_pty: bool, model: str, name: str | None, flash: str | N
       p2cfg sim --listen 127.0.0.1:0 --model amigo-sh --name Rover
       p2cfg sim --pty --fault baud:38400          # then: p2cfg --port /dev/pts/N identify
       p2cfg sim --count 4 --fault delay:0.3 --trace
+      p2cfg sim --listen 127.0.0.1:8101 --next-free --relisten-delay 0.08
     """
     import signal
 
@@ -79,6 +90,10 @@ def sim(listen: str, use_pty: bool, model: str, name: str | None, flash: str | N
 
     app = get_app()
     host, port = _parse_listen(listen)
+    if port and not use_pty and port + count - 1 > 65535:
+        raise click.BadParameter(
+            f"{count} robots from port {port} need ports up to {port + count - 1}; the highest "
+            "TCP port is 65535", param_hint="--count")
     trace_on = trace_flag or app.trace
 
     def log(text: str) -> None:
@@ -100,7 +115,7 @@ def sim(listen: str, use_pty: bool, model: str, name: str | None, flash: str | N
             serial=f"SIM{i + 1:04d}", trace=trace if trace_on else None, keep_working=keep_working,
         ))
 
-    server = SimServer(log=log)
+    server = SimServer(log=log, relisten_delay=relisten_delay)
     stopping: list[int] = []
 
     def on_signal(signum: int, frame: Any) -> None:
@@ -109,14 +124,11 @@ def sim(listen: str, use_pty: bool, model: str, name: str | None, flash: str | N
 
     old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
-        lines = []
-        for i, robot in enumerate(robots):
-            if use_pty:
-                lines.append(server.add_pty(robot))
-            else:
-                bound = server.add_tcp(robot, host, port + i if port else 0)
-                shown = f"[{bound[0]}]" if ":" in bound[0] else bound[0]
-                lines.append(f"{shown}:{bound[1]}")
+        if use_pty:
+            lines = [server.add_pty(robot) for robot in robots]
+        else:
+            bound = server.add_tcp_block(robots, host, port, next_free=next_free)
+            lines = [(f"[{h}]" if ":" in h else h) + f":{p}" for h, p in bound]
         sys.stdout.write("\n".join(lines) + "\n")
         sys.stdout.flush()
         for line, robot in zip(lines, robots, strict=False):

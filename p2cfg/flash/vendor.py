@@ -2,9 +2,20 @@
 
 from __future__ import annotations
 
+OTHER_SIMULATOR_NOTE = (
+    "none: this simulator is not p2cfg's (AMRISim, MobileSim); it has no FLASH that p2cfg "
+    "or a vendor cf tool writes: change its robot's defaults the way its own documentation says")
 
-def cf_tool(subclass: str | None, firmware: str | None = None, *, simulator: bool = False) -> str:
-    """Which vendor tool writes this controller's FLASH (as far as the name tells)."""
+
+def cf_tool(subclass: str | None, firmware: str | None = None, *, simulator: bool = False,
+            p2cfg_sim: bool = True) -> str:
+    """Which vendor tool writes this controller's FLASH (as far as the name tells).
+
+    ``simulator``: the robot is a simulator; ``p2cfg_sim``: it is p2cfg's own
+    (which boots from a FLASH image), not AMRISim or MobileSim.
+    """
+    if simulator and not p2cfg_sim:
+        return OTHER_SIMULATOR_NOTE
     if simulator:
         return ("none: this is a simulator; boot p2cfg's simulator from an image with "
                 "sim://MODEL?flash=FILE")

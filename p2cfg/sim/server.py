@@ -7,6 +7,10 @@ accepted and closed at once) or a pty master.  The loop sleeps until the
 next socket event or the earliest robot deadline (SIP cycle, delayed reply,
 watchdog, baud fall-back).
 
+With ``relisten_delay`` the TCP port stops listening for that long after a
+client leaves, as AMRISim does (about 80 ms): a client connecting then is
+refused, and must retry.
+
 TCP links have no baud rate (as in AMRISim).  On a pty, the client's baud is
 read from the terminal settings (termios) each time bytes move; when it
 differs from the rate the robot listens at, bytes are garbled both ways.
@@ -89,7 +93,9 @@ class TcpEndpoint(_Endpoint):
         host, port = listener.getsockname()[:2]
         super().__init__(server, robot, f"{host}:{port}")
         self.address = (host, port)
-        self.listener = listener
+        self.listener: socket.socket | None = listener
+        #: when the listener closed for --relisten-delay opens again (monotonic time)
+        self.relisten_at: float | None = None
         self.client: socket.socket | None = None
         self.peer = ""
         self.outbuf = bytearray()
@@ -97,6 +103,8 @@ class TcpEndpoint(_Endpoint):
         server.sel.register(listener, selectors.EVENT_READ, (self, "accept"))
 
     def on_accept(self) -> None:
+        if self.listener is None:
+            return
         try:
             sock, addr = self.listener.accept()
         except (BlockingIOError, InterruptedError):
@@ -181,15 +189,41 @@ class TcpEndpoint(_Endpoint):
         self.server.log(f"{self.label}: client {self.peer} {why}")
         # AMRISim ends the session when the client goes away
         self.robot.link_reset(time.monotonic())
+        delay = self.server.relisten_delay
+        if delay > 0 and self.server.is_open and self.listener is not None:
+            # ... and, like AMRISim, stops listening for a moment
+            self._close_listener()
+            self.relisten_at = time.monotonic() + delay
+            self.server.log(f"{self.label}: not listening for {delay:g} s")
+
+    def relisten(self, now: float) -> None:
+        """Listen again after --relisten-delay (later again if the port was taken meanwhile)."""
+        try:
+            sock = _listen(*self.address)
+        except ListenError as exc:
+            self.server.log(f"{self.label}: {exc}; trying again")
+            self.relisten_at = now + max(self.server.relisten_delay, 0.05)
+            return
+        self.relisten_at = None
+        self.listener = sock
+        self.server.sel.register(sock, selectors.EVENT_READ, (self, "accept"))
+        self.server.log(f"{self.label}: listening again")
+
+    def _close_listener(self) -> None:
+        listener, self.listener = self.listener, None
+        if listener is None:
+            return
+        try:
+            self.server.sel.unregister(listener)
+        except (KeyError, ValueError):
+            pass
+        listener.close()
 
     def close(self) -> None:
         if self.client is not None:
             self.drop_client("closed (server stopping)")
-        try:
-            self.server.sel.unregister(self.listener)
-        except (KeyError, ValueError):
-            pass
-        self.listener.close()
+        self.relisten_at = None
+        self._close_listener()
 
 
 class PtyEndpoint(_Endpoint):
@@ -257,11 +291,46 @@ class PtyEndpoint(_Endpoint):
                 pass
 
 
+class ListenError(PortOpenError):
+    """A TCP address cannot be listened on."""
+
+    def __init__(self, message: str, *, hint: str = "", in_use: bool = False) -> None:
+        super().__init__(message, hint=hint)
+        self.in_use = in_use
+
+
+def _listen(host: str, port: int) -> socket.socket:
+    """A non-blocking listening socket on ``host:port``."""
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    sock = socket.socket(family, socket.SOCK_STREAM)
+    try:
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        sock.bind((host, port))
+        sock.listen(4)
+        sock.setblocking(False)
+    except (OSError, OverflowError) as exc:
+        sock.close()
+        where = f"[{host}]:{port}" if ":" in host else f"{host}:{port}"
+        if isinstance(exc, OSError) and exc.errno == errno.EADDRINUSE:
+            raise ListenError(
+                f"cannot listen on {where}: the address is already in use",
+                hint="another simulator or program serves there: stop it, pick another "
+                "--listen port (0 picks a free one), or give --next-free to serve on the next "
+                "free port", in_use=True) from exc
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+        raise ListenError(f"cannot listen on {where}: {reason}",
+                          hint="give an address of this machine (127.0.0.1 for this "
+                          "machine only, 0.0.0.0 for every interface) and a port 0..65535") from exc
+    return sock
+
+
 class SimServer:
     """Robots on TCP ports and ptys, served by one event loop."""
 
-    def __init__(self, *, log: LogFn | None = None) -> None:
+    def __init__(self, *, log: LogFn | None = None, relisten_delay: float = 0.0) -> None:
         self.sel = selectors.DefaultSelector()
+        #: seconds a TCP port stops listening after its client leaves (AMRISim: about 0.08)
+        self.relisten_delay = relisten_delay
         self.endpoints: list[_Endpoint] = []
         self._log = log
         self._stop = threading.Event()
@@ -279,31 +348,61 @@ class SimServer:
     # ------------------------------------------------------------ endpoints
 
     def add_tcp(self, robot: SimRobot, host: str = "127.0.0.1", port: int = 8101,
-                *, search: int = 100) -> tuple[str, int]:
-        """Serve ``robot`` on a TCP port; the next free port is tried if busy (as AMRISim)."""
-        last: OSError | None = None
-        tries = 1 if port == 0 else search
+                *, search: int = 1) -> tuple[str, int]:
+        """Serve ``robot`` on a TCP port.
+
+        A busy port is an error, unless ``search`` > 1: then the next ``search - 1``
+        ports are tried too (as AMRISim does).  Port 0 picks a free port.
+        """
+        tries = 1 if port == 0 else max(1, min(search, 65536 - port))
+        last: ListenError | None = None
         for candidate in range(port, port + tries):
-            family = socket.AF_INET6 if ":" in host else socket.AF_INET
-            sock = socket.socket(family, socket.SOCK_STREAM)
             try:
-                sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-                sock.bind((host, candidate))
-                sock.listen(4)
-                sock.setblocking(False)
-            except OSError as exc:
-                sock.close()
+                sock = _listen(host, candidate)
+            except ListenError as exc:
                 last = exc
-                if exc.errno != errno.EADDRINUSE:
+                if not exc.in_use:
                     break
                 continue
-            ep = TcpEndpoint(self, robot, sock)
-            if not robot.label:
-                robot.label = f"[{ep.label}]"
-            self.endpoints.append(ep)
-            return ep.address
-        raise PortOpenError(f"cannot listen on {host}:{port}: {last}",
-                            hint="pick another --listen address or port (0 picks a free one)")
+            return self._serve(robot, sock)
+        assert last is not None
+        raise last
+
+    def add_tcp_block(self, robots: list[SimRobot], host: str, port: int, *,
+                      next_free: bool = False) -> list[tuple[str, int]]:
+        """Serve ``robots`` on consecutive ports from ``port`` (0: any free ports).
+
+        A busy port in the block is an error, unless ``next_free``: then the
+        block moves past it, so the ports stay consecutive.
+        """
+        if port == 0:
+            return [self.add_tcp(robot, host, 0) for robot in robots]
+        base = port
+        while True:
+            if base + len(robots) - 1 > 65535:
+                raise PortOpenError(
+                    f"cannot listen on {len(robots)} consecutive ports from {host}:{port}: "
+                    "no free block below 65536",
+                    hint="pick another --listen port")
+            socks: list[socket.socket] = []
+            try:
+                for i in range(len(robots)):
+                    socks.append(_listen(host, base + i))
+            except ListenError as exc:
+                for sock in socks:
+                    sock.close()
+                if not (next_free and exc.in_use):
+                    raise
+                base += len(socks) + 1
+                continue
+            return [self._serve(robot, sock) for robot, sock in zip(robots, socks, strict=True)]
+
+    def _serve(self, robot: SimRobot, sock: socket.socket) -> tuple[str, int]:
+        ep = TcpEndpoint(self, robot, sock)
+        if not robot.label:
+            robot.label = f"[{ep.label}]"
+        self.endpoints.append(ep)
+        return ep.address
 
     def add_pty(self, robot: SimRobot) -> str:
         """Serve ``robot`` on a new pseudo-terminal; returns the slave device path."""
@@ -334,9 +433,9 @@ class SimServer:
         now = time.monotonic()
         deadline = now + max_wait
         for ep in self.endpoints:
-            d = ep.robot.next_deadline()
-            if d is not None and d < deadline:
-                deadline = d
+            for d in (ep.robot.next_deadline(), getattr(ep, "relisten_at", None)):
+                if d is not None and d < deadline:
+                    deadline = d
         timeout = max(0.0, deadline - now)
         for key, mask in self.sel.select(timeout):
             ep, what = key.data
@@ -357,6 +456,8 @@ class SimServer:
             d = ep.robot.next_deadline()
             if d is not None and d <= now:
                 ep.tick(now)
+            if isinstance(ep, TcpEndpoint) and ep.relisten_at is not None and ep.relisten_at <= now:
+                ep.relisten(now)
 
     def close(self) -> None:
         if not self.is_open:
