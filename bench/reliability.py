@@ -3,6 +3,7 @@
     python -m bench.reliability --write      # run the matrix, write the doc
     python -m bench.reliability --check      # run the matrix, exit 1 if the doc's tables differ
     python -m bench.reliability --check --no-run   # compare with the expectations only (fast)
+    python -m bench.reliability --write --no-run   # rewrite the tables, keep the last measurements
 
 The deterministic part of the doc (everything above the ``<!-- measured -->`` marker)
 is rendered from the expectations in ``tests/reliability/matrix.py`` and the corpus
@@ -121,7 +122,7 @@ def hostile_tables() -> str:
               "| the name file is not a mapping / is binary | exit 1 |",
               "| `aria import` onto a target that is a symlink | exit 1 `symbolic link`, the link's target untouched |",
               "| `aria import` of a file whose stem has ESC | exit 1 `control character`, nothing written |",
-              "| `params set` on a file that is a symlink | **BUG**: exit 0, the link is replaced by a regular file (see below) |"]
+              "| `params set` on a file that is a symlink | exit 1 `symbolic link`, the link and its target untouched |"]
     return "\n".join(lines)
 
 
@@ -136,9 +137,8 @@ def bugs_section() -> str:
         cmds = [c for (r, c), w in matrix.KNOWN_BUGS.items() if w == why]
         rows = sorted({r for (r, c), w in matrix.KNOWN_BUGS.items() if w == why})
         lines.append(f"* fault `{', '.join(rows)}` x `{'`, `'.join(cmds)}`: {why}.")
-    lines.append("* `p2cfg params set LINK.yaml KEY=VALUE` on a symbolic link replaces the link with a "
-                 "regular file (the target keeps the old value) and exits 0; `aria import` refuses to "
-                 "write through a link (tests/reliability/test_hostile_files.py::test_params_set_through_symlink).")
+    if not seen:
+        lines.append("None known: every cell and every hostile input meets its expectation.")
     return "\n".join(lines)
 
 
@@ -175,6 +175,14 @@ def deterministic(table: str) -> str:
         "pseudo-terminal `p2cfg sim --pty` (none, baud:38400 with auto and with 9600, garbage:0.3 "
         "pull), in-process through CliRunner with a check that no simulator thread or port is left "
         "open, and a check that no child process is left running.",
+        "",
+        "Servers that stop listening between clients (tests/sim/test_listen.py): 20 `identify` runs "
+        "in a row against `p2cfg sim --relisten-delay 0.08` all exit 0 (a refused or "
+        "reset-before-reply TCP connection is retried for up to min(1 s, --timeout)); with nothing "
+        "listening, exit 3 `Connection refused` after that bound.  `rfc2217://` "
+        "(tests/reliability/test_rfc2217.py): `identify` through an RFC 2217 server in front of the "
+        "simulator exits 0 at 9600 and auto baud; a listener that never negotiates gives exit 3 "
+        "`did not negotiate RFC 2217` within --timeout 0.5 + 1 s.",
         "",
         bugs_section(),
         "",
@@ -272,12 +280,16 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--write", action="store_true", help="run the matrix and write docs/reliability.md")
     parser.add_argument("--check", action="store_true", help="exit 1 if the doc's tables differ")
     parser.add_argument("--no-run", action="store_true",
-                        help="with --check: compare with the expectations, without running the matrix")
+                        help="with --check: compare with the expectations, without running the matrix; "
+                        "with --write: write the expectations and keep the doc's last measurements")
     args = parser.parse_args(argv)
     if not (args.write or args.check):
         parser.error("give --write or --check")
-    if args.check and args.no_run:
+    if args.no_run:
         want = render_expected()
+        old = DOC.read_text() if DOC.exists() else ""
+        measured = old.split(MARKER, 1)[1] if MARKER in old else "\n"
+        measured = measured[1:] if measured.startswith("\n") else measured
     else:
         want, measured = run_matrix()
     if args.write:

@@ -28,3 +28,14 @@ def test_check_no_run_agrees() -> None:
     if reliability.missing_commands():
         pytest.skip("commands missing")
     assert reliability.main(["--check", "--no-run"]) == 0
+
+
+def test_doc_lists_no_bug_that_the_tests_show_fixed() -> None:
+    from tests.reliability import matrix
+
+    have = reliability.split(reliability.DOC.read_text())
+    if not matrix.KNOWN_BUGS:
+        assert "**BUG**" not in have
+    # tests/reliability/test_hostile_files.py::test_params_set_through_symlink asserts the refusal
+    assert "the link is replaced by a regular file" not in have
+    assert "| `params set` on a file that is a symlink | exit 1 `symbolic link`" in have
