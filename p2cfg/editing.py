@@ -250,8 +250,10 @@ def parse_value(text: str, sub: Any, where: str) -> Any:
     if ambiguous:
         raise SettingError(f"{where}: {stripped!r} is ambiguous; write true/false, a plain number, or quote it")
     if isinstance(value, str) and types and "string" not in types:
-        expected = " or ".join(types)
-        raise SettingError(f"{where}: {text!r} is not {expected.replace('boolean', 'true/false')}")
+        words = {"number": "a number", "integer": "an integer", "boolean": "true or false",
+                 "null": "empty (null)", "array": "a list", "object": "a mapping"}
+        expected = " or ".join(words.get(t, t) for t in types)
+        raise SettingError(f"{where}: {text!r} is not {expected}")
     if types == ["number"] and isinstance(value, int) and not isinstance(value, bool):
         value = float(value)
     return value

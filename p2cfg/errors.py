@@ -11,7 +11,7 @@ Exit codes (documented in the README):
 * 0 success
 * 1 invalid input or a failed operation (validation errors, refused edits,
   unverified pushes, unreadable files)
-* 2 usage error (click's own)
+* 2 usage error (click's own, and a malformed port URL: :class:`PortURLError`)
 * 3 robot unreachable: the port could not be opened, the handshake failed,
   or the robot stopped answering
 """
@@ -79,6 +79,13 @@ class LinkError(P2cfgError):
 
 class PortOpenError(LinkError):
     """The port URL could not be opened."""
+
+
+class PortURLError(P2cfgError, ValueError):
+    """A port URL that names no port p2cfg can open: a malformed socket:// address, an
+    unknown scheme, a sim:// URL with a bad model, option or flash= file (a usage error)."""
+
+    exit_code = EXIT_USAGE
 
 
 class HandshakeError(LinkError):

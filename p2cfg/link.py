@@ -23,7 +23,7 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
-from p2cfg.errors import ConnectionLost, HandshakeError, LinkTimeout, PortOpenError
+from p2cfg.errors import ConnectionLost, HandshakeError, LinkTimeout, PortOpenError, PortURLError
 from p2cfg.protocol import (
     NEED_DATA,
     Command,
@@ -247,10 +247,11 @@ class Link:
         from p2cfg.sim import install
 
         install()
+        _check_address(self.url)
         try:
             port = serial.serial_for_url(_bounded_url(self.url, self.timeout), do_not_open=True)
         except ValueError as exc:
-            raise PortOpenError(
+            raise PortURLError(
                 f"cannot open {self.url!r}: {exc}",
                 hint="use a device path (/dev/ttyUSB0, COM3), socket://HOST:PORT, "
                 "rfc2217://HOST:PORT or sim://MODEL",
@@ -293,6 +294,12 @@ class Link:
                     warnings.simplefilter("ignore", DeprecationWarning)
                     port.open()
             except (serial.SerialException, OSError, ValueError) as exc:
+                if scheme_of(self.url) == "sim":  # in-process: only the URL can be wrong
+                    raise PortURLError(
+                        f"cannot open {self.url}: {_open_reason(self.url, exc)}",
+                        hint="check the sim:// URL: sim://MODEL?name=NAME&flash=FILE&fault=SPEC... "
+                        "('p2cfg sim --help' and the README list models, options and faults)",
+                    ) from exc
                 left = until - self.clock()
                 if not (_refused(exc) and scheme_of(self.url) in ("socket", "rfc2217") and left > 0):
                     spent = "" if tries == 1 else f" ({tries} tries in {self.clock() - start:.2f} s)"
@@ -521,13 +528,17 @@ class Link:
         where = f"port {self.url}"
         if self.bauds:
             where += " at " + ", ".join(str(b) for b in (a.bauds_tried or self.bauds[:1])) + " baud"
-        return (
-            f"no robot connection on {where}: handshake {hs.failure or 'failed'} after "
-            f"{a.tries} tries in {self.timeout:g} s; received: {a.summary()}"
-        )
+        failure = hs.failure or "failed"
+        if "tries" not in failure:
+            failure += f" after {a.tries} tries"
+        return f"no robot connection on {where}: handshake {failure} in {self.timeout:g} s; received: {a.summary()}"
 
     def _failure_hint(self, hs: ClientHandshake) -> str:
         a = hs.attempts
+        if a.garbage_bytes and not a.corrupt and not a.wrong_replies and not self.serial_like:
+            return ("bytes arrived but no P2OS packets: a TCP link has no baud rate, so something "
+                    "other than a robot answers there; check the host and port (MobileSim/AMRISim "
+                    "listen on 8101)")
         if a.garbage_bytes and not a.corrupt and not a.wrong_replies:
             return ("bytes arrived but no packets: usually a baud-rate mismatch; try --baud auto "
                     "or the robot's HostBaud (9600 by default)")
@@ -620,6 +631,25 @@ class _ResetBeforeReply(ConnectionLost):
     """The TCP server closed the connection before sending a byte (retried by connect)."""
 
 
+def _check_address(url: str) -> None:
+    """A socket:// or rfc2217:// URL names a host and a port 1..65535 (pyserial's own
+    message for a bad one is a broken format string)."""
+    if scheme_of(url) not in ("socket", "rfc2217"):
+        return
+    from urllib.parse import urlsplit
+
+    parts = urlsplit(url)
+    try:
+        port = parts.port
+    except ValueError:
+        port = -1
+    if not parts.hostname or port is None or not 1 <= port <= 65535:
+        raise PortURLError(
+            f"{url}: expected {scheme_of(url)}://HOST:PORT with a port 1..65535",
+            hint="for example socket://127.0.0.1:8101 (or just 127.0.0.1:8101)",
+        )
+
+
 def _bounded_url(url: str, timeout: float) -> str:
     """``url`` with pyserial's own network timeouts bounded by ``timeout``.
 
@@ -677,6 +707,12 @@ def _open_hint(url: str, exc: BaseException) -> str:
                 "For a raw TCP bridge or a simulator use socket://HOST:PORT")
     if "refused" in text or "timed out" in text or "unreachable" in text:
         return "nothing listens there: is the simulator or bridge running on that host and port?"
+    if scheme_of(url) in ("socket", "rfc2217") and (
+            "name or service not known" in text or "nodename nor servname" in text
+            or "name resolution" in text or "getaddrinfo" in text):
+        return "the host name cannot be resolved: check its spelling, or give its IP address"
+    if "is a directory" in text:
+        return "that is a directory: give the robot's serial device (/dev/ttyUSB0, /dev/ttyS0, COM3)"
     if "no such file" in text or "could not open" in text or "not found" in text:
         return "the device does not exist: is the adapter plugged in? list ports with 'python -m serial.tools.list_ports'"
     return "check the port URL"

@@ -16,6 +16,7 @@ ARIA importer/exporter in p2cfg.params needs:
 * ``x-aria-range``   ([min, max] ARIA enforces, null for an open end)
 * ``x-aria-fields``  (list keys: YAML field names in ARIA's field order)
 * ``x-unit``         (unit of the value, for people and for the YAML comments)
+* ``x-pattern-message`` (what a ``pattern`` allows, in words, for validation messages)
 """
 
 from __future__ import annotations
@@ -249,6 +250,11 @@ BAUD_ENUM = [0, 9600, 19200, 38400, 57600, 115200]
 # before a space (ARIA's tokenizer reads it as a plain space), printable ASCII.
 # "(?!.*\n)": Python's "$" also matches before a final line break, ECMA's does not.
 STRING_PATTERN = r'^(?!.*\n)(?!.*\\ )(?:[!-"$-:<-~]+(?: [!-"$-:<-~]+)*)?$'
+#: what STRING_PATTERN means, for validation messages (x-pattern-message)
+STRING_PATTERN_MESSAGE = (
+    "an ARIA string holds printable ASCII only, without ';', '#' or line breaks (ARIA reads "
+    "them as the start of a comment or the end of the line), leading, trailing or doubled "
+    "spaces, or a backslash before a space (ARIA's reader would change them)")
 
 # Robot names (file stems), as p2cfg.params.names.check_name refuses them: path
 # separators and characters Windows forbids, control characters, invisible
@@ -265,6 +271,10 @@ WINDOWS_DEVICE = (
     r"|[Cc][Oo][Nn][Oo][Uu][Tt]\$|(?:[Cc][Oo][Mm]|[Ll][Pp][Tt])[1-9\u00b9\u00b2\u00b3]) *(?:\.|$)"
 )
 NAME_PATTERN = f"^(?!.*\\n)(?!{WINDOWS_DEVICE})[^{NAME_CHAR_REFUSED}]+$"
+NAME_PATTERN_MESSAGE = (
+    "a robot name is also a file name: no path separators, no characters Windows refuses in "
+    "file names (< > : \" | ? *), no control or invisible characters, and not a Windows "
+    "device name (CON, NUL, COM1, ...)")
 
 SONAR_FIELDS = [
     ("index", "Sonar number (slot) this entry describes.", None),
@@ -387,7 +397,7 @@ def key_schema(entry: dict) -> dict:
     elif atype == "BOOL":
         schema = {"type": "boolean"}
     elif atype in ("STRING", "CPPSTRING"):
-        schema = {"type": "string", "pattern": STRING_PATTERN}
+        schema = {"type": "string", "pattern": STRING_PATTERN, "x-pattern-message": STRING_PATTERN_MESSAGE}
         if atype == "STRING":
             # ARIA keeps the value in a char[N] buffer and rejects N-1 characters or more
             schema["maxLength"] = int(entry["max_length"]) - 1
@@ -491,6 +501,7 @@ def build(catalog: list[dict]) -> tuple[dict, dict]:
                 "minLength": 1,
                 "maxLength": 128,
                 "pattern": NAME_PATTERN,
+                "x-pattern-message": NAME_PATTERN_MESSAGE,
                 "not": {"enum": [".", "..", "\uff0e", "\uff0e\uff0e", "\u2024", "\u2025", "\ufe52", "\ufe52\ufe52"]},
                 "description": "The robot's name exactly as the robot reports it (case matters).",
             },

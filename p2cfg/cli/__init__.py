@@ -65,8 +65,23 @@ class LazyGroup(click.Group):
         try:
             return super().invoke(ctx)
         except click.UsageError as exc:
-            _usage_json(exc, ctx.meta.get("p2cfg.argv", []))
-            raise
+            error = self._global_option_hint(exc)
+            _usage_json(error, ctx.meta.get("p2cfg.argv", []))
+            if error is exc:
+                raise
+            raise error from None
+
+    def _global_option_hint(self, exc: click.UsageError) -> click.UsageError:
+        """``p2cfg identify --port X``: say that global options go before the command."""
+        names = {o for p in self.params for o in (*p.opts, *p.secondary_opts)}
+        if not isinstance(exc, click.NoSuchOption) or exc.option_name not in names:
+            return exc
+        where = exc.ctx.command_path if exc.ctx is not None else "p2cfg COMMAND"
+        sub = where.split(" ", 1)[1] if " " in where else "COMMAND"
+        return click.UsageError(
+            f"No such option '{exc.option_name}' for '{sub}': {exc.option_name} is a global "
+            f"option and goes before the command: p2cfg {exc.option_name} ... {sub} ...",
+            ctx=exc.ctx)
 
     def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
         ctx.meta["p2cfg.argv"] = list(args)

@@ -141,12 +141,10 @@ def command(
             click.echo(prepared.frame_hex)
         return
 
-    result = _run(app, prepared, wanted, sips, wait)
+    # text is printed as it happens (a dropped link or Ctrl-C keeps what arrived); JSON at the end
+    out = _run(app, prepared, wanted, sips, wait, emit=None if output == "json" else click.echo)
     if output == "json":
-        echo_json(result["json"])
-        return
-    for line in result["lines"]:
-        click.echo(line)
+        echo_json(out)
 
 
 def _print_table(name: str | None, output: str) -> None:
@@ -175,14 +173,18 @@ def _print_table(name: str | None, output: str) -> None:
 
 
 def _run(app: Any, prepared: Any, wanted: Any, sips: int | None,
-         wait: float | None) -> dict[str, Any]:
+         wait: float | None, emit: Any = None) -> dict[str, Any]:
+    """Connect, send, wait for what was asked; each text line goes to ``emit`` at once."""
     from p2cfg.commandtable import event_lines, event_to_dict, packet_type_of
-    from p2cfg.errors import LinkTimeout
     from p2cfg.link import Link
-    from p2cfg.protocol import Command, ConfigReply, SipReceived
+    from p2cfg.protocol import Command, ConfigReply
     from p2cfg.text import safe
 
-    lines: list[str] = []
+    def say(*text: str) -> None:
+        for line in text:
+            if emit is not None:
+                emit(line)
+
     out: dict[str, Any] = {}
     link = Link(app.port_url, **app.link_options())
     try:
@@ -195,7 +197,7 @@ def _run(app: Any, prepared: Any, wanted: Any, sips: int | None,
                         if k in ("name", "class", "subclass", "serial", "firmware", "port",
                                  "baud", "simulator")}
         out["sent"] = prepared.as_dict()
-        lines.append(f"sent {prepared.describe()}: {prepared.frame_hex}")
+        say(f"sent {prepared.describe()}: {prepared.frame_hex}")
         if wanted is not None:
             label, codes = wanted
             timeout = 2.0 if wait is None else wait
@@ -208,30 +210,35 @@ def _run(app: Any, prepared: Any, wanted: Any, sips: int | None,
                 event = link.wait_for(lambda e: packet_type_of(e) in codes, timeout,
                                       f"{label} packet")
             out["reply"] = event_to_dict(event)
-            lines.extend(event_lines(event))
+            say(*event_lines(event))
             spec = prepared.spec
             if isinstance(event, ConfigReply) and spec is not None and spec.working:
                 for field in spec.working_for(prepared.arg):
                     if field in event.config:
-                        lines.append(f"{spec.name} changes {field}: now "
-                                     f"{safe(str(event.config[field]))}")
+                        say(f"{spec.name} changes {field}: now {safe(str(event.config[field]))}")
         elif sips is not None:
-            timeout = (1.0 + 0.2 * sips) if wait is None else wait
-            got: list[Any] = []
-            start = link.clock()
-            try:
-                for _ in range(sips):
-                    remaining = timeout - (link.clock() - start)
-                    ev = link.wait_for(lambda e: isinstance(e, SipReceived), remaining, "SIP")
-                    got.append(ev)
-            except LinkTimeout as exc:
-                raise LinkTimeout(f"{len(got)} of {sips} SIPs arrived within {timeout:g} s",
-                                  hint="is the robot open and streaming (OPEN sent)?") from exc
-            elapsed = link.clock() - start
-            out["sips"] = [event_to_dict(e) for e in got]
-            for e in got:
-                lines.extend(event_lines(e))
-            lines.append(f"{len(got)} SIPs in {elapsed:.2f} s")
+            out["sips"] = _watch_sips(link, sips, (1.0 + 0.2 * sips) if wait is None else wait, say)
     finally:
         link.close()
-    return {"json": out, "lines": lines}
+    return out
+
+
+def _watch_sips(link: Any, sips: int, timeout: float, say: Any) -> list[dict[str, Any]]:
+    """Wait for ``sips`` SIPs, saying each as it arrives; their JSON form."""
+    from p2cfg.commandtable import event_lines, event_to_dict
+    from p2cfg.errors import LinkTimeout
+    from p2cfg.protocol import SipReceived
+
+    got: list[Any] = []
+    start = link.clock()
+    try:
+        for _ in range(sips):
+            remaining = timeout - (link.clock() - start)
+            ev = link.wait_for(lambda e: isinstance(e, SipReceived), remaining, "SIP")
+            got.append(ev)
+            say(*event_lines(ev))
+    except LinkTimeout as exc:
+        raise LinkTimeout(f"{len(got)} of {sips} SIPs arrived within {timeout:g} s",
+                          hint="is the robot open and streaming (OPEN sent)?") from exc
+    say(f"{len(got)} SIPs in {link.clock() - start:.2f} s")
+    return [event_to_dict(e) for e in got]

@@ -31,9 +31,9 @@ def name(new: str | None, image: str | None, params_dir: str | None, force: bool
     <params dir>/<old name>.yaml to <params dir>/NEW.yaml (changing its
     'name:'), or create a minimal one, so the two stay consistent.  Nothing is
     sent to a robot: a real controller's FLASH is written only by the vendor's
-    tool (ARCOScf for ARCOS, uARCScf for uARCS; AROScf or p2oscf for older
-    firmware), so the
-    value to enter there is printed.  A simulator booted from the image
+    tool (ARCOScf for ARCOS, uARCScf for uARCS; AROScf for AROS; the P2OS-era
+    tool's name is not confirmed by any public source), so the value to enter
+    there is printed.  A simulator booted from the image
     (sim://MODEL?flash=FILE) reports the new name.
 
     \b

@@ -66,7 +66,8 @@ def robot() -> None:
     documented client commands.  Working values last until the controller is
     reset (whether they survive a disconnect is not documented); FLASH itself
     is written only by the vendor's configuration tool (ARCOScf for ARCOS,
-    uARCScf for uARCS; AROScf or p2oscf for older firmware).  p2cfg prints
+    uARCScf for uARCS; AROScf for AROS; no public source confirms the name
+    of the P2OS-era tool).  p2cfg prints
     the values to enter there.
 
     \b
@@ -373,7 +374,9 @@ def push(file: str, dry_run: bool, force: bool, output: str) -> None:
         for s in shown:
             click.echo(_push_line(s))
         counts = report.counts()
-        click.echo(", ".join(f"{counts[k]} {k}" for k in STATUS_ORDER if k in counts) + ".")
+        summary = ", ".join(f"{counts[k]} {k}" for k in STATUS_ORDER if k in counts)
+        click.echo(summary + "." if summary else
+                   "nothing to push: the file sets none of the CONFIG values this robot reports.")
         if report.error:
             sent = ", ".join(report.sent) or "nothing"
             click.echo(f"link lost: sent {sent}; none of the sent values could be verified.")

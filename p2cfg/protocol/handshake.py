@@ -177,9 +177,9 @@ class ClientHandshake:
     def _sync(self, number: int, now: float) -> list[Action]:
         if number == 0:
             self.conn.reset()
-            self.attempts.tries += 1
-            if self.attempts.tries > MAX_TRIES:
+            if self.attempts.tries >= MAX_TRIES:
                 return self._fail(f"gave up after {MAX_TRIES} tries")
+            self.attempts.tries += 1
         self._expect = number
         self._corrupt_this_try = 0
         self.wait_until = min(now + self.reply_timeout, self.deadline)

@@ -156,7 +156,9 @@ def error_problems(doc: YamlDoc, schema: Schema, error: Any) -> list[Problem]:
     elif v == "minLength":
         message = f"text is {len(inst)} characters long; at least {error.validator_value} needed"
     elif v == "pattern":
-        message = f"{shown} does not match the pattern {error.validator_value}"
+        says = error.schema.get("x-pattern-message") if isinstance(error.schema, dict) else None
+        message = (f"{shown} is not allowed here: {says}" if says
+                   else f"{shown} does not match the pattern {error.validator_value}")
     elif v == "minItems":
         message = f"the list has {len(inst)} entries; at least {error.validator_value} needed"
     elif v == "maxItems":

@@ -112,7 +112,12 @@ class Schema:
     def is_valid(self, instance: Any) -> bool:
         if self.fast is not None:
             return self.fast(instance)
-        return bool(self.validator().is_valid(instance))
+        from referencing.exceptions import Unresolvable
+
+        try:
+            return bool(self.validator().is_valid(instance))
+        except Unresolvable as exc:
+            raise self._unresolvable(exc) from exc
 
     def iter_errors(self, instance: Any) -> list[Any]:
         from referencing.exceptions import Unresolvable
@@ -120,7 +125,21 @@ class Schema:
         try:
             return list(self.validator().iter_errors(instance))
         except Unresolvable as exc:
-            raise SchemaError(f"schema {self.path}: cannot resolve $ref: {exc}") from exc
+            raise self._unresolvable(exc) from exc
+
+    def _unresolvable(self, exc: Exception) -> SchemaError:
+        from referencing.exceptions import PointerToNowhere
+
+        ref = getattr(exc, "ref", None) or str(exc)
+        if isinstance(exc, PointerToNowhere) or isinstance(getattr(exc, "_wrapped", None), PointerToNowhere):
+            what = f"the pointer {ref!r} names nothing in the schema"
+        else:
+            what = f"{ref!r} is not a schema p2cfg can load"
+        return SchemaError(
+            f"schema {self.path}: cannot resolve $ref: {what}",
+            hint="p2cfg resolves $ref only within the schema and to *.json schemas in the same "
+            "directory (never over the network)",
+        )
 
     # -- looking things up in the schema (for messages and editing) --
 

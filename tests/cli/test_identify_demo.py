@@ -122,9 +122,9 @@ def test_nothing_listening_is_exit_3_with_hint() -> None:
     assert "nothing listens there" in result.stderr and "Traceback" not in result.stderr
 
 
-def test_bad_port_url_is_exit_3() -> None:
+def test_bad_port_url_is_a_usage_error() -> None:
     result = run_cli("--port", "nosuch://x", "identify")
-    assert result.returncode == 3 and "cannot open" in result.stderr
+    assert result.returncode == 2 and "cannot open" in result.stderr
 
 
 def test_terminal_escapes_in_robot_strings_are_escaped() -> None:

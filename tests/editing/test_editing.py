@@ -118,7 +118,7 @@ def test_create_name_file(tmp_path):
 @pytest.mark.parametrize("assignment,message", [
     ("RobotRadius=-5", "refused: {f} would not be valid; nothing written\n"
                        "  6:18: General settings.RobotRadius: -5.0 must be greater than 0 (mm)"),
-    ("RobotRadius=big", "General settings.RobotRadius: 'big' is not number"),
+    ("RobotRadius=big", "General settings.RobotRadius: 'big' is not a number"),
     ("Holonomic=yes", "General settings.Holonomic: 'yes' is ambiguous; write true/false, a plain number, or quote it"),
     ("LaserY=5", "'LaserY' is in 2 sections; say which: Laser parameters.LaserY, Laser 2 parameters.LaserY"),
     ("RobtRadius=5", "unknown key 'RobtRadius'; did you mean RobotRadius?"),
