@@ -110,7 +110,7 @@ def test_lookup_live_robot(params_dir, monkeypatch):
 
     calls = []
 
-    def fake(url, *, baud_rates=None, timeout=5.0, trace=None):
+    def fake(url, *, baud_rates=None, timeout=5.0, trace=None, log=None):
         calls.append((url, baud_rates, timeout))
         return Ident()
 
