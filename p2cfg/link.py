@@ -248,6 +248,9 @@ class Link:
                 f"cannot open {self.url}: {_open_reason(self.url, exc)}", hint=_open_hint(self.url, exc)
             ) from exc
         self.port = port
+        clock = getattr(port, "virtual_clock", None)
+        if clock is not None:  # a simulated port on simulated time: keep time by it
+            self.clock = clock
 
     def close(self) -> None:
         """Send CLOSE if connected, then close the port.  Safe to call twice."""

@@ -48,9 +48,22 @@ def _parse_listen(value: str) -> tuple[str, int]:
               help="Keep values clients set (SETV, ROTKP, ...) across CLOSE; by default CLOSE "
                    "restores the FLASH values, as AMRISim does.  Which real controllers do is "
                    "not documented.")
+@click.option("--wheel-scale", type=float, default=1.0, show_default=True, metavar="X",
+              help="True tire circumference over the one the FLASH TicksMM assumes (both wheels).")
+@click.option("--wheel-diff", type=float, default=0.0, show_default=True, metavar="X",
+              help="Fraction by which the left tire circumference is larger than the right.")
+@click.option("--track-scale", type=float, default=1.0, show_default=True, metavar="X",
+              help="True wheel track over the one the FLASH RevCount assumes.")
+@click.option("--gyro-scale", type=float, default=1.0, show_default=True, metavar="X",
+              help="True turn rate over the rate the gyro reports (GyroType 2-4).")
+@click.option("--truth", "truth", default=None, metavar="FILE", type=click.Path(dir_okay=False),
+              help="Append the true pose to FILE at every SIP cycle, one JSON line "
+                   '{"t": s, "x": mm, "y": mm, "th": deg} (with --count N: FILE.1 ... FILE.N).')
 @handle_errors
 def sim(listen: str, use_pty: bool, model: str, name: str | None, flash: str | None,
-        faults: tuple[str, ...], count: int, seed: int, trace_flag: bool, keep_working: bool) -> None:
+        faults: tuple[str, ...], count: int, seed: int, trace_flag: bool, keep_working: bool,
+        wheel_scale: float, wheel_diff: float, track_scale: float, gyro_scale: float,
+        truth: str | None) -> None:
     """Serve simulated P2OS robots on TCP or a pseudo-terminal until Ctrl-C or SIGTERM.
 
     The first line of standard output is the address the robot listens on
@@ -60,7 +73,14 @@ def sim(listen: str, use_pty: bool, model: str, name: str | None, flash: str | N
     \b
     Faults (combine with commas; R = rate 0.0-1.0, N = first N times):
       garbage:R|N  badchecksum:R|N  drop:R|N  delay:SECONDS  silent  connected
-      baud:RATE  disconnect:handshake|config|command  ignore:CMD
+      baud:RATE  disconnect:handshake|config|command|motion  ignore:CMD
+      stall:MM  bump:MM
+
+    \b
+    Physics: with --wheel-scale/--wheel-diff/--track-scale/--gyro-scale the
+    robot's odometry (the SIP pose) and where it really is (--truth) differ as
+    TicksMM, DriftFactor, RevCount and GyroCW/GyroCCW should correct
+    (p2cfg calibrate).
 
     \b
     Examples:
@@ -69,10 +89,12 @@ def sim(listen: str, use_pty: bool, model: str, name: str | None, flash: str | N
       p2cfg sim --listen 127.0.0.1:0 --model amigo-sh --name Rover
       p2cfg sim --pty --fault baud:38400          # then: p2cfg --port /dev/pts/N identify
       p2cfg sim --count 4 --fault delay:0.3 --trace
+      p2cfg sim --wheel-scale 1.03 --wheel-diff 0.01 --track-scale 0.97 --truth truth.jsonl
     """
     import signal
 
     from p2cfg.sim.faults import parse_faults
+    from p2cfg.sim.kinematics import Physics
     from p2cfg.sim.robot import SimRobot
     from p2cfg.sim.server import SimServer
     from p2cfg.text import safe
@@ -90,6 +112,10 @@ def sim(listen: str, use_pty: bool, model: str, name: str | None, flash: str | N
 
     fault_set_specs = list(faults)
     parse_faults(fault_set_specs)  # report a bad spec before anything opens
+    try:
+        physics = Physics(wheel_scale, wheel_diff, track_scale, gyro_scale)
+    except ValueError as exc:
+        raise click.UsageError(f"physics: {exc}") from exc
     robots: list[Any] = []
     for i in range(count):
         robot_name = name
@@ -98,6 +124,7 @@ def sim(listen: str, use_pty: bool, model: str, name: str | None, flash: str | N
         robots.append(SimRobot(
             model, name=robot_name, flash=flash, faults=fault_set_specs, seed=seed + i,
             serial=f"SIM{i + 1:04d}", trace=trace if trace_on else None, keep_working=keep_working,
+            physics=physics, truth=(f"{truth}.{i + 1}" if count > 1 else truth) if truth else None,
         ))
 
     server = SimServer(log=log)

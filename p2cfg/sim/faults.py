@@ -26,8 +26,13 @@ fault                  what the robot does
 ``disconnect:PHASE``   drops the link: ``handshake`` (on SYNC1, after echoing SYNC0),
                        ``config`` (sends the first half of the CONFIG packet, then
                        drops), ``command`` (on the first command after OPEN other than
-                       PULSE/OPEN/CONFIG; the command is logged, not applied).
+                       PULSE/OPEN/CONFIG; the command is logged, not applied),
+                       ``motion`` (on the first SIP while the robot moves; it stops).
                        ``PHASE1|PHASE2`` selects several
+``stall:MM``           the wheels stall once they have travelled MM mm in a session:
+                       the robot stops and the SIP's STALL bits are set (once)
+``bump:MM``            the first front bumper hits something once the wheels have
+                       travelled MM mm in a session: the robot stops (once)
 ``ignore:CMD``         ignores command CMD (a number or a name such as ``SETV``): it is
                        logged but has no effect, so a push reads back unchanged and is
                        "not verified".  ``ignore:6|5`` or repeat the fault for several
@@ -53,12 +58,14 @@ FAULTS: dict[str, str] = {
     "silent": "the robot never answers (commands are still logged)",
     "connected": "still connected from an earlier client: open and streaming SIPs at start",
     "baud": "the robot listens at this baud rate instead of its FLASH HostBaud rate",
-    "disconnect": "drop the link mid-handshake (handshake), mid-CONFIG (config) or on the "
-                  "first command after OPEN (command)",
+    "disconnect": "drop the link mid-handshake (handshake), mid-CONFIG (config), on the "
+                  "first command after OPEN (command) or while the robot moves (motion)",
     "ignore": "the robot ignores this command number or name (so a push is not verified)",
+    "stall": "the wheels stall (the robot stops, STALL bits set) after this many mm of travel",
+    "bump": "a front bumper hits (the robot stops, bumper bit set) after this many mm of travel",
 }
 
-DISCONNECT_PHASES = ("handshake", "config", "command")
+DISCONNECT_PHASES = ("handshake", "config", "command", "motion")
 
 
 @dataclass
@@ -116,11 +123,14 @@ class FaultSet:
     baud: int | None = None
     disconnect: set[str] = field(default_factory=set)
     ignore: set[int] = field(default_factory=set)
+    stall: float | None = None
+    bump: float | None = None
 
     @property
     def active(self) -> bool:
         return bool(self.garbage or self.badchecksum or self.drop or self.delay or self.silent
-                    or self.connected or self.baud or self.disconnect or self.ignore)
+                    or self.connected or self.baud or self.disconnect or self.ignore
+                    or self.stall is not None or self.bump is not None)
 
     def describe(self) -> str:
         parts = []
@@ -140,6 +150,9 @@ class FaultSet:
             parts.append("disconnect:" + "|".join(p for p in DISCONNECT_PHASES if p in self.disconnect))
         for cmd in sorted(self.ignore):
             parts.append(f"ignore:{cmd}")
+        for name in ("stall", "bump"):
+            if getattr(self, name) is not None:
+                parts.append(f"{name}:{getattr(self, name):g}")
         return ",".join(parts)
 
 
@@ -159,6 +172,17 @@ def _command_number(text: str) -> int:
     if not 0 <= number <= 255:
         raise SettingError(f"fault ignore: command number {number} is not 0..255")
     return number
+
+
+def _distance(name: str, text: str) -> float:
+    try:
+        mm = float(text)
+        if not (0.0 <= mm <= 1e6):
+            raise ValueError
+    except ValueError:
+        raise SettingError(f"fault {name}: {text!r} is not a distance in mm (0..1000000)",
+                           hint=f"e.g. {name}:500") from None
+    return mm
 
 
 def parse_faults(specs: str | Iterable[str] | None, into: FaultSet | None = None) -> FaultSet:
@@ -209,6 +233,8 @@ def parse_faults(specs: str | Iterable[str] | None, into: FaultSet | None = None
                             f"fault disconnect: {phase!r} is not one of {', '.join(DISCONNECT_PHASES)}"
                         )
                     faults.disconnect.add(phase)
+            elif name in ("stall", "bump"):
+                setattr(faults, name, _distance(name, value))
             elif name == "ignore":
                 if not value:
                     raise SettingError("fault ignore needs a command, e.g. ignore:SETV or ignore:6")

@@ -34,6 +34,33 @@ the low 15 bits (ARIA masks with ``0x7FFF`` and follows the wrap), THPOS is
 4096 units per turn in ``-2048..2047``.  All models report millimetres, also
 those whose ARIA parameter files scale positions (``DistConvFactor`` other
 than 1 on old P2OS/PSOS robots).
+
+Odometry and truth (:class:`Physics`, :class:`Calibration`).  The pose above is
+what the *controller believes*: it is what it steers and what the SIP
+reports.  The controller turns that motion into encoder ticks with its working
+values, following the manual's definitions: translation with TicksMM (ticks
+per mm), the heading with RevCount (differential ticks per 180 degrees), and
+the left wheel's counts scaled by ``1 + DriftFactor / 8192`` before they are
+used.  Each wheel really travels its raw ticks times its true millimetres per
+tick, and the wheels' true travel over the true wheel track moves the *true*
+pose (:attr:`Drive.truth`).  The errors are relative to the FLASH values, so
+with the defaults (all scales 1, no wheel difference) truth and odometry agree
+exactly, as before:
+
+* ``wheel_scale``: the true tire circumference over the one the FLASH TicksMM
+  assumes (both wheels; the mean of the two when they differ);
+* ``wheel_diff``: the fraction by which the left circumference is larger than
+  the right (left / right = 1 + wheel_diff);
+* ``track_scale``: the true wheel track over the one the FLASH RevCount
+  assumes (the model's track, ``2 / DiffConvFactor``);
+* ``gyro_scale``: the true turn rate over the rate the gyro reports.
+
+With a firmware gyro (GyroType 2, 3 or 4, gyro on) the controller's heading is
+the gyro's: the reported turn times FLASH Gyro over working Gyro (GyroCCW for
+counter-clockwise turns, GyroCW for clockwise ones), so a larger GyroCW/GyroCCW
+turns the robot further, as a larger RevCount does.  The simulator's
+convention for DriftFactor's sign: a positive value makes the left wheel count
+more.  Neither convention is documented for real controllers.
 """
 
 from __future__ import annotations
@@ -51,6 +78,8 @@ XY_MASK = 0x7FFF
 #: a position goal closer than this (mm, degrees) counts as reached
 GOAL_TOLERANCE_MM = 0.05
 GOAL_TOLERANCE_DEG = 0.005
+#: DriftFactor steps per unit: the left wheel's ticks are scaled by 1 + DriftFactor / 8192
+DRIFT_UNIT = 8192.0
 
 #: ARIA's DiffConvFactor per subclass (lower case), from ARIA's robot parameter files
 #: (taken once, kept here as data): rotational velocity = (vR - vL) * DiffConvFactor / 2
@@ -107,6 +136,76 @@ class Limits:
         )
 
 
+@dataclass(frozen=True)
+class Physics:
+    """How the real robot differs from what its FLASH values assume (see the module doc)."""
+
+    wheel_scale: float = 1.0
+    wheel_diff: float = 0.0
+    track_scale: float = 1.0
+    gyro_scale: float = 1.0
+
+    def __post_init__(self) -> None:
+        for name in ("wheel_scale", "track_scale", "gyro_scale"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and 0.5 <= value <= 2.0):
+                raise ValueError(f"{name} {value!r} is not between 0.5 and 2")
+        if not (math.isfinite(self.wheel_diff) and -0.5 <= self.wheel_diff <= 0.5):
+            raise ValueError(f"wheel_diff {self.wheel_diff!r} is not between -0.5 and 0.5")
+
+    def wheel_factors(self) -> tuple[float, float]:
+        """(left, right) true circumference over the assumed one."""
+        right = 2.0 * self.wheel_scale / (2.0 + self.wheel_diff)
+        return right * (1.0 + self.wheel_diff), right
+
+
+PERFECT = Physics()
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """The controller's values that turn motion into ticks: working, and FLASH for reference."""
+
+    ticks_mm: float
+    flash_ticks_mm: float
+    rev_count: float = 0.0
+    flash_rev_count: float = 0.0
+    drift: int = 0
+    flash_drift: int = 0
+    #: firmware gyro integrating the heading
+    gyro: bool = False
+    gyro_cw: float = 0.0
+    gyro_ccw: float = 0.0
+    flash_gyro_cw: float = 0.0
+    flash_gyro_ccw: float = 0.0
+
+    @classmethod
+    def nominal(cls, ticks_mm: float) -> Calibration:
+        """Every working value at its FLASH value."""
+        return cls(ticks_mm, ticks_mm)
+
+    def rev_ratio(self) -> float:
+        """Working over FLASH RevCount (1 when either is unset)."""
+        if self.rev_count > 0 and self.flash_rev_count > 0:
+            return self.rev_count / self.flash_rev_count
+        return 1.0
+
+    def gyro_ratio(self, counter_clockwise: bool) -> float:
+        """Working over FLASH gyro factor for a turn this way (1 when either is unset)."""
+        work, flash = ((self.gyro_ccw, self.flash_gyro_ccw) if counter_clockwise
+                       else (self.gyro_cw, self.flash_gyro_cw))
+        return work / flash if work > 0 and flash > 0 else 1.0
+
+
+def arc_delta(ds: float, dth_rad: float, th0_rad: float) -> tuple[float, float]:
+    """(dx, dy) of a path ``ds`` long whose heading turns by ``dth_rad`` from ``th0_rad``."""
+    if dth_rad == 0:
+        return ds * math.cos(th0_rad), ds * math.sin(th0_rad)
+    radius = ds / dth_rad
+    th1 = th0_rad + dth_rad
+    return radius * (math.sin(th1) - math.sin(th0_rad)), -radius * (math.cos(th1) - math.cos(th0_rad))
+
+
 def _toward(v: float, target: float, rate: float, h: float) -> tuple[float, float, float]:
     """Move ``v`` linearly toward ``target`` at ``rate`` for up to ``h`` s: (v, distance, time)."""
     dv = target - v
@@ -159,9 +258,13 @@ def _clamp(value: float, limit: float) -> float:
 class Drive:
     """A differential drive: setpoints in, pose and wheel distances out."""
 
-    def __init__(self, track: float) -> None:
-        #: wheel track, mm
+    def __init__(self, track: float, physics: Physics = PERFECT) -> None:
+        #: wheel track, mm (the one the FLASH RevCount assumes)
         self.track = track
+        self.physics = physics
+        #: the true pose (x mm, y mm, heading degrees, not wrapped): where the robot really
+        #: is.  A robot does not move when its controller resets, so reset() keeps it.
+        self.truth = (0.0, 0.0, 0.0)
         self.reset()
 
     def reset(self) -> None:
@@ -176,6 +279,8 @@ class Drive:
         self.right = 0.0
         self.left_ticks = 0.0
         self.right_ticks = 0.0
+        #: distance the wheels travelled, mean of both, either way (mm)
+        self.odometer = 0.0
         self.halt()
 
     # ---------------------------------------------------------------- commands
@@ -236,17 +341,23 @@ class Drive:
                 and self.v == _clamp(self.trans_cmd, limits.trans_vel_max)
                 and self.w == _clamp(self.rot_cmd, limits.rot_vel_max))
 
-    def advance(self, dt: float, limits: Limits, ticks_mm: float) -> None:
-        """Let ``dt`` seconds pass; encoder ticks accumulate at ``ticks_mm`` per mm."""
+    def advance(self, dt: float, limits: Limits, ticks_mm: float,
+                calibration: Calibration | None = None) -> None:
+        """Let ``dt`` seconds pass; encoder ticks accumulate at ``ticks_mm`` per mm.
+
+        ``calibration`` says how the controller turns the motion into ticks (when it is
+        given, its ``ticks_mm`` is used); the default is every value at FLASH, ``ticks_mm``.
+        """
+        cal = calibration or Calibration.nominal(ticks_mm)
         while dt > 0:
             if self.steady(limits):
-                self._arc(dt, ticks_mm)
+                self._arc(dt, cal)
                 return
             h = min(STEP, dt)
-            self._step(h, limits, ticks_mm)
+            self._step(h, limits, cal)
             dt -= h
 
-    def _step(self, h: float, lim: Limits, ticks_mm: float) -> None:
+    def _step(self, h: float, lim: Limits, cal: Calibration) -> None:
         if self.trans_goal is not None:
             self.v, ds, done = _goal_step(self.trans_goal - self.path, self.v, lim.trans_vel_max,
                                           lim.trans_accel, lim.trans_decel, h, GOAL_TOLERANCE_MM)
@@ -266,9 +377,9 @@ class Drive:
         mid = math.radians(self.th + dth / 2)
         self.x += ds * math.cos(mid)
         self.y += ds * math.sin(mid)
-        self._moved(ds, dth, ticks_mm)
+        self._moved(ds, dth, cal)
 
-    def _arc(self, dt: float, ticks_mm: float) -> None:
+    def _arc(self, dt: float, cal: Calibration) -> None:
         ds, dth = self.v * dt, self.w * dt
         if ds == 0 and dth == 0:
             return
@@ -281,16 +392,48 @@ class Drive:
             radius = ds / math.radians(dth)
             self.x += radius * (math.sin(th1) - math.sin(th0))
             self.y -= radius * (math.cos(th1) - math.cos(th0))
-        self._moved(ds, dth, ticks_mm)
+        self._moved(ds, dth, cal)
 
-    def _moved(self, ds: float, dth: float, ticks_mm: float) -> None:
+    def _moved(self, ds: float, dth: float, cal: Calibration) -> None:
         self.th += dth
         self.path += ds
         half = math.radians(dth) * self.track / 2
         self.left += ds - half
         self.right += ds + half
-        self.left_ticks += (ds - half) * ticks_mm
-        self.right_ticks += (ds + half) * ticks_mm
+        self.odometer += (abs(ds - half) + abs(ds + half)) / 2
+        left, right = self._ticks(ds, dth, cal)
+        self.left_ticks += left
+        self.right_ticks += right
+        self._move_truth(left, right, cal)
+
+    def _true_mm_per_tick(self, cal: Calibration) -> tuple[float, float]:
+        """(left, right) true travel per raw encoder tick, mm."""
+        f_left, f_right = self.physics.wheel_factors()
+        base = 1.0 / cal.flash_ticks_mm if cal.flash_ticks_mm > 0 else 1.0
+        return base * f_left * (1.0 + cal.flash_drift / DRIFT_UNIT), base * f_right
+
+    def _ticks(self, ds: float, dth: float, cal: Calibration) -> tuple[float, float]:
+        """The raw (left, right) encoder ticks the controller drives for a believed motion."""
+        drift = 1.0 + cal.drift / DRIFT_UNIT
+        mean = 2.0 * cal.ticks_mm * ds  # right + corrected left
+        if cal.gyro and dth:
+            # the gyro's heading rules: solve for the true turn it takes to see dth
+            true_dth = dth * self.physics.gyro_scale * cal.gyro_ratio(dth > 0)
+            m_left, m_right = self._true_mm_per_tick(cal)
+            spin = math.radians(true_dth) * self.track * self.physics.track_scale
+            left = (mean * m_right - spin) / (drift * m_right + m_left)
+            return left, mean - left * drift
+        diff = math.radians(dth) * self.track * cal.flash_ticks_mm * cal.rev_ratio()
+        return (mean - diff) / 2 / drift, (mean + diff) / 2
+
+    def _move_truth(self, left: float, right: float, cal: Calibration) -> None:
+        m_left, m_right = self._true_mm_per_tick(cal)
+        d_left, d_right = left * m_left, right * m_right
+        ds = (d_left + d_right) / 2
+        dth = (d_right - d_left) / (self.track * self.physics.track_scale)
+        x, y, th = self.truth
+        dx, dy = arc_delta(ds, dth, math.radians(th))
+        self.truth = (x + dx, y + dy, th + math.degrees(dth))
 
     # ---------------------------------------------------------------- read-outs
 

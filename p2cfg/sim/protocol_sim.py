@@ -13,7 +13,16 @@ URL grammar::
     seed=N        seed of the fault random generator (default 0)
     serial=TEXT   serial number (default SIM0001)
     robot=ID      attach to a robot registered with share() instead of making one
+    wheel_scale=X true tire circumference over the one the FLASH TicksMM assumes (1)
+    wheel_diff=X  fraction by which the left circumference is larger than the right (0)
+    track_scale=X true wheel track over the one the FLASH RevCount assumes (1)
+    gyro_scale=X  true turn rate over the gyro's reported rate (1)
+    truth=PATH    append the true pose to PATH at every SIP cycle (JSON lines)
+    clock=virtual run on simulated time: nothing waits, time jumps to the next event
+                  (the link keeps time by the port; for tests and benchmarks)
     FIELD=VALUE   any CONFIG field (TransVelMax=900, RotKP=40, ...), any case
+
+(The physics options are explained in :mod:`p2cfg.sim.kinematics`.)
 
 No thread runs behind the port: the robot is simulated on demand, up to the
 current time, whenever the port is used (reads block until the simulated
@@ -52,24 +61,50 @@ from serial.serialutil import (  # type: ignore[attr-defined]
 from p2cfg.errors import P2cfgError
 from p2cfg.sim import track
 from p2cfg.sim.faults import parse_faults
+from p2cfg.sim.kinematics import Physics
 from p2cfg.sim.robot import SimRobot, garble
 
 BITS_PER_BYTE = 10
 
 _shared: weakref.WeakValueDictionary[str, SimRobot] = weakref.WeakValueDictionary()
+_clocks: dict[str, VirtualClock] = {}
+PHYSICS_OPTIONS = ("wheel_scale", "wheel_diff", "track_scale", "gyro_scale")
+
+
+class VirtualClock:
+    """Simulated time for ``sim://`` ports: it moves only when a port waits.
+
+    A port on this clock never sleeps: a read that would wait jumps the clock to
+    the next byte or robot timer (or to the end of the read's timeout).  A
+    :class:`p2cfg.link.Link` on such a port keeps time by the same clock, so a
+    60 s drive takes as long as its computation.
+    """
+
+    def __init__(self, start: float = 0.0) -> None:
+        self.now = start
+
+    def __call__(self) -> float:
+        return self.now
+
+    def advance_to(self, t: float) -> None:
+        if t > self.now:
+            self.now = t
 _ids = itertools.count(1)
 _last_robot: list[SimRobot] = []
 
 
-def share(robot: SimRobot, model: str | None = None) -> str:
+def share(robot: SimRobot, model: str | None = None, *, clock: VirtualClock | None = None) -> str:
     """Register ``robot`` and return a ``sim://`` URL that attaches to it.
 
     Lets a test build a robot, hand the URL to library code (which opens and
     closes its own port), then inspect ``robot.received``.  The registry holds
-    the robot weakly: keep a reference.
+    the robot weakly: keep a reference.  With ``clock`` every port on the URL
+    runs on that simulated time.
     """
     key = str(next(_ids))
     _shared[key] = robot
+    if clock is not None:
+        _clocks[key] = clock
     return f"sim://{model or robot.spec.subclass}?robot={key}"
 
 
@@ -80,6 +115,18 @@ def last_robot() -> SimRobot | None:
 
 def robot_from_url(url: str) -> tuple[SimRobot, bool]:
     """Build (or find) the robot a ``sim://`` URL names; returns (robot, pace)."""
+    robot, pace, _ = _parse_url(url)
+    return robot, pace
+
+
+def _float_option(key: str, value: str) -> float:
+    try:
+        return float(value)
+    except ValueError:
+        raise SerialException(f"sim:// option {key}={value!r}: expected a number such as 1.03") from None
+
+
+def _parse_url(url: str) -> tuple[SimRobot, bool, VirtualClock | None]:
     parts = urllib.parse.urlsplit(url)
     if parts.scheme.lower() != "sim":
         raise SerialException(f"expected a sim:// URL, not {url!r}")
@@ -91,6 +138,8 @@ def robot_from_url(url: str) -> tuple[SimRobot, bool]:
     overrides: dict[str, str] = {}
     faults: list[str] = []
     robot_id = None
+    physics: dict[str, float] = {}
+    clock: VirtualClock | None = None
     try:
         for key, value in urllib.parse.parse_qsl(parts.query, keep_blank_values=True):
             k = key.lower()
@@ -116,6 +165,14 @@ def robot_from_url(url: str) -> tuple[SimRobot, bool]:
                 kwargs["keep_working"] = value == "1"
             elif k == "robot":
                 robot_id = value
+            elif k in PHYSICS_OPTIONS:
+                physics[k] = _float_option(k, value)
+            elif k == "truth":
+                kwargs["truth"] = value
+            elif k == "clock":
+                if value not in ("virtual", "real"):
+                    raise SerialException(f"sim:// option clock={value!r}: use virtual or real")
+                clock = VirtualClock() if value == "virtual" else None
             else:
                 overrides[key] = value
         if robot_id is not None:
@@ -124,13 +181,15 @@ def robot_from_url(url: str) -> tuple[SimRobot, bool]:
                 raise SerialException(f"sim:// robot={robot_id!r} is not a shared robot (see share())")
             if faults:
                 parse_faults(faults, into=robot.faults)
-            return robot, pace
+            return robot, pace, clock or _clocks.get(robot_id)
+        if physics:
+            kwargs["physics"] = Physics(**physics)
         robot = SimRobot(model, overrides=overrides or None, faults=faults or None, **kwargs)
     except P2cfgError as exc:
         raise SerialException(str(exc)) from exc
     except ValueError as exc:
         raise SerialException(f"sim:// URL {url!r}: {exc}") from exc
-    return robot, pace
+    return robot, pace, clock
 
 
 class _Chunk:
@@ -173,7 +232,9 @@ class Serial(SerialBase):
         self._tx_free = 0.0
         self._rx: deque[_Chunk] = deque()
         self._rx_free = 0.0
-        self._clock = time.monotonic
+        self._clock: Any = time.monotonic
+        #: the simulated clock this port runs on (None: real time)
+        self.virtual_clock: VirtualClock | None = None
         super().__init__(*args, **kwargs)
 
     # ------------------------------------------------------------ open / close
@@ -183,9 +244,11 @@ class Serial(SerialBase):
             raise SerialException("Port is already open.")
         if self._port is None:
             raise SerialException("Port must be configured before it can be used.")
-        robot, pace = robot_from_url(cast(str, self.portstr))  # set together with _port
+        robot, pace, clock = _parse_url(cast(str, self.portstr))  # set together with _port
         self.robot = robot
         self.pace = pace
+        self.virtual_clock = clock
+        self._clock = clock if clock is not None else time.monotonic
         _last_robot[:] = [robot]
         now = self._clock()
         robot.serial_line = True
@@ -304,21 +367,16 @@ class Serial(SerialBase):
     def read(self, size: int = 1) -> bytes:
         if not self.is_open:
             raise PortNotOpenError()
+        if self.virtual_clock is not None:
+            return self._read_virtual(size, self.virtual_clock)
         out = bytearray()
         timeout = Timeout(self._timeout)  # type: ignore[arg-type]  # None = no timeout; stubs omit it
         with self._lock:
             while len(out) < size:
                 if not self.is_open:
                     raise PortNotOpenError()
-                now = self._clock()
-                self._advance(now)
-                out += self._take(now, size - len(out))
-                if len(out) >= size:
+                if self._gather(self._clock(), out, size):
                     break
-                if self._link_dead():
-                    if out:
-                        break
-                    raise SerialException("socket disconnected (the simulated robot dropped the link)")
                 if timeout.expired():
                     break
                 wait = self._next_event_time() - self._clock()
@@ -328,6 +386,37 @@ class Serial(SerialBase):
                 wait = min(wait, 0.25)
                 if wait > 0:
                     self._wake.wait(wait)
+        return bytes(out)
+
+    def _gather(self, now: float, out: bytearray, size: int) -> bool:
+        """Run up to ``now`` and take what arrived; True when the read is over."""
+        self._advance(now)
+        out += self._take(now, size - len(out))
+        if len(out) >= size:
+            return True
+        if self._link_dead():
+            if out:
+                return True
+            raise SerialException("socket disconnected (the simulated robot dropped the link)")
+        return False
+
+    def _read_virtual(self, size: int, clock: VirtualClock) -> bytes:
+        """read() on simulated time: jump to the next event instead of waiting."""
+        out = bytearray()
+        deadline = None if self._timeout is None else clock() + self._timeout
+        with self._lock:
+            while len(out) < size:
+                now = clock()
+                if self._gather(now, out, size):
+                    break
+                if deadline is not None and now >= deadline:
+                    break
+                upcoming = self._next_event_time()
+                if deadline is not None:
+                    upcoming = min(upcoming, deadline)
+                if upcoming == float("inf"):
+                    break  # nothing will ever arrive: do not spin
+                clock.advance_to(max(upcoming, now + 1e-9))
         return bytes(out)
 
     def write(self, data: Any) -> int:
@@ -352,6 +441,8 @@ class Serial(SerialBase):
         if not self.is_open:
             raise PortNotOpenError()
         with self._lock:
+            if self.virtual_clock is not None and self._to_robot:
+                self.virtual_clock.advance_to(self._to_robot[-1][0])
             while self._to_robot and self.is_open:
                 wait = self._to_robot[-1][0] - self._clock()
                 if wait <= 0:

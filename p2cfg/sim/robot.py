@@ -49,8 +49,21 @@ Behaviour (spec §3-§6):
   the model's FLASH default, which is 128 for every built-in model; 128 if
   that is 0 too).  IOpac (0xF0): the one DIGIN and DIGOUT byte the SIP
   reports (DIGOUT 30 sets outputs: high byte mask, low byte values) and
-  :data:`IO_ANALOG` (4 channels, all 0: nothing attached).  GYRO (58) is not
-  simulated (ignored).
+  :data:`IO_ANALOG` (4 channels, all 0: nothing attached).
+* Physics (:class:`p2cfg.sim.kinematics.Physics`): the SIP pose is the
+  controller's odometry; with ``physics`` the wheels and the wheel track differ
+  from what the FLASH TicksMM and RevCount assume, and the working TicksMM,
+  RevCount and DriftFactor change how commanded motion turns into true motion.
+  :attr:`SimRobot.truth` is where the robot really is; with ``truth=PATH`` the
+  robot appends it to that file as a JSON line ``{"t": s, "x": mm, "y": mm,
+  "th": deg}`` at every SIP cycle (``th`` counter-clockwise, not wrapped).
+* Firmware gyro: with GyroType 2, 3 or 4 the heading comes from the gyro (on at
+  the start of a session); GYRO (58) 0 turns it off, 1 on, and FAULTFLAGS bit 4
+  shows it off.  With other GyroType values GYRO is ignored (client-side gyro
+  packets are not simulated).
+* ``stall:MM`` and ``bump:MM`` faults stop the robot once its wheels have
+  travelled MM mm in a session and set the STALL/BUMPERS bits (both wheels
+  stalled; the first front bumper) until the next motion command.
 * Unknown commands are ignored.  Every command is logged in
   :attr:`SimRobot.received`.
 """
@@ -84,7 +97,7 @@ from p2cfg.protocol import (
 from p2cfg.protocol.framing import MAX_BODY
 from p2cfg.protocol.packets import IDENTIFIER_LEN, _write
 from p2cfg.sim.faults import FaultSet, parse_faults
-from p2cfg.sim.kinematics import Drive, Limits, track_mm
+from p2cfg.sim.kinematics import Calibration, Drive, Limits, Physics, track_mm
 from p2cfg.sim.models import (
     BAUD_RATES,
     DEFAULT_MODEL,
@@ -109,6 +122,14 @@ SONAR_RANGE = 5000
 VEL2_DIVISOR = 20
 #: SIP FLAGS bit set by E_STOP until the next motion command
 ESTOP_FLAG = 0x20
+#: STALL/BUMPERS bits: left (low byte bit 0) and right (high byte bit 0) wheel stalled
+STALL_BITS = 0x0101
+#: STALL/BUMPERS bit of the first front bumper (high byte bit 1)
+FRONT_BUMPER_BIT = 0x0200
+#: FAULTFLAGS bit 4: the gyro is off (or faulty)
+GYRO_OFF_FLAG = 0x10
+#: GyroType values whose firmware integrates the gyro into the heading
+FIRMWARE_GYROS = (2, 3, 4)
 #: analog channels in the IOpac (nothing attached)
 IO_ANALOG: tuple[int, ...] = (0, 0, 0, 0)
 #: encoder ticks per mm when neither the working nor the FLASH TicksMM is set
@@ -180,6 +201,8 @@ class SimRobot:
         trace: TraceFn | None = None,
         label: str = "",
         keep_working: bool = False,
+        physics: Physics | None = None,
+        truth: str | None = None,
     ) -> None:
         #: keep working values across CLOSE (RESET still restores FLASH): whether real
         #: controllers do is not documented, so the simulator can do either
@@ -233,6 +256,7 @@ class SimRobot:
         self.disconnect_reason = ""
         self.now = 0.0
         self._started = False
+        self._t0 = 0.0
         self._outbox: list[tuple[float, int, bytes]] = []
         self._seq = 0
         self._next_sip: float | None = None
@@ -241,7 +265,12 @@ class SimRobot:
         self._baud_deadline: float | None = None
         self._prev_baud: int | None = None
         self._sonar_next = 0
-        self.drive = Drive(track_mm(self.spec.subclass))
+        self.physics = physics or Physics()
+        #: file the true pose is appended to at every SIP cycle (JSON lines)
+        self.truth_path = truth
+        self.drive = Drive(track_mm(self.spec.subclass), self.physics)
+        #: faults that have fired (stall, bump, disconnect:motion fire once per robot)
+        self._fired: set[str] = set()
         self._motion_time = 0.0
         model_ticks = int(flash_defaults(self.spec).get("TicksMM", 0) or 0)
         self._default_ticks_mm = model_ticks if model_ticks > 0 else FALLBACK_TICKS_MM
@@ -289,6 +318,8 @@ class SimRobot:
         self.sonar_flags = 0
         self.bump_stall: int | None = None
         self.gyro_range: int | None = None
+        self.gyro_on = self.firmware_gyro
+        self.stall_bumpers = 0
 
     def _restore_working(self) -> None:
         self.working = dict(self.flash)
@@ -315,6 +346,7 @@ class SimRobot:
         if self._started:
             return
         self._started = True
+        self._t0 = now
         self.now = now
         self._motion_time = now
         self._last_valid = now
@@ -372,8 +404,8 @@ class SimRobot:
             self._advance_motion(t)
             if which == 0:
                 self._send_sip(t)
-                assert self._next_sip is not None
-                self._next_sip += self._sip_cycle()
+                if self._next_sip is not None:  # None: the SIP cycle dropped the link
+                    self._next_sip += self._sip_cycle()
             elif which == 1:
                 self._watchdog_tripped = True
                 self.watchdog_trips.append(t)
@@ -402,10 +434,48 @@ class SimRobot:
         value = self.working.get("TicksMM", 0)
         return value if isinstance(value, int) and value > 0 else self._default_ticks_mm
 
+    @property
+    def firmware_gyro(self) -> bool:
+        """The FLASH GyroType is one the firmware integrates (2, 3, 4)."""
+        return self.flash.get("GyroType", 0) in FIRMWARE_GYROS
+
+    @property
+    def truth(self) -> tuple[float, float, float]:
+        """The true pose: x, y (mm), heading (degrees, counter-clockwise, not wrapped)."""
+        return self.drive.truth
+
+    def calibration(self) -> Calibration:
+        """How the controller turns motion into ticks now (working and FLASH values)."""
+        w, f = self.working, self.flash
+
+        def num(values: dict[str, Value], key: str) -> int:
+            value = values.get(key, 0)
+            return value if isinstance(value, int) else 0
+
+        flash_ticks = num(f, "TicksMM") or self._default_ticks_mm
+        return Calibration(
+            float(self.ticks_mm()), float(flash_ticks),
+            num(w, "RevCount"), num(f, "RevCount"), num(w, "DriftFactor"), num(f, "DriftFactor"),
+            self.firmware_gyro and self.gyro_on,
+            num(w, "GyroCW"), num(w, "GyroCCW"), num(f, "GyroCW"), num(f, "GyroCCW"),
+        )
+
     def _advance_motion(self, t: float) -> None:
         if t > self._motion_time:
-            self.drive.advance(t - self._motion_time, self.limits(), self.ticks_mm())
+            self.drive.advance(t - self._motion_time, self.limits(), self.ticks_mm(),
+                               self.calibration())
             self._motion_time = t
+            self._check_obstacles()
+
+    def _check_obstacles(self) -> None:
+        """The stall and bump faults: stop once the wheels have travelled far enough."""
+        f = self.faults
+        for name, limit, bits in (("stall", f.stall, STALL_BITS), ("bump", f.bump, FRONT_BUMPER_BIT)):
+            if limit is not None and name not in self._fired and self.drive.odometer >= limit:
+                self._fired.add(name)
+                self.drive.halt()
+                self.stall_bumpers |= bits
+                self._log(f"{name}: stopped after {self.drive.odometer:.0f} mm ({name} fault)")
 
     # ------------------------------------------------------------ input
 
@@ -522,6 +592,7 @@ class SimRobot:
             return
         if cmd in _MOTION:
             self.estop = False
+            self.stall_bumpers = 0
             if self.motors_enabled:
                 self._motion(cmd, value)
             return
@@ -573,6 +644,9 @@ class SimRobot:
             self.bump_stall = value
         elif cmd == 24:
             self.gyro_range = value
+        elif cmd == 58:  # GYRO: firmware gyro 0 off, 1 on
+            if self.firmware_gyro and value in (0, 1):
+                self.gyro_on = value == 1
 
     def _motion(self, cmd: int, value: int) -> None:
         drive = self.drive
@@ -626,6 +700,7 @@ class SimRobot:
         self.disconnected = True
         self.disconnect_reason = reason
         self._next_sip = None
+        self.drive.halt()  # no client: the robot stops (as its watchdog would)
         self._log(f"disconnect ({reason} fault)")
 
     def link_reset(self, now: float) -> None:
@@ -691,7 +766,10 @@ class SimRobot:
         flags = (1 if self.motors_enabled else 0) | self.sonar_flags
         if self.estop:
             flags |= ESTOP_FLAG
+        gyro_off = self.firmware_gyro and not self.gyro_on
         return {
+            "stall_bumpers": self.stall_bumpers,
+            "fault_flags": GYRO_OFF_FLAG if gyro_off else 0,
             "x": x, "y": y, "th": th,
             "battery": 130, "flags": flags,
             "left_vel": left, "right_vel": right,
@@ -728,7 +806,28 @@ class SimRobot:
         self._sonar_next = (start + count) % n
         return [((start + i) % n, SONAR_RANGE) for i in range(count)]
 
+    def _write_truth(self, now: float) -> None:
+        if self.truth_path is None:
+            return
+        import json
+
+        x, y, th = self.drive.truth
+        line = json.dumps({"t": round(now - self._t0, 4), "x": round(x, 3), "y": round(y, 3),
+                           "th": round(th, 4)})
+        try:
+            with open(self.truth_path, "a", encoding="utf-8") as out:
+                out.write(line + "\n")
+        except OSError as exc:
+            self._log(f"truth: cannot append to {self.truth_path}: {exc}; no longer writing it")
+            self.truth_path = None
+
     def _send_sip(self, now: float) -> None:
+        if ("motion" in self.faults.disconnect and self.drive.moving
+                and "disconnect:motion" not in self._fired):
+            self._fired.add("disconnect:motion")
+            self._disconnect("motion", now)
+            return
+        self._write_truth(now)
         body = build_sip(self.sip_fields(), self._sonar(), moving=self.drive.moving)
         wire = self.conn.send(SendPacket(body[0], body[1:]))
         self.sips_sent += 1

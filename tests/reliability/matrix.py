@@ -65,6 +65,8 @@ ROWS: tuple[Row, ...] = (
     Row("disconnect:config", "disconnect:config"),
     Row("disconnect:command", "disconnect:command"),
     Row("ignore:SETV", "ignore:SETV"),
+    Row("stall:0 (stalled at once; nothing here drives)", "stall:0"),
+    Row("bump:0 (bumper hit at once; nothing here drives)", "bump:0"),
 )
 ROW_BY_LABEL = {r.label: r for r in ROWS}
 
@@ -140,6 +142,8 @@ EXPECTED.update(_row("disconnect:config", default=(LOST, RECOVERED), robot_show=
                      robot_pull=(LOST, NO_CONFIG), robot_push=(LOST, NO_CONFIG)))
 EXPECTED.update(_row("disconnect:command", robot_push=(LOST_PUSH, LOST)))
 EXPECTED.update(_row("ignore:SETV", robot_push=(NOT_VERIFIED,)))
+EXPECTED.update(_row("stall:0 (stalled at once; nothing here drives)"))
+EXPECTED.update(_row("bump:0 (bumper hit at once; nothing here drives)"))
 
 #: cells that show a bug in someone else's code: (row, command) -> what happens.
 #: The test of such a cell is xfail(strict=True); the doc shows "BUG".

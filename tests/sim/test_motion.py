@@ -22,7 +22,7 @@ from .helpers import VirtualHost, sips
 
 ENABLE, SETA, SETV, SETO, MOVE, SETRV, VEL, HEAD, DHEAD = 4, 5, 6, 7, 8, 10, 11, 12, 13
 ENCODER, RVEL, DCHEAD, STOP, DIGOUT, VEL2 = 19, 21, 22, 29, 30, 32
-IOREQUEST, E_STOP, TICKSMM = 40, 55, 93
+IOREQUEST, E_STOP, REVCOUNT, TICKSMM = 40, 55, 88, 93
 THPOS_PER_DEG = 4096 / 360
 
 
@@ -307,12 +307,23 @@ def test_encoder_2_streams_one_packet_per_sip_until_0() -> None:
 def test_encoder_ticks_follow_each_wheel_and_the_working_ticksmm() -> None:
     robot, host = _enabled()
     host.send(TICKSMM, 200)
+    host.send(MOVE, 100)
+    host.run(2.0)
+    (packet,) = _packets(host.send(ENCODER, 1), 0x90)
+    assert packet["left"] == packet["right"] == pytest.approx(100 * 200, abs=1)
+
+
+def test_turning_ticks_follow_revcount_not_ticksmm() -> None:
+    # the manual: RevCount is the differential count for 180 degrees; TicksMM is for distance
+    robot, host = _enabled()
+    host.send(TICKSMM, 200)
+    host.send(REVCOUNT, 24855)  # 1.5 x the FLASH 16570
     host.send(RVEL, 45)
     host.run(1.0)
     (packet,) = _packets(host.send(ENCODER, 1), 0x90)
     assert packet["left"] == -packet["right"] and packet["right"] > 0
     turned = math.radians(robot.drive.th)
-    assert packet["right"] == pytest.approx(turned * track_mm("p3dx-sh") / 2 * 200, abs=2)
+    assert packet["right"] == pytest.approx(turned * track_mm("p3dx-sh") / 2 * 128 * 1.5, abs=2)
 
 
 def test_ticksmm_0_uses_the_model_default() -> None:

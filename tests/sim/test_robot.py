@@ -523,7 +523,7 @@ def test_every_fault_is_documented() -> None:
     for name in FAULTS:
         assert f"``{name}" in doc, name
     assert set(FAULTS) == {"garbage", "badchecksum", "drop", "delay", "silent", "connected",
-                           "baud", "disconnect", "ignore"}
+                           "baud", "disconnect", "ignore", "stall", "bump"}
 
 
 # ---------------------------------------------------------------- models
