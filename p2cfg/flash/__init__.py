@@ -38,7 +38,9 @@ from .fields import (
     image_problems,
     image_schema,
     iter_fields,
+    safe_range,
     schema_path,
+    working_value_problems,
 )
 from .image import (
     IMAGE_SUFFIX,
@@ -138,6 +140,8 @@ __all__ = [
     "image_problems",
     "image_schema",
     "image_values",
+    "safe_range",
+    "working_value_problems",
     "iter_fields",
     "plan_push",
     "pull_text",
