@@ -270,6 +270,9 @@ class Link:
                 pass
         self._open_port(port)
         self.port = port
+        clock = getattr(port, "virtual_clock", None)
+        if clock is not None:  # a simulated port on simulated time: keep time by it
+            self.clock = clock
 
     def _open_port(self, port: Any) -> None:
         """Open ``port``; a refused TCP connection is retried with a short backoff.
