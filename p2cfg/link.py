@@ -454,13 +454,13 @@ class Link:
         while True:
             try:
                 return self._handshake()
-            except _ResetBeforeReply as exc:
+            except _ResetBeforeReply:
                 if self.log:
                     self.log(f"note: {self.url}: the server reset the connection before answering; "
                              "connecting again")
-                self._reopen(exc)
+                self._reopen()
 
-    def _reopen(self, exc: _ResetBeforeReply) -> None:
+    def _reopen(self) -> None:
         port, self.port = self.port, None
         try:
             _close_port(port)
