@@ -25,6 +25,8 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "robot": ("p2cfg.cli.robot", "robot", "Show, pull and push the robot's FLASH and working values."),
     "name": ("p2cfg.cli.name", "name", "Print or set the robot's name."),
     "command": ("p2cfg.cli.command", "command", "Send one client command to the robot."),
+    "calibrate": ("p2cfg.cli.calibrate", "calibrate",
+                  "Calibrate TicksMM, DriftFactor, RevCount and the gyro by driving and measuring."),
     "console": ("p2cfg.cli.console", "console", "Interactive console on an open robot connection."),
     "sim": ("p2cfg.cli.sim", "sim", "Serve simulated P2OS robots on TCP or a pseudo-terminal."),
     "demo": ("p2cfg.cli.demo", "demo", "Walk through the main job against an embedded simulated robot."),

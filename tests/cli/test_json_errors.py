@@ -76,6 +76,8 @@ def _failing(command: str, tmp: Path, image: Path) -> tuple[list[str], int, str]
         "name": (["name", "x" * 25, "--image", str(image), "--params-dir", str(tmp)], 1,
                  "setting-error"),
         "command": (["--port", SIM, "command", "TICKSMM", "0"], 1, "refused-command"),
+        "calibrate": (["--port", SIM, "calibrate", "ticks", "--allow-motion", "--distance", "50"], 1,
+                      "setting-error"),
     }
     assert command in cases, f"add a failing case for 'p2cfg {command} -o json' to this test"
     return cases[command]

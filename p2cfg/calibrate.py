@@ -1,0 +1,730 @@
+"""Odometry calibration: drive, ask for the tape-measure result, compute, push, record.
+
+One *step* calibrates one value (the manual's order: DriftFactor, TicksMM and
+RevCount with the gyro off, then GyroCW/GyroCCW):
+
+========  ==========================  ==================================================
+step      drives                       asks for (the prompt contains "measured")
+========  ==========================  ==================================================
+drift     ``distance`` mm straight     lateral offset at the end, mm, left positive
+ticks     ``distance`` mm straight     distance travelled, mm
+revcount  ``turns`` turns in place,    turned, degrees
+          counter-clockwise
+gyro      ``turns`` turns each way     turned, degrees (counter-clockwise, then clockwise)
+check     one straight run or one      nothing: reports what the robot believes it did
+          turn with the current values
+========  ==========================  ==================================================
+
+The new values are a *proportional update*, an engineering choice (no manual
+gives a formula; see docs/calibration.md):
+
+* TicksMM: ``old x reported / measured`` distance;
+* RevCount: ``old x reported / measured`` turn, over whole turns;
+* GyroCCW, GyroCW: ``old x reported / measured`` turn, per direction;
+* DriftFactor: a robot whose left wheel travels ``e`` more than its right per
+  counted tick drives an arc with lateral offset ``y = -e d^2 / (2 b)`` after
+  ``d`` mm on a track of ``b`` mm, so ``e = -2 b y / d^2``; the left wheel's
+  count scale ``1 + DriftFactor/8192`` becomes ``(1 + old/8192)(1 + s e)``
+  with ``s`` the sign convention (+1 by default: a positive DriftFactor makes
+  the left wheel count more; ``drift_sign=-1`` for firmware that does the
+  opposite -- ARCOS 2.3 fixed this sign once, so find it by testing).
+
+Each value is pushed as a working value through :mod:`p2cfg.flash`'s push
+(range-checked as ``robot push`` checks it, verified by reading CONFIG back)
+and, with an image file, written there through the ``params set`` edit.
+Nothing moves unless ``allow_motion`` is given.  A Ctrl-C, a lost link, a
+stall or a bumper hit sends E_STOP then STOP at once and puts the working
+values back to what they were before the step.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from typing import Any
+
+from p2cfg.errors import (
+    EXIT_UNREACHABLE,
+    LinkError,
+    P2cfgError,
+    RefusedCommand,
+    SettingError,
+    VerificationFailed,
+)
+
+STEPS = ("ticks", "drift", "revcount", "gyro", "check")
+#: the order the manual gives (the gyro last, only where there is one)
+ORDER = ("drift", "ticks", "revcount", "gyro")
+#: FLASH fields the steps calibrate
+CAL_FIELDS = ("TicksMM", "DriftFactor", "RevCount", "GyroCW", "GyroCCW")
+#: working values a step may change and restores on a fault
+RESTORE_FIELDS = (*CAL_FIELDS, "TransVelMax", "RotVelMax")
+DRIFT_UNIT = 8192.0
+#: GyroType values whose firmware integrates the gyro (README-ARCOS: 2, 3, 4)
+FIRMWARE_GYROS = (2, 3, 4)
+#: SIP FLAGS: motors enabled (bit 0), e-stop (bit 5)
+MOTORS_FLAG, ESTOP_FLAG = 0x01, 0x20
+#: SIP STALL/BUMPERS: the wheel stall bits (low byte bit 0 left, high byte bit 0 right)
+STALL_MASK = 0x0101
+BUMPER_MASK = 0xFEFE
+#: largest straight run: MOVE takes a signed 16-bit argument
+MAX_DISTANCE = 32767
+#: a measurement further than this factor from what the robot reports is refused
+MAX_RATIO = 1.5
+CHUNK_DEG = 90
+#: seconds a run may take to show motion in the SIPs
+START_WITHIN = 5.0
+# command numbers (p2cfg.protocol.Command)
+PULSE, ENABLE, SETO, MOVE, DHEAD, STOP, E_STOP, GYRO = 0, 4, 7, 8, 13, 29, 55, 58
+
+Ask = Callable[[str], str]
+Say = Callable[[str], None]
+
+
+class MotionStopped(P2cfgError):
+    """The robot stopped a calibration run by itself (stall, bumper, e-stop, motors off)."""
+
+    exit_code = EXIT_UNREACHABLE
+
+
+@dataclass
+class Settings:
+    distance: int = 3000
+    turns: int = 1
+    runs: int = 1
+    max_speed: int = 250  # mm/s
+    max_turn_speed: int = 40  # deg/s
+    drift_sign: int = 1
+    #: wheel track (mm) for the drift formula; None: 2 / DiffConvFactor of the robot's file
+    track: float | None = None
+    image: str | None = None
+    allow_motion: bool = False
+    #: the check step turns (``turns`` turns) instead of driving ``distance``
+    check_turn: bool = False
+
+
+@dataclass
+class Run:
+    """One run: what the robot reported and what was measured."""
+
+    reported: float
+    measured: float | None = None
+    lateral: float = 0.0  # reported lateral offset (mm, left positive), straight runs
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"reported": round(self.reported, 3), "measured": self.measured,
+                "reported_lateral": round(self.lateral, 3)}
+
+
+@dataclass
+class StepResult:
+    step: str
+    what: str
+    runs: list[Run] = field(default_factory=list)
+    #: field -> (old, new)
+    values: dict[str, tuple[Any, Any]] = field(default_factory=dict)
+    pushed: bool = False
+    image_diff: list[str] = field(default_factory=list)
+    formula: str = ""
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"step": self.step, "what": self.what, "runs": [r.as_dict() for r in self.runs],
+                "values": {k: {"old": o, "new": n} for k, (o, n) in self.values.items()},
+                "formula": self.formula, "pushed": self.pushed, "image_diff": self.image_diff}
+
+
+@dataclass
+class Report:
+    robot: dict[str, Any]
+    steps: list[StepResult] = field(default_factory=list)
+    flash_values: dict[str, Any] = field(default_factory=dict)
+    vendor_step: str = ""
+    client_factors: dict[str, Any] = field(default_factory=dict)
+    factor_notes: list[str] = field(default_factory=list)
+    image: str | None = None
+    image_start: list[str] = field(default_factory=list)
+    simulator: bool = False
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"robot": self.robot, "steps": [s.as_dict() for s in self.steps],
+                "flash_values": self.flash_values, "vendor_step": self.vendor_step,
+                "client_factors": self.client_factors, "factor_notes": self.factor_notes,
+                "image": self.image, "image_start": self.image_start, "simulator": self.simulator}
+
+
+# ---------------------------------------------------------------- formulas (pure)
+
+
+def proportional(old: int, reported: float, measured: float) -> int:
+    """``old x reported / measured``, rounded (TicksMM, RevCount, GyroCW/GyroCCW)."""
+    return round(old * reported / measured)
+
+
+def drift_update(old: int, lateral: float, distance: float, track: float, sign: int = 1) -> int:
+    """The DriftFactor that straightens a run ``distance`` mm long that ended ``lateral`` mm left."""
+    excess = -2.0 * track * lateral / (distance * distance)
+    return round(DRIFT_UNIT * ((1.0 + old / DRIFT_UNIT) * (1.0 + sign * excess) - 1.0))
+
+
+def parse_measurement(text: str, what: str) -> float:
+    """A number typed by a person (``2,043`` and ``2043 mm`` are fine)."""
+    cleaned = text.strip().lower().replace(",", "")
+    for unit in ("mm", "deg", "degrees", "°"):
+        cleaned = cleaned.removesuffix(unit).strip()
+    try:
+        value = float(cleaned)
+    except ValueError:
+        raise SettingError(f"{what}: {text.strip()[:40]!r} is not a number",
+                           hint="type the number only, e.g. 2043") from None
+    if not math.isfinite(value):
+        raise SettingError(f"{what}: {value} is not a measurement")
+    return value
+
+
+def _mean(values: list[float]) -> float:
+    return sum(values) / len(values)
+
+
+# ---------------------------------------------------------------- odometry from SIPs
+
+
+class Odometry:
+    """The pose a robot reports, unwrapped: XPOS/YPOS low 15 bits, THPOS 4096 per turn."""
+
+    def __init__(self, fields: dict[str, int]) -> None:
+        self._raw = (fields.get("x", 0), fields.get("y", 0), fields.get("th", 0))
+        self.x = self.y = self.th = 0.0
+
+    def update(self, fields: dict[str, int]) -> None:
+        x, y, th = fields.get("x", 0), fields.get("y", 0), fields.get("th", 0)
+        px, py, pth = self._raw
+        self.x += (x - px + 0x4000) % 0x8000 - 0x4000
+        self.y += (y - py + 0x4000) % 0x8000 - 0x4000
+        self.th += ((th - pth + 2048) % 4096 - 2048) * 360.0 / 4096
+        self._raw = (x, y, th)
+
+
+# ---------------------------------------------------------------- the session
+
+
+class Session:
+    """One connected robot being calibrated (use :func:`calibrate`)."""
+
+    def __init__(self, link: Any, info: Any, live: dict[str, Any], settings: Settings, *,
+                 ask: Ask, say: Say, reconnect: Callable[[], Any],
+                 on_sip: Callable[[Any], None] | None = None) -> None:
+        self.link = link
+        self.info = info
+        self.live = live
+        self.s = settings
+        self.ask = ask
+        self.say = say
+        self.reconnect = reconnect
+        self.on_sip = on_sip
+        self.gyro_off_sent = False
+
+    # ------------------------------------------------------------ pushing
+
+    def push(self, wanted: dict[str, Any], why: str) -> None:
+        """Set working values with the push machinery; VerificationFailed unless all read back."""
+        from p2cfg.flash import plan_push, run_push
+
+        wanted = {k: v for k, v in wanted.items() if self.live.get(k) != v}
+        if not wanted:
+            return
+        plan = plan_push(wanted, self.live)
+        report = run_push(self.link, plan, readback_timeout=2.0)
+        self._quiet()
+        for step in report.steps:
+            if step.readback is not None:
+                self.live[step.name] = step.readback
+        if report.error:
+            raise VerificationFailed(f"{why}: {report.error}")
+        if any(s.status == "refused" for s in report.steps):
+            self._reverify(report.steps)
+        bad = [f"{s.name} ({s.status}{': ' + s.note if s.note else ''})"
+               for s in report.steps if s.status not in ("changed", "unchanged")]
+        if bad:
+            raise VerificationFailed(f"{why}: not verified: {', '.join(bad)}")
+
+    def _quiet(self, gap: float = 0.6, most: float = 4.0) -> None:
+        """Let CONFIG replies still on the way arrive (until none for ``gap`` s).
+
+        A push re-asks for CONFIG while a slow line (9600 baud, shared with the SIPs)
+        still carries the first reply; left queued, the extra replies would delay the
+        SIPs a run follows and answer the next push's read-back.
+        """
+        from p2cfg.protocol import ConfigReply
+
+        end = self.link.clock() + most
+        last = self.link.clock()
+        while self.link.clock() < min(end, last + gap):
+            for event in self.link.events(min(gap, end - self.link.clock())):
+                if isinstance(event, ConfigReply):
+                    last = self.link.clock()
+                    break
+                if self.link.clock() >= last + gap:
+                    return
+            else:
+                return
+
+    def _reverify(self, steps: list[Any]) -> None:
+        """Read CONFIG once more after the replies still on the way have arrived.
+
+        On a slow line the SIP stream delays CONFIG replies past the push's re-asks,
+        so a read-back may be an answer to an earlier request.
+        """
+        from p2cfg.flash import read_config
+
+        config = read_config(self.link, 2.0)
+        self._quiet()
+        for step in steps:
+            if step.status == "refused" and config.get(step.name) == step.wanted:
+                step.status, step.readback, step.note = "changed", step.wanted, ""
+                self.live[step.name] = step.wanted
+
+    # ------------------------------------------------------------ driving
+
+    def _sips(self, seconds: float, what: str) -> Iterator[Any]:
+        from p2cfg.protocol import SipReceived
+
+        for event in self.link.events(seconds):
+            if isinstance(event, SipReceived):
+                sip = event.sip
+                if self.on_sip is not None:
+                    self.on_sip(sip)
+                self._check(sip.fields)
+                yield sip
+        raise MotionStopped(f"{what} did not finish within {seconds:.0f} s",
+                            hint="check that nothing blocks the robot and that its motors are on")
+
+    def _check(self, fields: dict[str, int]) -> None:
+        bits = fields.get("stall_bumpers", 0)
+        flags = fields.get("flags", 0)
+        if bits & STALL_MASK:
+            wheels = [w for w, b in (("left", 0x0001), ("right", 0x0100)) if bits & b]
+            raise MotionStopped(f"the {' and '.join(wheels)} wheel stalled (STALL bits {bits:#06x})",
+                                hint="clear the path and check the wheels; then run the step again")
+        if bits & BUMPER_MASK:
+            raise MotionStopped(f"a bumper was hit (BUMPERS bits {bits:#06x})",
+                                hint="clear the path (the run needs the room it said); then run again")
+        if flags & ESTOP_FLAG:
+            raise MotionStopped("the robot reports an emergency stop",
+                                hint="release the e-stop; then run the step again")
+
+    def _settle(self) -> Odometry:
+        """Motors on, odometry zeroed (SETO): two SIPs at rest at 0,0,0 are the origin of a run."""
+        self.link.send(ENABLE, 1)
+        self.link.send(SETO)
+        seen = 0
+        try:
+            for sip in self._sips(3.0, "switching the motors on"):
+                f = sip.fields
+                zeroed = (f.get("x", 0), f.get("y", 0), f.get("th", 0)) == (0, 0, 0)
+                ready = not sip.moving and f.get("flags", 0) & MOTORS_FLAG and zeroed
+                seen = seen + 1 if ready else 0
+                if seen >= 2:
+                    return Odometry(sip.fields)
+        except MotionStopped as exc:
+            if "did not finish" not in str(exc):
+                raise
+        raise MotionStopped("the robot did not come to rest with its motors on and its odometry "
+                            "zeroed (ENABLE, SETO)",
+                            hint="check the motors button and the e-stop; then run the step again")
+
+    def _motion(self, command: int, arg: int, odo: Odometry, seconds: float, what: str) -> None:
+        """Send one motion command and follow it until the robot is at rest again."""
+        self.link.send(command, arg)
+        moved = False
+        start = self.link.clock()
+        for sip in self._sips(seconds, what):
+            odo.update(sip.fields)
+            if not sip.fields.get("flags", 0) & MOTORS_FLAG:
+                raise MotionStopped("the motors are off (the motors button?)",
+                                    hint="switch the motors on; then run the step again")
+            moved = moved or sip.moving
+            if moved and not sip.moving:
+                return
+            if not moved and self.link.clock() - start > START_WITHIN:
+                raise MotionStopped(f"{what}: the robot did not start moving")
+
+    def straight(self, mm: int) -> Run:
+        odo = self._settle()
+        seconds = abs(mm) / max(self.s.max_speed, 1) * 2 + 10
+        self._motion(MOVE, mm, odo, seconds, f"the {mm} mm run")
+        return Run(reported=math.hypot(odo.x, odo.y), lateral=odo.y)
+
+    def turn(self, degrees: int) -> Run:
+        odo = self._settle()
+        left = degrees
+        while left:
+            chunk = max(-CHUNK_DEG, min(CHUNK_DEG, left))
+            seconds = abs(chunk) / max(self.s.max_turn_speed, 1) * 3 + 8
+            self._motion(DHEAD, chunk, odo, seconds, f"the {degrees} degree turn")
+            left -= chunk
+        return Run(reported=abs(odo.th))
+
+    # ------------------------------------------------------------ safety
+
+    def halt(self) -> None:
+        """E_STOP, then STOP, at once (best effort)."""
+        for command in (E_STOP, STOP):
+            try:
+                self.link.send(command)
+            except (LinkError, OSError):
+                return
+
+    def abort(self, snapshot: dict[str, Any], exc: BaseException) -> str:
+        """Stop, restore the working values of ``snapshot``; what happened, for the message."""
+        if isinstance(exc, LinkError):
+            return self._recover(snapshot)
+        self.halt()
+        try:
+            self._restore(snapshot)
+        except (P2cfgError, OSError) as err:
+            return f"stopped (E_STOP, STOP), but the working values could not be restored: {err}"
+        return "stopped (E_STOP, STOP) and restored the working values from before the step"
+
+    def _restore(self, snapshot: dict[str, Any]) -> None:
+        self.push(snapshot, "restoring the working values")
+        if self.gyro_off_sent:
+            self.link.send(GYRO, 1)
+            self.gyro_off_sent = False
+
+    def _recover(self, snapshot: dict[str, Any]) -> str:
+        """The link is gone: connect again to stop the robot and restore its values."""
+        try:
+            self.link.close()
+        except Exception:  # noqa: BLE001 - the old link is dead anyway
+            pass
+        try:
+            self.link, self.info, self.live = self.reconnect()
+            self.halt()
+            self._restore(snapshot)
+        except (P2cfgError, OSError) as err:
+            return (f"could not reconnect to stop the robot and restore its values ({err}); its "
+                    "watchdog stops it once no client command arrives, and a reset restores "
+                    "the FLASH values")
+        return "reconnected, stopped the robot (E_STOP, STOP) and restored the working values"
+
+    # ------------------------------------------------------------ steps
+
+    def run_step(self, step: str) -> StepResult:
+        snapshot = {k: self.live[k] for k in RESTORE_FIELDS if k in self.live}
+        try:
+            self._prepare(step)
+            result = getattr(self, f"_step_{step}")()
+            self._finish(step, snapshot)
+            return result
+        except (KeyboardInterrupt, P2cfgError, OSError) as exc:
+            what = self.abort(snapshot, exc)
+            if isinstance(exc, KeyboardInterrupt):
+                self.say(f"interrupted: {what}")
+                raise
+            if isinstance(exc, P2cfgError):
+                exc.args = (f"{step}: {exc}; {what}",)
+                raise
+            raise SettingError(f"{step}: {exc}; {what}") from exc
+
+    def _prepare(self, step: str) -> None:
+        caps: dict[str, Any] = {}
+        trans, rot = self.live.get("TransVelMax"), self.live.get("RotVelMax")
+        if isinstance(trans, int) and trans > self.s.max_speed:
+            caps["TransVelMax"] = self.s.max_speed
+        if isinstance(rot, int) and rot > self.s.max_turn_speed:
+            caps["RotVelMax"] = self.s.max_turn_speed
+        self.push(caps, "capping the speed for the run")
+        if self.has_gyro and step == "gyro":
+            self.link.send(GYRO, 1)
+        elif self.has_gyro and step != "check":  # the manual: the gyro off for the others
+            self.link.send(GYRO, 0)
+            self.gyro_off_sent = True
+
+    def _finish(self, step: str, snapshot: dict[str, Any]) -> None:
+        self.link.send(STOP)
+        keep: dict[str, Any] = {k: snapshot[k] for k in ("TransVelMax", "RotVelMax") if k in snapshot}
+        self.push(keep, "restoring the speed limits")
+        if self.gyro_off_sent:
+            self.link.send(GYRO, 1)
+            self.gyro_off_sent = False
+
+    @property
+    def has_gyro(self) -> bool:
+        return self.live.get("GyroType") in FIRMWARE_GYROS
+
+    def measured(self, prompt: str, what: str) -> float:
+        text = self.ask(prompt)
+        if text is None or text == "":
+            raise SettingError(f"no {what} measured (standard input ended)",
+                               hint="type the measurement and Enter, or pipe one number per line")
+        return parse_measurement(text, what)
+
+    def _runs(self, drive: Callable[[], Run], prompt: str, what: str, unit: str) -> list[Run]:
+        runs = []
+        for n in range(self.s.runs):
+            label = f" (run {n + 1} of {self.s.runs})" if self.s.runs > 1 else ""
+            run = drive()
+            self.say(f"the robot reports {run.reported:.1f} {unit}{label}")
+            run.measured = self.measured(prompt, what)
+            runs.append(run)
+            if n + 1 < self.s.runs:
+                self.say("mark where the robot is now: the next run starts there")
+        return runs
+
+    def _field(self, name: str) -> int:
+        value = self.live.get(name)
+        if not isinstance(value, int):
+            raise RefusedCommand(f"the robot does not report {name}; nothing to calibrate")
+        return value
+
+    def _plan_value(self, name: str, new: int) -> None:
+        """Range-check ``name = new`` as a push would (RefusedCommand before anything is sent)."""
+        from p2cfg.flash import plan_push
+
+        plan_push({name: new}, self.live)
+
+    def _apply(self, result: StepResult, new: dict[str, int]) -> StepResult:
+        for name, value in new.items():
+            self._plan_value(name, value)
+            result.values[name] = (self.live.get(name), value)
+        self.push(new, f"pushing {', '.join(f'{k} {v}' for k, v in new.items())}")
+        result.pushed = True
+        if self.s.image:
+            result.image_diff = write_image_values(self.s.image, new)
+        return result
+
+    def _scaled(self, old: int, runs: list[Run], what: str) -> int:
+        """The proportional update from the runs' averages (refused when far off)."""
+        reported, measured = _mean([r.reported for r in runs]), _mean([r.measured or 0.0 for r in runs])
+        self._check_ratio(reported, measured, what)
+        return proportional(old, reported, measured)
+
+    def _check_ratio(self, reported: float, measured: float, what: str) -> None:
+        if measured <= 0 or not (1 / MAX_RATIO <= reported / measured <= MAX_RATIO):
+            raise SettingError(
+                f"measured {measured:g} is too far from the {reported:.1f} the robot reports "
+                f"for the {what} (more than a factor {MAX_RATIO:g}); nothing changed",
+                hint="measure again; calibration corrects errors of a few percent")
+
+    def _step_ticks(self) -> StepResult:
+        old = self._field("TicksMM")
+        if old <= 0:
+            raise RefusedCommand("the working TicksMM is 0 (the firmware default): enter the "
+                                 "FLASH value first (robot show)")
+        self.say(f"ticks: drives {self.s.distance} mm straight ahead at up to {self.s.max_speed} mm/s; "
+                 f"needs {self.s.distance + 500} mm of clear floor in front")
+        runs = self._runs(lambda: self.straight(self.s.distance),
+                          "distance travelled, in mm, measured: ", "distance", "mm")
+        result = StepResult("ticks", f"{self.s.distance} mm straight", runs,
+                            formula="TicksMM x reported / measured distance")
+        return self._apply(result, {"TicksMM": self._scaled(old, runs, "distance")})
+
+    def _step_drift(self) -> StepResult:
+        old = self._field("DriftFactor")
+        track = self.track()
+        self.say(f"drift: drives {self.s.distance} mm straight ahead; needs {self.s.distance + 500} mm "
+                 "in front and 500 mm either side; mark the start line and the heading")
+        runs = self._runs(lambda: self.straight(self.s.distance),
+                          "lateral offset at the end, in mm, left positive, measured: ",
+                          "lateral offset", "mm")
+        lateral = _mean([r.measured or 0.0 for r in runs])
+        distance = _mean([r.reported for r in runs])
+        if abs(lateral) > distance / 4:
+            raise SettingError(f"measured lateral offset {lateral:g} mm over {distance:.0f} mm is "
+                               "far too large for a drift correction; nothing changed")
+        new = drift_update(old, lateral, distance, track, self.s.drift_sign)
+        result = StepResult("drift", f"{self.s.distance} mm straight", runs,
+                            formula=f"drift from the arc: e = -2 b y / d^2, b = {track:.1f} mm; "
+                                    f"sign {self.s.drift_sign:+d}")
+        return self._apply(result, {"DriftFactor": new})
+
+    def _step_revcount(self) -> StepResult:
+        old = self._field("RevCount")
+        degrees = 360 * self.s.turns
+        self.say(f"revcount: turns {self.s.turns} time(s) in place, counter-clockwise, at up to "
+                 f"{self.s.max_turn_speed} deg/s; needs a circle of the robot's diameter plus 300 mm")
+        runs = self._runs(lambda: self.turn(degrees), "turned, in degrees, measured: ", "turn",
+                          "degrees")
+        result = StepResult("revcount", f"{self.s.turns} turn(s) counter-clockwise", runs,
+                            formula="RevCount x reported / measured turn")
+        return self._apply(result, {"RevCount": self._scaled(old, runs, "turn")})
+
+    def _step_gyro(self) -> StepResult:
+        if not self.has_gyro:
+            raise RefusedCommand(
+                f"this robot has no firmware gyro (GyroType {self.live.get('GyroType')}); "
+                "GyroCW/GyroCCW are used only with GyroType 2, 3 or 4")
+        degrees = 360 * self.s.turns
+        self.say(f"gyro: turns {self.s.turns} time(s) counter-clockwise, then clockwise, with the gyro on")
+        result = StepResult("gyro", f"{self.s.turns} turn(s) each way", formula=(
+            "GyroCCW/GyroCW x reported / measured turn, per direction"))
+        new = {}
+        for name, sign, way in (("GyroCCW", 1, "counter-clockwise"), ("GyroCW", -1, "clockwise")):
+            old = self._field(name)
+            if old <= 0:
+                raise RefusedCommand(f"the working {name} is {old}: nothing to scale")
+            self.say(f"gyro: {way}")
+            runs = self._runs(functools.partial(self.turn, sign * degrees),
+                              f"turned {way}, in degrees, measured: ", "turn", "degrees")
+            result.runs += runs
+            new[name] = self._scaled(old, runs, "turn")
+        return self._apply(result, new)
+
+    def _step_check(self) -> StepResult:
+        if self.s.check_turn:
+            self.say(f"check: turns {self.s.turns} time(s) counter-clockwise with the current values")
+            run = self.turn(360 * self.s.turns)
+            self.say(f"the robot reports {run.reported:.1f} degrees")
+            return StepResult("check", f"{self.s.turns} turn(s) counter-clockwise", [run])
+        self.say(f"check: drives {self.s.distance} mm straight with the current values")
+        run = self.straight(self.s.distance)
+        self.say(f"the robot reports {run.reported:.1f} mm, lateral {run.lateral:.1f} mm")
+        return StepResult("check", f"{self.s.distance} mm straight", [run])
+
+    def track(self) -> float:
+        if self.s.track:
+            return float(self.s.track)
+        factors = client_factors(self.info)
+        diff = factors.get("DiffConvFactor")
+        if not isinstance(diff, (int, float)) or diff <= 0:
+            raise SettingError("no wheel track for the drift formula: the robot's parameter file "
+                               "has no DiffConvFactor", hint="give --track MM")
+        return 2.0 / float(diff)
+
+
+# ---------------------------------------------------------------- files and factors
+
+
+def write_image_values(path: str, values: dict[str, int]) -> list[str]:
+    """Write ``values`` into an image with the ``params set`` edit; the one-line diffs."""
+    from p2cfg.editing import set_values
+
+    result = set_values(path, [f"{k}={v}" for k, v in values.items()])
+    return [f"{path}: {where} {old} -> {new}" for where, old, new in result.changes if old != new]
+
+
+def image_values(path: str) -> dict[str, int]:
+    """The calibration values an image holds; refuses one that cannot be written back."""
+    import os
+    import stat
+
+    from p2cfg.errors import ParamFileError
+    from p2cfg.flash import read_image
+
+    try:
+        st = os.stat(path)
+    except OSError as exc:
+        raise ParamFileError(f"cannot use as the calibration image: {exc.strerror or exc}", path=path,
+                             hint="pull one first: p2cfg robot pull FILE") from exc
+    if not stat.S_ISREG(st.st_mode):
+        raise ParamFileError("is not a regular file; nothing was driven", path=path)
+    if not os.access(path, os.W_OK) or not st.st_mode & 0o222:  # root may write anything
+        raise ParamFileError("is read-only; nothing was driven", path=path,
+                             hint="make it writable (chmod u+w) or give another --image")
+    image = read_image(path)
+    return {k: v for k, v in image.values.items() if k in CAL_FIELDS and isinstance(v, int)}
+
+
+def client_factors(info: Any) -> dict[str, Any]:
+    """DistConvFactor, AngleConvFactor, DiffConvFactor of the robot's parameter file ({} if none)."""
+    from p2cfg.params.lookup import lookup
+
+    ident = info.identity
+    try:
+        found = lookup(ident.robot_class, ident.subclass, ident.name)
+    except P2cfgError:
+        return {}
+    out = {}
+    for section in found.effective.values():
+        if isinstance(section, dict):
+            for key in ("DistConvFactor", "AngleConvFactor", "DiffConvFactor"):
+                if key in section:
+                    out[key] = section[key]
+    return out
+
+
+def factor_notes(factors: dict[str, Any], results: list[StepResult]) -> list[str]:
+    """What the client-side factors mean for the new values."""
+    notes = []
+    dist = factors.get("DistConvFactor")
+    changed = {name for r in results for name in r.values}
+    if isinstance(dist, (int, float)) and dist != 1:
+        notes.append(f"this robot's parameter file scales positions (DistConvFactor {dist:g}): ARIA "
+                     "converts the robot's distance units with it, so after a TicksMM change run "
+                     "calibrate check with ARIA's conversion and scale DistConvFactor if distances "
+                     "no longer agree")
+    elif isinstance(dist, (int, float)):
+        notes.append("DistConvFactor 1 and the robot reports millimetres: nothing to change on "
+                     "the client side for TicksMM")
+    if "RevCount" in changed and factors.get("DiffConvFactor"):
+        notes.append(f"DiffConvFactor {factors['DiffConvFactor']:g} (2 / wheel track, mm) turns wheel "
+                     "speeds into a turn rate on the client; if RevCount moved a lot, the true track "
+                     "differs from the file's: check ARIA's reported turn rate against a measured one")
+    return notes
+
+
+def calibrate(url: str, steps: list[str], settings: Settings, *, ask: Ask, say: Say,
+              baud_rates: list[int] | None = None, timeout: float = 5.0,
+              trace: Callable[[str], None] | None = None,
+              on_sip: Callable[[Any], None] | None = None) -> Report:
+    """Connect to the robot at ``url`` and run ``steps`` in order; the report.
+
+    ``ask(prompt)`` returns the line a person typed ("" at end of input);
+    ``say(text)`` narrates (stderr in the CLI).
+    """
+    from p2cfg.flash import cf_tool, read_config
+    from p2cfg.link import Link
+
+    check_request(steps, settings)
+
+    def connect() -> tuple[Any, Any, dict[str, Any]]:
+        link = Link(url, baud_rates=baud_rates, timeout=timeout, trace=trace)
+        try:
+            info = link.connect()
+            config = info.config or read_config(link, min(timeout, 2.0))
+        except BaseException:
+            link.close()
+            raise
+        return link, info, dict(config.values)
+
+    start_values = image_values(settings.image) if settings.image else {}
+    link, info, live = connect()
+    session = Session(link, info, live, settings, ask=ask, say=say, reconnect=connect, on_sip=on_sip)
+    try:
+        report = Report(robot=info.as_dict(), image=settings.image)
+        if start_values:
+            differ = {k: v for k, v in start_values.items() if live.get(k) != v}
+            report.image_start = [f"{k} {live.get(k)} -> {v}" for k, v in differ.items()]
+            session.push(differ, f"pushing the values of {settings.image}")
+        for step in steps:
+            report.steps.append(session.run_step(step))
+        sim, _ = session.info.simulator
+        report.simulator = sim
+        report.flash_values = {k: n for r in report.steps for k, (_, n) in r.values.items()}
+        report.vendor_step = cf_tool(info.identity.subclass, info.firmware, simulator=sim)
+        report.client_factors = client_factors(info)
+        report.factor_notes = factor_notes(report.client_factors, report.steps)
+        return report
+    finally:
+        session.link.close()
+
+
+def check_request(steps: list[str], settings: Settings) -> None:
+    """Refuse what cannot run before anything connects."""
+    unknown = [s for s in steps if s not in STEPS]
+    if unknown or not steps:
+        raise SettingError(f"unknown calibration step(s): {', '.join(unknown) or '(none)'}; "
+                           f"steps: {', '.join(STEPS)}")
+    if not settings.allow_motion:
+        raise RefusedCommand("calibration drives the robot: nothing moves without --allow-motion",
+                             hint="clear the room the step needs, then add --allow-motion")
+    if not 100 <= settings.distance <= MAX_DISTANCE:
+        raise SettingError(f"--distance {settings.distance}: give 100..{MAX_DISTANCE} mm")
+    if not 1 <= settings.turns <= 10:
+        raise SettingError(f"--turns {settings.turns}: give 1..10")
+    if not 1 <= settings.runs <= 20:
+        raise SettingError(f"--runs {settings.runs}: give 1..20")
+    if settings.drift_sign not in (1, -1):
+        raise SettingError("--drift-sign: give +1 or -1")
