@@ -31,7 +31,6 @@ from p2cfg.validation.schema import Schema, schema_for_kind
 from p2cfg.yamlio import (
     YamlDoc,
     YPath,
-    atomic_write,
     dotted_path,
     load_yaml,
     read_yaml,
@@ -494,21 +493,31 @@ def plan_set(path: str | Path, assignments: list[str], *, create: bool = True) -
     Nothing is written.  Raises :class:`SettingError` for an unknown or
     ambiguous key, a bad value, or a result that would not validate.
     """
+    p = Path(path)
+    if p.exists():
+        return plan_set_text(p, read_yaml(p), assignments)
+    if not create:
+        raise ParamFileError("no such file", path=str(p))
+    return plan_set_text(p, None, assignments)
+
+
+def plan_set_text(path: str | Path, current: YamlDoc | str | None, assignments: list[str]) -> EditResult:
+    """:func:`plan_set` on the file's ``current`` content (``None``: a new name file)."""
     from p2cfg.validation.runner import check_doc
 
     p = Path(path)
-    if p.exists():
-        doc = read_yaml(p)
+    if isinstance(current, str):
+        current = load_yaml(current.encode("utf-8", "surrogateescape"), str(p))
+    if current is not None:
+        doc = current
         old_text: str | None = doc.text
         if doc.root is None or not isinstance(doc.data, dict):
             first = doc.problems[0] if doc.problems else None
             why = f"{first.line}:{first.column}: {first.message}" if first else "not a mapping"
             raise ParamFileError(f"cannot edit: {why}", path=str(p))
-    elif create:
+    else:
         old_text = None
         doc = load_yaml(_new_name_file(p), str(p))
-    else:
-        raise ParamFileError("no such file", path=str(p))
     bom = doc.bom
     schema = schema_of(doc)
     changes: list[tuple[str, Any, Any]] = []
@@ -544,11 +553,26 @@ def plan_set(path: str | Path, assignments: list[str], *, create: bool = True) -
     return EditResult(str(p), old_text, doc.text, changes, bom=bom)
 
 
-def set_values(path: str | Path, assignments: list[str], *, dry_run: bool = False) -> EditResult:
-    result = plan_set(path, assignments)
-    if not dry_run and result.changed:
-        atomic_write(path, result.new_bytes)
-    return result
+def set_values(path: str | Path, assignments: list[str], *, dry_run: bool = False,
+               force: bool = False) -> EditResult:
+    """Apply ``KEY=VALUE`` assignments to ``path`` (see :func:`plan_set`) and write the result.
+
+    The edit is worked out under the file's write lock from the content read
+    there, so concurrent runs each apply on top of the others' changes.
+    ``force`` replaces a read-only file.
+    """
+    if dry_run:
+        return plan_set(path, assignments)
+    from p2cfg.fileio import update_text
+
+    results: list[EditResult] = []
+
+    def transform(current: str | None) -> str:
+        results.append(plan_set_text(path, current, assignments))
+        return results[-1].new_bytes.decode("utf-8", "surrogateescape")
+
+    update_text(path, transform, force=force)
+    return results[-1]
 
 
 # -- reading -----------------------------------------------------------------------

@@ -22,6 +22,7 @@ prints the values to enter in the vendor's tool.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import re
@@ -207,8 +208,11 @@ class Image:
 def _read_doc(path: str | os.PathLike[str]) -> Any:
     from p2cfg.yamlio import read_yaml
 
-    where = str(path)
-    doc = read_yaml(path)
+    return _first_error(read_yaml(path), str(path))
+
+
+def _first_error(doc: Any, where: str) -> Any:
+    """``doc``, unless it has an error: then the first one, as a ParamFileError."""
     errors = [p for p in doc.problems if p.severity == "error"]
     if errors:
         first = errors[0]
@@ -331,25 +335,11 @@ def render_image(
     return "\n".join(lines) + "\n"
 
 
-def atomic_write(path: str | os.PathLike[str], text: str) -> None:
-    """Write ``text`` atomically (temporary file in the same directory, fsync, rename)."""
-    from p2cfg.yamlio import atomic_write as _write
-
-    _write(path, text)
-
-
 def write_new(path: str | os.PathLike[str], text: str, *, force: bool = False) -> None:
     """Write a file atomically, refusing to replace an existing one unless ``force``."""
-    target = Path(path)
-    if os.path.lexists(target) and not force:
-        raise ParamFileError(
-            "already exists; not overwriting it",
-            path=str(target),
-            hint="give --force to replace it, or another file name",
-        )
-    if target.is_dir():
-        raise ParamFileError("is a directory", path=str(target))
-    atomic_write(target, text)
+    from p2cfg.fileio import write_text
+
+    write_text(path, text, force=force, new_only=not force)
 
 
 _STEM_BAD = re.compile(r"[^A-Za-z0-9_.+-]+")
@@ -854,12 +844,42 @@ def rename(image_path: str | os.PathLike[str], new: str, params_dir: str | os.Pa
 
     The override file is ``<params dir>/<name>.yaml`` (``kind: robot-name``).  The
     new override file is written first, then the image, then the old override file
-    is removed, so a failure leaves the old pair consistent.
+    is removed, so a failure leaves the old pair consistent.  The image is read,
+    changed and written under its write lock (:func:`p2cfg.fileio.update_text`);
+    ``force`` replaces an existing override file for ``new`` and a read-only image.
     """
+    from p2cfg.fileio import check_writable, update_text
+
     check_robot_name(new)
     _params_stem(new)
-    image = read_image(image_path)
-    old = image.name
+    pdir = Path(params_dir)
+    results: list[RenameResult] = []
+
+    def transform(current: str | None) -> str:
+        if current is None:
+            raise ParamFileError("no such file", path=str(image_path))
+        check_writable(image_path, force=force)  # before the override file is touched
+        image = image_from_data(_parse_image_text(current, str(image_path)), str(image_path))
+        results.append(_rename_override(image, new, pdir, str(image_path), force=force))
+        return _renamed_image_text(image, new)
+
+    try:
+        update_text(image_path, transform, force=force)
+    except ParamFileError:
+        if results and results[-1].params_action in ("created", "renamed"):
+            with contextlib.suppress(OSError):
+                os.unlink(results[-1].params_new)
+        raise
+    result = results[-1]
+    if result.params_old is not None:
+        try:
+            os.unlink(result.params_old)
+        except OSError as exc:
+            result.messages.append(f"could not remove {result.params_old}: {exc}")
+    return result
+
+
+def _renamed_image_text(image: Image, new: str) -> str:
     values = dict(image.values)
     values["Name"] = new
     identity = dict(image.identity)
@@ -869,9 +889,16 @@ def rename(image_path: str | os.PathLike[str], new: str, params_dir: str | os.Pa
     problems = image_problems(_parse_text(text))
     if problems:  # pragma: no cover - defensive: the name was checked
         raise SettingError(f"the renamed image would not validate: {problems[0]}")
-    pdir = Path(params_dir)
+    return text
+
+
+def _rename_override(image: Image, new: str, pdir: Path, image_path: str, *,
+                     force: bool) -> RenameResult:
+    """Write the override file for ``new`` (renamed from the old name's, or a new one)."""
+    from p2cfg.fileio import write_text
     from p2cfg.params.names import safe_join
 
+    old = image.name
     new_path = safe_join(pdir, _params_stem(new) + ".yaml")
     old_path = None
     if old is not None and old != new:
@@ -881,39 +908,31 @@ def rename(image_path: str | os.PathLike[str], new: str, params_dir: str | os.Pa
             candidate = None  # the old name could not name a file: nothing to rename
         if candidate is not None and candidate.is_file():
             old_path = candidate
-    result = RenameResult(old, new, str(image_path), str(old_path) if old_path else None, str(new_path))
+    result = RenameResult(old, new, image_path, str(old_path) if old_path else None, str(new_path))
     if old_path is not None:
         old_text = old_path.read_text(encoding="utf-8")
-        if new_path.exists() and not force:
+        if os.path.lexists(new_path) and not force:
             raise ParamFileError(
                 "already exists; not replacing it with the renamed override file",
                 path=str(new_path),
                 hint=f"merge it with {old_path} by hand, or give --force",
             )
-        atomic_write(new_path, _override_text(new, old_text))
+        write_text(new_path, _override_text(new, old_text), force=force)
         result.params_action = "renamed"
     elif new_path.exists():
         result.params_action = "kept"
     else:
         if not pdir.is_dir():
             raise ParamFileError("the params directory does not exist", path=str(pdir))
-        atomic_write(new_path, _override_text(new, None))
+        write_text(new_path, _override_text(new, None), new_only=True)
         result.params_action = "created"
-    try:
-        atomic_write(image_path, text)
-    except ParamFileError:
-        if result.params_action in ("created", "renamed"):
-            try:
-                os.unlink(new_path)
-            except OSError:
-                pass
-        raise
-    if old_path is not None:
-        try:
-            os.unlink(old_path)
-        except OSError as exc:
-            result.messages.append(f"could not remove {old_path}: {exc}")
     return result
+
+
+def _parse_image_text(text: str, where: str) -> Any:
+    from p2cfg.yamlio import load_yaml
+
+    return _first_error(load_yaml(text.encode("utf-8", "surrogateescape"), where), where).data
 
 
 def _parse_text(text: str) -> Any:

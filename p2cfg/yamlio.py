@@ -32,10 +32,7 @@ from __future__ import annotations
 
 import os
 import re
-import stat
-import tempfile
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import yaml
@@ -627,66 +624,7 @@ def read_yaml(path: str | os.PathLike[str], *, source: str | None = None) -> Yam
 
 
 def atomic_write(path: str | os.PathLike[str], text: str | bytes, *, mode: int | None = None) -> None:
-    """Replace ``path`` with ``text`` so that readers see the old file or the new one, whole.
+    """Replace ``path`` with ``text`` atomically: :func:`p2cfg.fileio.write_text`."""
+    from p2cfg.fileio import write_text
 
-    A temporary file in the same directory is written and fsynced, given the
-    old file's permission bits (or ``mode``, or 0o644 less the umask), renamed
-    over ``path`` with :func:`os.replace`, and the directory is fsynced.
-    """
-    target = Path(path)
-    directory = target.parent if str(target.parent) else Path(".")
-    data = text.encode("utf-8") if isinstance(text, str) else text
-    if target.is_symlink():
-        raise ParamFileError(
-            "is a symbolic link; p2cfg does not write through links (the link would be replaced "
-            "by a file)",
-            path=str(path),
-            hint=f"edit the file it points to: {os.path.realpath(target)}",
-        )
-    try:
-        st_mode = stat.S_IMODE(os.stat(target).st_mode)
-    except FileNotFoundError:
-        if mode is None:
-            umask = os.umask(0)
-            os.umask(umask)
-            st_mode = 0o666 & ~umask
-        else:
-            st_mode = mode
-    except OSError as exc:
-        raise ParamFileError(f"cannot write: {exc.strerror or exc}", path=str(path)) from exc
-    tmp = None
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
-        try:
-            view = memoryview(data)
-            while view:
-                n = os.write(fd, view)
-                view = view[n:]
-            os.fchmod(fd, st_mode)
-            os.fsync(fd)
-        finally:
-            os.close(fd)
-        os.replace(tmp, target)
-        tmp = None
-        _fsync_dir(directory)
-    except OSError as exc:
-        raise ParamFileError(f"cannot write: {exc.strerror or exc}", path=str(path)) from exc
-    finally:
-        if tmp is not None:
-            try:
-                os.unlink(tmp)
-            except OSError:
-                pass
-
-
-def _fsync_dir(directory: Path) -> None:
-    try:
-        dfd = os.open(directory, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
-    except OSError:  # pragma: no cover - e.g. Windows
-        return
-    try:
-        os.fsync(dfd)
-    except OSError:  # pragma: no cover
-        pass
-    finally:
-        os.close(dfd)
+    write_text(path, text, mode=mode)

@@ -69,7 +69,7 @@ def _run(convert, files: tuple[str, ...], to: str, output: str, **kwargs) -> Non
     show_default=True,
     help="File kind to write: auto = robot-type for a complete file, robot-name for a partial one.",
 )
-@click.option("--force", is_flag=True, help="Replace an existing YAML file that differs.")
+@click.option("--force", is_flag=True, help="Replace an existing YAML file that differs, even a read-only one.")
 @output_option
 @handle_errors
 def import_cmd(files: tuple[str, ...], to: str, kind: str, force: bool, output: str) -> None:
@@ -97,7 +97,7 @@ def import_cmd(files: tuple[str, ...], to: str, kind: str, force: bool, output: 
 @aria.command("export")
 @click.argument("files", nargs=-1, required=True, metavar="FILE.yaml...")
 @click.option("--to", "to", required=True, metavar="DIR", help="Directory to write FILE.p into.")
-@click.option("--force", is_flag=True, help="Replace an existing .p file that differs.")
+@click.option("--force", is_flag=True, help="Replace an existing .p file that differs, even a read-only one.")
 @output_option
 @handle_errors
 def export_cmd(files: tuple[str, ...], to: str, force: bool, output: str) -> None:

@@ -15,7 +15,8 @@ from p2cfg.cli._context import echo_json, get_app, handle_errors, output_option
               help="Where the robot's name (override) parameter file lives; default "
               "$P2CFG_PARAMS.  (The shipped params directory is never written to.)")
 @click.option("--force", is_flag=True,
-              help="Replace an existing override file for NEW with the renamed one.")
+              help="Replace an existing override file for NEW with the renamed one, and a "
+              "read-only image.")
 @output_option
 @handle_errors
 def name(new: str | None, image: str | None, params_dir: str | None, force: bool,

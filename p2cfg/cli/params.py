@@ -187,12 +187,15 @@ def get(file: str, keys: tuple[str, ...], output: str) -> None:
 @click.argument("file", type=click.Path(dir_okay=False))
 @click.argument("assignments", nargs=-1, required=True, metavar="KEY=VALUE...")
 @click.option("--dry-run", "-n", is_flag=True, help="Print the diff that would be written; write nothing.")
+@click.option("--force", is_flag=True, help="Replace FILE even if it is read-only.")
 @handle_errors
-def set_(file: str, assignments: tuple[str, ...], dry_run: bool) -> None:
+def set_(file: str, assignments: tuple[str, ...], dry_run: bool, force: bool) -> None:
     """Set one or more keys, in place, keeping comments and formatting.
 
     Values are checked against the schema (type and range) and the whole
-    result is validated before anything is written; the write is atomic.  In
+    result is validated before anything is written; the write is atomic and
+    locked, so runs at the same time on one file all apply (each on top of
+    the others' changes).  A read-only FILE is refused unless --force.  In
     a name (override) file a missing section or key is added; a missing
     FILE is created as a robot-name file named after it.
 
@@ -205,7 +208,7 @@ def set_(file: str, assignments: tuple[str, ...], dry_run: bool) -> None:
     from p2cfg import editing
     from p2cfg.text import safe
 
-    result = editing.set_values(file, list(assignments), dry_run=dry_run)
+    result = editing.set_values(file, list(assignments), dry_run=dry_run, force=force)
     app = get_app()
     if dry_run:
         click.echo(safe(result.diff(), keep_newlines=True), nl=False)

@@ -179,7 +179,7 @@ def show(diff_file: str | None, output: str) -> None:
 
 @robot.command()
 @click.argument("file", required=False, metavar="[FILE]")
-@click.option("--force", is_flag=True, help="Replace FILE if it exists.")
+@click.option("--force", is_flag=True, help="Replace FILE if it exists, even a read-only one.")
 @output_option
 @handle_errors
 def pull(file: str | None, force: bool, output: str) -> None:

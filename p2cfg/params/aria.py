@@ -779,25 +779,22 @@ class Converted:
 
 
 def _write_target(target: Path, data: bytes, *, force: bool) -> str:
-    from p2cfg.params.io import atomic_write
+    """Write ``data`` to ``target`` unless an identical file is there; refuse a different one."""
+    from p2cfg.fileio import update_text
 
-    if target.is_symlink():
-        raise ParamFileError("refusing to write through a symbolic link", path=str(target))
-    if target.exists():
-        try:
-            same = target.read_bytes() == data
-        except OSError as exc:
-            raise ParamFileError(f"cannot read: {exc.strerror or exc}", path=str(target)) from exc
-        if same:
-            return "unchanged"
-        if not force:
-            raise ParamFileError(
-                "exists and differs; not overwritten",
-                path=str(target),
-                hint="use --force to replace it",
-            )
-    atomic_write(target, data)
-    return "written"
+    wanted = data.decode("utf-8", "surrogateescape")
+    status = ["written"]
+
+    def transform(current: str | None) -> str:
+        if current == wanted:
+            status[0] = "unchanged"
+        elif current is not None and not force:
+            raise ParamFileError("exists and differs; not overwritten", path=str(target),
+                                 hint="use --force to replace it")
+        return wanted
+
+    update_text(target, transform, force=force)
+    return status[0]
 
 
 def _check_dir(to_dir: str | os.PathLike[str]) -> Path:

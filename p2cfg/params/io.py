@@ -89,7 +89,7 @@ def load_param_file(path: str | os.PathLike[str]) -> dict[str, Any]:
 
 
 def atomic_write(path: str | os.PathLike[str], data: bytes) -> None:
-    """Write ``data`` to ``path`` atomically (see :func:`p2cfg.yamlio.atomic_write`)."""
-    from p2cfg.yamlio import atomic_write as _atomic_write
+    """Write ``data`` to ``path`` atomically: :func:`p2cfg.fileio.write_text`."""
+    from p2cfg.fileio import write_text
 
-    _atomic_write(path, data)
+    write_text(path, data)

@@ -254,7 +254,7 @@ def test_aria_import_refuses_to_write_through_symlink(tmp_path: Path) -> None:
     victim = tmp_path / "victim.txt"
     victim.write_text("precious\n")
     (out_dir / "Rover.yaml").symlink_to(victim)
-    check({"exit": 1, "says": "symbolic link"}, invoke(["aria", "import", str(src), "--to", str(out_dir)]))
+    check({"exit": 2, "says": "symbolic link"}, invoke(["aria", "import", str(src), "--to", str(out_dir)]))
     assert victim.read_text() == "precious\n"
 
 
@@ -280,5 +280,5 @@ def test_params_set_through_symlink(tmp_path: Path) -> None:
     link.symlink_to(real)
     code, out, err = invoke(["params", "set", str(link), "RobotRadius=261"])
     assert link.is_symlink(), "the symbolic link was replaced by a regular file"
-    assert code == 1 and "symbolic link" in err
+    assert code == 2 and "symbolic link" in err
     assert "261" not in real.read_text()
