@@ -1,0 +1,180 @@
+"""Renaming a robot: the name in its FLASH image and its parameter override file."""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from p2cfg.errors import ParamFileError, SettingError
+
+from .image import (
+    Image,
+    _comment,
+    _parse_image_text,
+    _parse_text,
+    image_from_data,
+    image_problems,
+    render_image,
+    safe_stem,
+    yaml_str,
+)
+
+#: bytes the controller holds for its name, NUL included
+NAME_BYTES = 20
+MAX_NAME = NAME_BYTES - 1
+
+
+def check_robot_name(name: str) -> str:
+    """A name the controller can hold: printable ASCII, 1..19 characters."""
+    if not name:
+        raise SettingError("the robot name is empty")
+    bad = [ch for ch in name if not " " <= ch <= "~"]
+    if bad:
+        from p2cfg.text import safe
+
+        raise SettingError(
+            f"the robot name {safe(name)!r} contains {safe(bad[0])!r}: only printable ASCII "
+            "characters are allowed"
+        )
+    if len(name) > MAX_NAME:
+        raise SettingError(
+            f"the robot name {name!r} is {len(name)} characters long; the controller holds at "
+            f"most {MAX_NAME} ({NAME_BYTES} bytes with the NUL)"
+        )
+    if name != name.strip():
+        raise SettingError(f"the robot name {name!r} has leading or trailing spaces")
+    return name
+
+
+def _params_stem(name: str) -> str:
+    try:
+        from p2cfg.params.names import check_name
+    except ImportError:  # pragma: no cover - the params package is part of p2cfg
+        if safe_stem(name, fallback="") != name:
+            raise SettingError(f"the robot name {name!r} cannot be used as a file name") from None
+        return name
+    return check_name(name)
+
+
+@dataclass
+class RenameResult:
+    old: str | None
+    new: str
+    image: str
+    params_old: str | None = None
+    params_new: str = ""
+    params_action: str = ""  # renamed | created | updated | kept
+    messages: list[str] = field(default_factory=list)
+
+
+def _override_text(new: str, old_text: str | None) -> str:
+    if old_text is None:
+        return f"# p2cfg robot parameters: {_comment(new)} (robot name)\nkind: robot-name\nname: {yaml_str(new)}\n"
+    lines = old_text.splitlines(keepends=True)
+    out = []
+    done = False
+    for line in lines:
+        if not done and re.match(r"^name\s*:", line):
+            out.append(f"name: {yaml_str(new)}\n")
+            done = True
+        elif line.startswith("# p2cfg robot parameters:") and not out:
+            out.append(f"# p2cfg robot parameters: {_comment(new)} (robot name)\n")
+        else:
+            out.append(line)
+    if not done:
+        raise ParamFileError("has no top-level 'name:' line to change")
+    return "".join(out)
+
+
+def rename(image_path: str | os.PathLike[str], new: str, params_dir: str | os.PathLike[str],
+           *, force: bool = False) -> RenameResult:
+    """Set the name in a FLASH image and rename (or create) the robot's override file.
+
+    The override file is ``<params dir>/<name>.yaml`` (``kind: robot-name``).  The
+    new override file is written first, then the image, then the old override file
+    is removed, so a failure leaves the old pair consistent.  The image is read,
+    changed and written under its write lock (:func:`p2cfg.fileio.update_text`);
+    ``force`` replaces an existing override file for ``new`` and a read-only image.
+    """
+    from p2cfg.fileio import check_writable, update_text
+
+    check_robot_name(new)
+    _params_stem(new)
+    pdir = Path(params_dir)
+    results: list[RenameResult] = []
+
+    def transform(current: str | None) -> str:
+        if current is None:
+            raise ParamFileError("no such file", path=str(image_path))
+        check_writable(image_path, force=force)  # before the override file is touched
+        image = image_from_data(_parse_image_text(current, str(image_path)), str(image_path))
+        results.append(_rename_override(image, new, pdir, str(image_path), force=force))
+        return _renamed_image_text(image, new)
+
+    try:
+        update_text(image_path, transform, force=force)
+    except ParamFileError:
+        if results and results[-1].params_action in ("created", "renamed"):
+            with contextlib.suppress(OSError):
+                os.unlink(results[-1].params_new)
+        raise
+    result = results[-1]
+    if result.params_old is not None:
+        try:
+            os.unlink(result.params_old)
+        except OSError as exc:
+            result.messages.append(f"could not remove {result.params_old}: {exc}")
+    return result
+
+
+def _renamed_image_text(image: Image, new: str) -> str:
+    values = dict(image.values)
+    values["Name"] = new
+    identity = dict(image.identity)
+    identity["name"] = new
+    text = render_image(values, identity=identity, source=image.source or None,
+                        comment=image.comment)
+    problems = image_problems(_parse_text(text))
+    if problems:  # pragma: no cover - defensive: the name was checked
+        raise SettingError(f"the renamed image would not validate: {problems[0]}")
+    return text
+
+
+def _rename_override(image: Image, new: str, pdir: Path, image_path: str, *,
+                     force: bool) -> RenameResult:
+    """Write the override file for ``new`` (renamed from the old name's, or a new one)."""
+    from p2cfg.fileio import write_text
+    from p2cfg.params.names import safe_join
+
+    old = image.name
+    new_path = safe_join(pdir, _params_stem(new) + ".yaml")
+    old_path = None
+    if old is not None and old != new:
+        try:
+            candidate = safe_join(pdir, _params_stem(old) + ".yaml")
+        except (SettingError, ParamFileError, ValueError):
+            candidate = None  # the old name could not name a file: nothing to rename
+        if candidate is not None and candidate.is_file():
+            old_path = candidate
+    result = RenameResult(old, new, image_path, str(old_path) if old_path else None, str(new_path))
+    if old_path is not None:
+        old_text = old_path.read_text(encoding="utf-8")
+        if os.path.lexists(new_path) and not force:
+            raise ParamFileError(
+                "already exists; not replacing it with the renamed override file",
+                path=str(new_path),
+                hint=f"merge it with {old_path} by hand, or give --force",
+            )
+        write_text(new_path, _override_text(new, old_text), force=force)
+        result.params_action = "renamed"
+    elif new_path.exists():
+        result.params_action = "kept"
+    else:
+        if not pdir.is_dir():
+            raise ParamFileError("the params directory does not exist", path=str(pdir))
+        write_text(new_path, _override_text(new, None), new_only=True)
+        result.params_action = "created"
+    return result
