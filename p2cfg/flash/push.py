@@ -8,7 +8,7 @@ from typing import Any
 
 from p2cfg.errors import LinkError, ParamFileError, RefusedCommand, SchemaError, SettingError
 
-from .fields import IMAGE_KIND, FieldSpec, Value, field_specs
+from .fields import IMAGE_KIND, FieldSpec, Value, _safe_range_problems, field_specs
 from .image import Image, _read_doc, image_from_data
 
 WORKING_NOTE = (
@@ -198,14 +198,8 @@ def _range_problems(spec: FieldSpec, value: Any, live: dict[str, Value]) -> list
         return []
     if isinstance(value, bool) or not isinstance(value, int):
         return [f"{spec.name}: {value!r} is not an integer"]
-    out = []
-    lo = spec.push_minimum if spec.push_minimum is not None else spec.minimum
-    hi = spec.push_maximum if spec.push_maximum is not None else spec.maximum
+    out = _safe_range_problems(spec, value)
     unit = f" {spec.unit}" if spec.unit else ""
-    if lo is not None and value < lo:
-        out.append(f"{spec.name}: {value}{unit} is below the minimum p2cfg pushes ({lo})")
-    if hi is not None and value > hi:
-        out.append(f"{spec.name}: {value}{unit} is above the maximum of {hi}")
     if spec.top and spec.top in live:
         top = int(live[spec.top])
         if value > top:
