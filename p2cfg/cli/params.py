@@ -254,3 +254,74 @@ def diff(a: str, b: str, exit_code: bool, output: str) -> None:
                 click.echo(f"~ {safe(k)}: {safe(_value_text(x))} -> {safe(_value_text(y))}")
     if exit_code and changes:
         sys.exit(1)
+
+
+@params.command("plot")
+@click.argument("files", nargs=-1, required=True, type=click.Path(dir_okay=False), metavar="FILE...")
+@click.option("--compare", multiple=True, type=click.Path(dir_okay=False), metavar="FILE",
+              help="A second robot to overlay in another colour; repeat it to layer several files.")
+@click.option("--svg", "svg_path", type=click.Path(dir_okay=False), default=None, metavar="PATH",
+              help="Write the drawing to PATH (atomically) instead of stdout.")
+@click.option("--check", is_flag=True,
+              help="Report geometric oddities with file:line (hints: the exit code stays 0).")
+@click.option("--force", is_flag=True, help="Replace PATH even when it is read-only.")
+@output_option
+@handle_errors
+def plot(files: tuple[str, ...], compare: tuple[str, ...], svg_path: str | None, check: bool,
+         force: bool, output: str) -> None:
+    """Draw the robot the files describe: a top view, to scale, front up (SVG).
+
+    FILE... are layered as ARIA layers them (a type file, then name files):
+    the footprint (RobotWidth, RobotLength front/rear, RobotRadius dashed),
+    each SonarUnit as a numbered beam, bumpers, IRUnits and each laser with
+    its field of view (dashed when LaserAutoConnect is false).  Hover an
+    element in a browser to see its values and the file:line they came from.
+
+    With --check, print oddities instead of the drawing: a sonar inside the
+    footprint facing inward, two sonars at one position and heading, a laser
+    outside the footprint by more than its own size, SonarNum or IRNum not
+    matching the entries.
+
+    \b
+    Examples:
+      p2cfg params plot params/p3dx-sh.yaml --svg p3dx-sh.svg
+      p2cfg params plot params/p3dx-sh.yaml my/Rover.yaml > rover.svg
+      p2cfg params plot params/p3dx-sh.yaml --compare params/p3at-sh.yaml --svg cmp.svg
+      p2cfg params plot --check params/powerbot.yaml
+      p2cfg params plot --check params/*.yaml -o json
+    """
+    from p2cfg.errors import P2cfgError
+
+    try:
+        _plot(files, compare, svg_path, check, force, output)
+    except P2cfgError as exc:
+        if output != "json":
+            raise
+        echo_json({"ok": False, "error": {"message": str(exc), "hint": exc.hint or None,
+                                          "exit_code": exc.exit_code}})
+        sys.exit(exc.exit_code)
+
+
+def _plot(files: tuple[str, ...], compare: tuple[str, ...], svg_path: str | None, check: bool,
+          force: bool, output: str) -> None:
+    from p2cfg.params.plot import plot as draw
+    from p2cfg.text import safe
+
+    result = draw([_read(f) for f in files], [_read(f) for f in compare], svg_path=svg_path, force=force,
+                  with_checks=check)
+    app = get_app()
+    for note in result.notes:
+        app.info(f"note: {safe(note)}")
+    if svg_path is not None:
+        app.info(f"wrote {safe(svg_path)}")
+    if output == "json":
+        echo_json(_jsonable({"ok": True, "robots": result.summary(), "written": result.written,
+                             "warnings": [f.to_dict() for f in result.findings] if check else None,
+                             "svg": result.svg if svg_path is None and not check else None}))
+    elif check:
+        for finding in result.findings:
+            click.echo(safe(str(finding)))
+        if not result.findings:
+            click.echo("no geometric oddities found")
+    elif svg_path is None:
+        click.echo(result.svg, nl=False)

@@ -215,7 +215,8 @@ def _read(path: Path, fmt: str, *, name: str | None) -> tuple[dict[str, Any], li
     return res.data, res.warnings, res.keys_before_section
 
 
-def _generic_defaults() -> dict[str, Any]:
+def generic_defaults() -> dict[str, Any]:
+    """Every key's default (ARIA's built-in value, from the schema), as a robot-type file."""
     from p2cfg.params.model import load_schema
 
     schema = load_schema(KIND_TYPE)
@@ -351,7 +352,7 @@ def lookup(
                 f"ARIA uses the built-in defaults of {dstem} for subclass {sub!r}; there is no {sub}.p"
             )
     else:
-        defaults = _generic_defaults()
+        defaults = generic_defaults()
         defaults_src = "generic"
         if known:
             warnings.append(

@@ -1,0 +1,540 @@
+"""A top-view drawing of what the parameter files say: geometry, SVG, and hints.
+
+* :func:`geometry` takes the parsed files of one robot (a type file, then name
+  files, layered as ARIA applies them: :func:`p2cfg.params.model.merge`) and
+  extracts the footprint, sonars, IRs, bumpers and lasers, each value with the
+  file and line it came from.
+* :func:`render_svg` draws one or two of them (pure: text in, text out), to
+  scale in millimetres, the robot's front up.  Every drawn thing is one element
+  with a class (``footprint``, ``sonar``, ``laser``, ``bumper``, ``ir``) and a
+  ``<title>`` with its values.
+* :func:`check` returns geometric oddities as :class:`Finding` (file:line).
+
+ARIA's conventions (robot frame, millimetres and degrees): x forward, y left,
+headings counter-clockwise from x.  ``RobotLengthFront``/``Rear`` of 0 mean
+half of ``RobotLength``.  Bumper segments are placed as ARIA's ``ArBumpers``
+places them: ``NumFrontBumpers`` equal parts of a 135 degree arc on
+``RobotRadius`` around the front (the rear ones around the back).  A laser's
+field of view is ``LaserStartDegrees``..``LaserEndDegrees`` or, when those are
+blank, its driver's default (``LASER_FOV``); ``LaserFlipped`` mirrors it.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from p2cfg.text import safe
+from p2cfg.yamlio import YamlDoc, YPath
+
+GENERAL = "General settings"
+SONAR = "Sonar parameters"
+IR = "IR parameters"
+ACCESSORIES = "Accessories the robot has"
+
+#: default (start, end) degrees of ARIA's laser drivers, by family (:func:`laser_family`), when
+#: LaserStartDegrees/EndDegrees are blank (ArLMS2xx: the "180" degrees choice; ArLMS1XX:
+#: LMS1xx and every TiM 270, LMS5xx 190; ArUrg 240; ArUrg_2_0 360; ArS3Series/ArSZSeries 270)
+LASER_FOV: dict[str, tuple[float, float]] = {
+    "lms2xx": (-90.0, 90.0), "lms1xx": (-135.0, 135.0), "lms5xx": (-95.0, 95.0), "tim": (-135.0, 135.0),
+    "urg": (-120.0, 120.0), "urg2.0": (-180.0, 180.0), "s3series": (-135.0, 135.0),
+    "szseries": (-135.0, 135.0),
+}
+#: LMS2xx "LaserDegreesChoice" values (ArLMS2xx: 180 or 100 degrees, centred)
+LMS2XX_CHOICES = {"180": 180.0, "100": 100.0}
+#: approximate housing size (mm, the larger horizontal side) by laser family: the drawn
+#: body, and how far ``--check`` lets a laser stick out of the footprint
+LASER_SIZE: dict[str, float] = {"lms2xx": 155.0, "lms1xx": 105.0, "lms5xx": 160.0, "tim": 60.0,
+                                "urg": 50.0, "s3series": 105.0, "szseries": 105.0}
+DEFAULT_LASER_SIZE = 100.0
+#: ArBumpers' default arc covered by a bump ring (degrees)
+BUMPER_ARC = 135.0
+
+
+@dataclass(frozen=True)
+class Where:
+    """The file and 1-based line a value came from (``line`` 0: a built-in default)."""
+
+    file: str
+    line: int
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}" if self.line else f"{self.file} (default)"
+
+
+@dataclass(frozen=True)
+class Sonar:
+    index: int
+    x: float
+    y: float
+    th: float
+    where: Where
+
+
+@dataclass(frozen=True)
+class Infrared:
+    index: int
+    x: float
+    y: float
+    ir_type: Any
+    cycles: Any
+    where: Where
+
+
+@dataclass(frozen=True)
+class Laser:
+    section: str
+    number: int
+    laser_type: str
+    x: float
+    y: float
+    th: float
+    start: float
+    end: float
+    flipped: bool
+    autoconnect: bool
+    where: Where
+
+    @property
+    def size(self) -> float:
+        return laser_size(self.laser_type)
+
+
+@dataclass
+class Geometry:
+    """What one robot's effective parameters say about its shape and sensors."""
+
+    robot_class: str
+    subclass: str
+    files: list[str]
+    width: float
+    length: float
+    front: float
+    rear: float
+    radius: float
+    sonars: list[Sonar] = field(default_factory=list)
+    sonar_num: int = 0
+    irs: list[Infrared] = field(default_factory=list)
+    ir_num: int = 0
+    front_bumpers: int = 0
+    rear_bumpers: int = 0
+    lasers: list[Laser] = field(default_factory=list)
+    #: where each scalar came from: ``(section, key) -> Where``
+    origin: dict[tuple[str, str], Where] = field(default_factory=dict)
+    #: values that could not be drawn (not numbers), as notes
+    notes: list[str] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One geometric oddity: a hint, not an error."""
+
+    file: str
+    line: int
+    code: str
+    message: str
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"file": self.file, "line": self.line, "code": self.code, "message": self.message}
+
+    def __str__(self) -> str:
+        where = f"{self.file}:{self.line}" if self.line else self.file
+        return f"{where}: warning: {self.message}"
+
+
+def laser_family(laser_type: str) -> str:
+    """``tim3XX``, ``tim510``, ``tim551`` ... -> ``tim``; other LaserType values lower-cased."""
+    kind = laser_type.lower()
+    return "tim" if kind.startswith("tim") else kind
+
+
+def laser_size(laser_type: str) -> float:
+    family = laser_family(laser_type)
+    return LASER_SIZE.get("urg" if family.startswith("urg") else family, DEFAULT_LASER_SIZE)
+
+
+# -- where values come from -----------------------------------------------------------
+
+
+def _line(doc: YamlDoc, path: YPath) -> int:
+    node = doc.node(path)
+    return node.start_mark.line + 1 if node is not None else 0
+
+
+def _entry_pos(doc: YamlDoc, section: str, key: str, index: int) -> int | None:
+    sec = doc.data.get(section) if isinstance(doc.data, dict) else None
+    units = sec.get(key) if isinstance(sec, dict) else None
+    if not isinstance(units, list):
+        return None
+    for pos, unit in enumerate(units):
+        if isinstance(unit, dict) and unit.get("index") == index:
+            return pos
+    return None
+
+
+def where_key(docs: Sequence[YamlDoc], section: str, key: str) -> Where:
+    """The last file (and line) that sets ``section.key``; the first file when none does."""
+    for doc in reversed(docs):
+        line = _line(doc, (section, key))
+        if line:
+            return Where(doc.source, line)
+    return Where(docs[0].source if docs else "<defaults>", 0)
+
+
+def where_entry(docs: Sequence[YamlDoc], section: str, key: str, index: int) -> Where:
+    """The last file (and line) with a ``key`` list entry numbered ``index``."""
+    for doc in reversed(docs):
+        pos = _entry_pos(doc, section, key, index)
+        if pos is not None:
+            return Where(doc.source, _line(doc, (section, key, pos)))
+    return where_key(docs, section, key)
+
+
+# -- extraction ------------------------------------------------------------------------
+
+
+def _number(value: Any) -> float | None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    return float(value) if math.isfinite(value) else None
+
+
+class _Reader:
+    """Values of the merged data, with a note for each one that is not usable."""
+
+    def __init__(self, data: dict[str, Any], docs: Sequence[YamlDoc]) -> None:
+        self.data = data
+        self.docs = docs
+        self.notes: list[str] = []
+        self.origin: dict[tuple[str, str], Where] = {}
+
+    def section(self, name: str) -> dict[str, Any]:
+        sec = self.data.get(name)
+        return sec if isinstance(sec, dict) else {}
+
+    def raw(self, section: str, key: str) -> Any:
+        self.origin[(section, key)] = where_key(self.docs, section, key)
+        return self.section(section).get(key)
+
+    def num(self, section: str, key: str, default: float) -> float:
+        value = self.raw(section, key)
+        got = _number(value)
+        if got is None:
+            if value is not None:
+                self.notes.append(f"{where_key(self.docs, section, key)}: {section}.{key}: "
+                                  f"{safe(repr(value))} is not a number; drawn as {default:g}")
+            return default
+        return got
+
+    def text(self, section: str, key: str) -> str:
+        value = self.raw(section, key)
+        return value if isinstance(value, str) else ""
+
+    def flag(self, section: str, key: str) -> bool:
+        return self.raw(section, key) is True
+
+
+def geometry(docs: Sequence[YamlDoc], data: dict[str, Any]) -> Geometry:
+    """The geometry in ``data``, the merged parameters of ``docs`` (in layering order)."""
+    r = _Reader(data, docs)
+    length = r.num(GENERAL, "RobotLength", 500.0)
+    front = r.num(GENERAL, "RobotLengthFront", 0.0) or length / 2
+    rear = r.num(GENERAL, "RobotLengthRear", 0.0) or length / 2
+    geo = Geometry(
+        robot_class=r.text(GENERAL, "Class"),
+        subclass=r.text(GENERAL, "Subclass"),
+        files=[doc.source for doc in docs],
+        width=r.num(GENERAL, "RobotWidth", 400.0),
+        length=length,
+        front=front,
+        rear=rear,
+        radius=r.num(GENERAL, "RobotRadius", 250.0),
+        sonar_num=int(r.num(SONAR, "SonarNum", 0.0)),
+        ir_num=int(r.num(IR, "IRNum", 0.0)),
+    )
+    geo.sonars = [Sonar(i, x, y, th, where_entry(docs, SONAR, "SonarUnit", i))
+                  for i, x, y, th in _units(r, SONAR, "SonarUnit", ("x", "y", "th"))]
+    geo.irs = _irs(r, docs)
+    if r.flag(ACCESSORIES, "FrontBumpers"):
+        geo.front_bumpers = max(0, int(r.num(ACCESSORIES, "NumFrontBumpers", 0.0)))
+    if r.flag(ACCESSORIES, "RearBumpers"):
+        geo.rear_bumpers = max(0, int(r.num(ACCESSORIES, "NumRearBumpers", 0.0)))
+    geo.lasers = [laser for name, number in laser_sections(data)
+                  if (laser := _laser(r, name, number)) is not None]
+    geo.origin = r.origin
+    geo.notes = r.notes
+    return geo
+
+
+def _units(r: _Reader, section: str, key: str, fields: tuple[str, ...]) -> list[tuple[Any, ...]]:
+    """``(index, *fields)`` of each list entry whose fields are all numbers."""
+    out = []
+    units = r.section(section).get(key)
+    for unit in units if isinstance(units, list) else ():
+        if not isinstance(unit, dict) or not isinstance(unit.get("index"), int):
+            continue
+        values = [_number(unit.get(f)) for f in fields]
+        if any(v is None for v in values):
+            where = where_entry(r.docs, section, key, unit["index"])
+            r.notes.append(f"{where}: {section}.{key}[{unit['index']}]: not drawn: "
+                           f"{'/'.join(fields)} must be numbers")
+            continue
+        out.append((unit["index"], *values))
+    return out
+
+
+def _irs(r: _Reader, docs: Sequence[YamlDoc]) -> list[Infrared]:
+    units = {u.get("index"): u for u in r.section(IR).get("IRUnit") or () if isinstance(u, dict)}
+    return [Infrared(i, x, y, units[i].get("irType"), units[i].get("persistenceCycles"),
+                     where_entry(docs, IR, "IRUnit", i))
+            for i, x, y in _units(r, IR, "IRUnit", ("x", "y"))]
+
+
+_LASER_SECTION = re.compile(r"\ALaser (?:(\d+) )?parameters\Z")
+
+
+def laser_sections(data: dict[str, Any]) -> list[tuple[str, int]]:
+    """``(section, number)`` of every laser section, in number order."""
+    found = []
+    for name, body in data.items():
+        m = _LASER_SECTION.match(name) if isinstance(body, dict) else None
+        if m:
+            found.append((name, int(m.group(1) or 1)))
+    return sorted(found, key=lambda item: item[1])
+
+
+def _degrees(r: _Reader, section: str, key: str) -> float | None:
+    text = r.text(section, key).strip()
+    if not text:
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value):
+        r.notes.append(f"{where_key(r.docs, section, key)}: {section}.{key}: {safe(text)!r} "
+                       "is not a number of degrees; the driver's default is drawn")
+        return None
+    return value
+
+
+def default_fov(laser_type: str, degrees_choice: str) -> tuple[float, float]:
+    family = laser_family(laser_type)
+    if family == "lms2xx" and degrees_choice in LMS2XX_CHOICES:
+        half = LMS2XX_CHOICES[degrees_choice] / 2
+        return -half, half
+    return LASER_FOV.get(family, (-90.0, 90.0))
+
+
+def _laser(r: _Reader, section: str, number: int) -> Laser | None:
+    laser_type = r.text(section, "LaserType")
+    autoconnect = r.flag(section, "LaserAutoConnect")
+    if not laser_type and not autoconnect:
+        return None
+    start, end = default_fov(laser_type, r.text(section, "LaserDegreesChoice").strip())
+    given_start = _degrees(r, section, "LaserStartDegrees")
+    given_end = _degrees(r, section, "LaserEndDegrees")
+    start = start if given_start is None else given_start
+    end = end if given_end is None else given_end
+    flipped = r.flag(section, "LaserFlipped")
+    if flipped:
+        start, end = -end, -start
+    return Laser(section, number, laser_type, r.num(section, "LaserX", 0.0), r.num(section, "LaserY", 0.0),
+                 r.num(section, "LaserTh", 0.0), start, end, flipped, autoconnect,
+                 where_key(r.docs, section, "LaserX"))
+
+
+# -- checks ------------------------------------------------------------------------------
+
+
+def inside_footprint(geo: Geometry, x: float, y: float) -> bool:
+    return -geo.rear < x < geo.front and abs(y) < geo.width / 2
+
+
+def outside_distance(geo: Geometry, x: float, y: float) -> float:
+    """How far (mm) the point is outside the footprint rectangle (0 inside)."""
+    dx = max(-geo.rear - x, 0.0, x - geo.front)
+    dy = max(-geo.width / 2 - y, 0.0, y - geo.width / 2)
+    return math.hypot(dx, dy)
+
+
+def check(geo: Geometry) -> list[Finding]:
+    """Geometric oddities of one robot, in file order."""
+    findings = _inward_sonars(geo) + _duplicate_sonars(geo) + _far_lasers(geo)
+    findings += _count_mismatch(geo, SONAR, "SonarNum", "SonarUnit", geo.sonar_num,
+                                [s.index for s in geo.sonars])
+    findings += _count_mismatch(geo, IR, "IRNum", "IRUnit", geo.ir_num, [i.index for i in geo.irs])
+    findings += _length_mismatch(geo)
+    order = {name: n for n, name in enumerate(geo.files)}
+    return sorted(findings, key=lambda f: (order.get(f.file, len(order)), f.line, f.code))
+
+
+def _inward_sonars(geo: Geometry) -> list[Finding]:
+    out = []
+    for s in geo.sonars:
+        facing = math.cos(math.radians(s.th)) * s.x + math.sin(math.radians(s.th)) * s.y
+        if (s.x or s.y) and inside_footprint(geo, s.x, s.y) and facing < 0:
+            out.append(Finding(s.where.file, s.where.line, "sonar-inward",
+                               f"SonarUnit[{s.index}] at x={s.x:g} y={s.y:g} is inside the footprint and "
+                               f"faces inward (th={s.th:g}); check the sign of th, x or y"))
+    return out
+
+
+def _duplicate_sonars(geo: Geometry) -> list[Finding]:
+    seen: dict[tuple[float, float, float], Sonar] = {}
+    out = []
+    for s in geo.sonars:
+        pose = (s.x, s.y, s.th % 360.0)
+        first = seen.setdefault(pose, s)
+        if first is not s:
+            out.append(Finding(s.where.file, s.where.line, "sonar-duplicate",
+                               f"SonarUnit[{s.index}] has the same position and heading as "
+                               f"SonarUnit[{first.index}] (x={s.x:g} y={s.y:g} th={s.th:g})"))
+    return out
+
+
+def _far_lasers(geo: Geometry) -> list[Finding]:
+    out = []
+    for laser in geo.lasers:
+        off = outside_distance(geo, laser.x, laser.y)
+        if off > laser.size:
+            out.append(Finding(laser.where.file, laser.where.line, "laser-outside",
+                               f"{laser.section}: the laser at x={laser.x:g} y={laser.y:g} is {off:.0f} mm "
+                               f"outside the footprint, more than its own size ({laser.size:g} mm); "
+                               "check LaserX/LaserY and RobotLength/RobotWidth"))
+    return out
+
+
+def _count_mismatch(geo: Geometry, section: str, num_key: str, list_key: str, num: int,
+                    indexes: list[int]) -> list[Finding]:
+    have = set(indexes)
+    missing = [i for i in range(num) if i not in have]
+    beyond = sorted(i for i in have if i >= num or i < 0)
+    if not missing and not beyond:
+        return []
+    where = geo.origin.get((section, num_key)) or Where(geo.files[0] if geo.files else "", 0)
+    default = "" if where.line else " (not set: ARIA's default)"
+    entries = "entry" if len(have) == 1 else "entries"
+    parts = [f"{num_key} is {num}{default} but there {'is' if len(have) == 1 else 'are'} {len(have)} "
+             f"{list_key} {entries}"]
+    if missing:
+        parts.append(f"no entry for {_list(missing)} (ARIA puts those at 0,0 heading 0)")
+    if beyond:
+        slots = f"slots 0..{num - 1} only" if num > 0 else "no slots"
+        parts.append(f"{_list(beyond)} not used (ARIA makes {slots})")
+    return [Finding(where.file, where.line, f"{list_key.lower()}-count", "; ".join(parts))]
+
+
+def _list(numbers: list[int]) -> str:
+    shown = ", ".join(str(n) for n in numbers[:8])
+    return shown + (f" and {len(numbers) - 8} more" if len(numbers) > 8 else "")
+
+
+def _length_mismatch(geo: Geometry) -> list[Finding]:
+    given = [geo.origin.get((GENERAL, k)) for k in ("RobotLengthFront", "RobotLengthRear")]
+    if abs(geo.front + geo.rear - geo.length) < 0.5:
+        return []
+    where = given[0] or Where(geo.files[0] if geo.files else "", 0)
+    return [Finding(where.file, where.line, "length-mismatch",
+                    f"RobotLengthFront + RobotLengthRear is {geo.front + geo.rear:g} mm but "
+                    f"RobotLength is {geo.length:g} mm; the drawing uses front and rear")]
+
+
+# -- one call for the command line ---------------------------------------------------------
+
+
+@dataclass
+class PlotResult:
+    geometries: list[Geometry]
+    findings: list[Finding]
+    svg: str
+    #: the path the SVG was written to (None: not written)
+    written: str | None = None
+    notes: list[str] = field(default_factory=list)
+
+    def summary(self) -> list[dict[str, Any]]:
+        return [{"class": g.robot_class, "subclass": g.subclass, "files": g.files,
+                 "width": g.width, "length": g.front + g.rear, "radius": g.radius,
+                 "sonars": len(g.sonars), "irs": len(g.irs), "lasers": len(g.lasers),
+                 "bumpers": g.front_bumpers + g.rear_bumpers} for g in self.geometries]
+
+
+def effective(docs: Sequence[YamlDoc]) -> tuple[dict[str, Any], list[str]]:
+    """The parameters ARIA ends up with: built-in defaults, then each file in order."""
+    from p2cfg.params.lookup import generic_defaults
+    from p2cfg.params.model import merge
+
+    data = generic_defaults()
+    notes: list[str] = []
+    for doc in docs:
+        if isinstance(doc.data, dict):
+            data, more = merge(data, doc.data)
+            notes += more
+    return data, notes
+
+
+def robots_of(docs: Sequence[YamlDoc]) -> list[list[YamlDoc]]:
+    """Files grouped into robots: each robot-type file starts one, the files after it layer on it."""
+    robots: list[list[YamlDoc]] = []
+    for doc in docs:
+        if doc.kind == "robot-type" or not robots:
+            robots.append([])
+        robots[-1].append(doc)
+    return robots
+
+
+def plot(files: Sequence[YamlDoc], compare: Sequence[YamlDoc] = (), *, svg_path: str | None = None,
+         force: bool = False, with_checks: bool = False) -> PlotResult:
+    """Draw the robot ``files`` describe (and ``compare``, overlaid), check them when asked.
+
+    The SVG is written to ``svg_path`` when given.  Without ``with_checks`` exactly one robot
+    may come from ``files`` (a type file, then name files); checks take any number.
+    """
+    from p2cfg.errors import SettingError
+    from p2cfg.params.plotsvg import render_svg
+
+    robots = robots_of(files) + ([list(compare)] if compare else [])
+    drawing = svg_path is not None or not with_checks
+    if drawing and len(robots) - bool(compare) > 1:
+        raise SettingError(f"{len(robots) - bool(compare)} robot-type files given: a drawing shows one robot "
+                           "(a type file, then name files)",
+                           hint="use --compare FILE to overlay a second robot; --check takes many")
+    geos, notes = [], []
+    for docs in robots:
+        data, more = effective(docs)
+        geo = geometry(docs, data)
+        geos.append(geo)
+        notes += more + geo.notes
+    findings = [f for g in geos for f in check(g)] if with_checks else []
+    result = PlotResult(geos, findings, render_svg(geos) if drawing else "", notes=notes)
+    if svg_path is not None:
+        write_output(svg_path, result.svg, force=force)
+        result.written = svg_path
+    return result
+
+
+def write_output(path: str, text: str, *, force: bool) -> None:
+    """Write ``text`` atomically; refuse a non-regular file, and a read-only one unless ``force``."""
+    import os
+    import stat
+
+    from p2cfg.errors import ParamFileError
+    from p2cfg.yamlio import atomic_write
+
+    try:
+        st = os.lstat(path)
+    except FileNotFoundError:
+        st = None
+    except OSError as exc:
+        raise ParamFileError(f"cannot write: {exc.strerror or exc}", path=path) from exc
+    if st is not None and not stat.S_ISREG(st.st_mode) and not stat.S_ISLNK(st.st_mode):
+        raise ParamFileError("is not a regular file; not overwritten", path=path,
+                             hint="give the path of a .svg file to write")
+    if st is not None and stat.S_ISREG(st.st_mode) and not force and (
+            not os.access(path, os.W_OK) or not st.st_mode & 0o222):
+        raise ParamFileError("is read-only; not overwritten", path=path,
+                             hint="use --force to replace it, or write somewhere else")
+    atomic_write(path, text)

@@ -1,0 +1,275 @@
+"""p2cfg params plot: the SVG drawing, --check hints, --compare, and writing the file."""
+
+from __future__ import annotations
+
+import json
+import os
+import stat
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+import yaml
+from click.testing import CliRunner
+
+from p2cfg.cli import cli
+from p2cfg.params.plot import LASER_FOV, default_fov, plot
+from p2cfg.params.plotsvg import nice_length
+from p2cfg.yamlio import read_yaml
+
+REPO = Path(__file__).resolve().parents[2]
+SHIPPED = REPO / "params"
+DATA = REPO / "tests" / "data" / "plot"
+SVG = "{http://www.w3.org/2000/svg}"
+TYPES = sorted(p.name for p in SHIPPED.glob("*.yaml"))
+
+#: the README's picture and the command that makes it (run from the repository root)
+DOCS_PICTURE = REPO / "docs" / "peoplebot-sh-lms1xx.svg"
+DOCS_COMMAND = ["params", "plot", "params/peoplebot-sh-lms1xx.yaml", "--svg", "docs/peoplebot-sh-lms1xx.svg"]
+
+
+def run(*args: str):
+    return CliRunner().invoke(cli, list(args), catch_exceptions=False)
+
+
+def classed(root: ET.Element, name: str) -> list[ET.Element]:
+    return [e for e in root.iter() if name in (e.get("class") or "").split()]
+
+
+def title_of(element: ET.Element) -> str:
+    found = element.find(f"{SVG}title")
+    assert found is not None and found.text
+    return found.text
+
+
+def draw(*names: str, compare: tuple[str, ...] = ()) -> ET.Element:
+    docs = [read_yaml(SHIPPED / n if (SHIPPED / n).exists() else DATA / n) for n in names]
+    other = [read_yaml(SHIPPED / n) for n in compare]
+    return ET.fromstring(plot(docs, other).svg.encode())
+
+
+def test_all_types_are_counted():
+    assert len(TYPES) == 48
+
+
+@pytest.mark.parametrize("name", TYPES)
+def test_every_shipped_type_plots(name):
+    data = yaml.safe_load((SHIPPED / name).read_text())
+    general = data["General settings"]
+    root = draw(name)
+    assert root.tag == f"{SVG}svg"
+    units = data["Sonar parameters"].get("SonarUnit", [])
+    sonars = classed(root, "sonar")
+    assert len(sonars) == len(units)
+    assert sorted(int(s.get("data-index")) for s in sonars) == sorted(u["index"] for u in units)
+    (footprint,) = classed(root, "footprint")
+    rect = footprint.find(f"{SVG}rect")
+    assert rect is not None
+    front = general["RobotLengthFront"] or general["RobotLength"] / 2
+    rear = general["RobotLengthRear"] or general["RobotLength"] / 2
+    assert float(rect.get("width")) == pytest.approx(general["RobotWidth"])
+    assert float(rect.get("height")) == pytest.approx(front + rear)
+    assert float(rect.get("y")) == pytest.approx(-front)  # the front is up
+    assert len(classed(root, "ir")) == len(data["IR parameters"].get("IRUnit", []))
+    bumpers = data["Accessories the robot has"]
+    expected = (bumpers["NumFrontBumpers"] if bumpers["FrontBumpers"] else 0) + (
+        bumpers["NumRearBumpers"] if bumpers["RearBumpers"] else 0)
+    assert len(classed(root, "bumper")) == expected
+    connected = [e for e in classed(root, "laser") if e.get("data-autoconnect") == "true"]
+    if "-lms" in name:
+        assert connected, "an -lms type has a connected laser"
+    for element in classed(root, "sonar") + classed(root, "laser") + classed(root, "bumper"):
+        assert title_of(element)
+
+
+def test_sonar_drawn_where_the_file_says():
+    root = draw("p3dx-sh.yaml")
+    sonar = next(s for s in classed(root, "sonar") if s.get("data-index") == "0")
+    assert title_of(sonar) == f"SonarUnit[0]: x=69 y=136 th=90 ({SHIPPED}/p3dx-sh.yaml:62)"
+    line = sonar.find(f"{SVG}line")
+    assert line is not None
+    # robot frame -> drawing: X = -y, Y = -x; th=90 points left, so the beam goes to smaller X
+    assert (float(line.get("x1")), float(line.get("y1"))) == (-136.0, -69.0)
+    assert float(line.get("x2")) < -136.0 and float(line.get("y2")) == pytest.approx(-69.0)
+
+
+def test_laser_field_of_view_and_title():
+    root = draw("p3dx-sh-lms1xx.yaml")
+    (laser,) = classed(root, "laser")
+    assert "LaserType=lms1XX x=55 y=0 th=0 field of view -135..135 deg" in title_of(laser)
+    assert default_fov("lms2xx", "100") == (-50.0, 50.0)
+    assert default_fov("LMS5XX", "") == LASER_FOV["lms5xx"] == (-95.0, 95.0)
+
+
+def test_layering_a_name_file_moves_what_it_sets():
+    root = draw("good-type.yaml", "Rover.yaml")
+    sonar = next(s for s in classed(root, "sonar") if s.get("data-index") == "1")
+    assert title_of(sonar).startswith("SonarUnit[1]: x=100 y=-100 th=150 (")
+    assert title_of(sonar).endswith("tests/data/plot/Rover.yaml:6)")
+
+
+def test_compare_overlays_two_robots_in_two_colours():
+    root = draw("p3dx-sh.yaml", compare=("p3at-sh.yaml",))
+    robots = classed(root, "robot")
+    assert [r.get("data-robot") for r in robots] == ["A", "B"]
+    colours = {r.find(f"{SVG}g/{SVG}rect").get("stroke") for r in robots}  # type: ignore[union-attr]
+    assert len(colours) == 2
+    widths = [float(classed(r, "footprint")[0].get("data-width")) for r in robots]
+    assert widths == [425.0, 505.0]
+    assert len(classed(root, "sonar")) == 32
+
+
+def test_hostile_strings_are_escaped(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text('kind: robot-type\nGeneral settings:\n  Class: "<script>&\\"\'</script>"\n'
+                   '  Subclass: "x\\u0007y\\x1b[31m"\nLaser parameters:\n  LaserType: "<b>"\n'
+                   "  LaserAutoConnect: true\n")
+    svg = plot([read_yaml(bad)]).svg
+    root = ET.fromstring(svg.encode())  # parses: everything is escaped
+    assert "<script>" not in svg and "\x1b" not in svg and "\x07" not in svg
+    assert "&lt;script&gt;&amp;&quot;&#39;&lt;/script&gt;" in svg
+    assert title_of(classed(root, "laser")[0]).startswith("Laser parameters: LaserType=<b> ")
+
+
+def test_values_that_are_not_numbers_are_noted_not_fatal(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("kind: robot-type\nGeneral settings:\n  RobotWidth: wide\n  RobotRadius: .inf\n"
+                   "Sonar parameters:\n  SonarNum: 1\n  SonarUnit:\n    - {index: 0, x: a, \"y\": 0, th: 0}\n"
+                   "Laser parameters:\n  LaserType: lms2xx\n  LaserStartDegrees: left\n")
+    result = plot([read_yaml(bad)])
+    assert result.notes == [
+        f"{bad}:3: General settings.RobotWidth: 'wide' is not a number; drawn as 400",
+        f"{bad}:4: General settings.RobotRadius: inf is not a number; drawn as 250",
+        f"{bad}:8: Sonar parameters.SonarUnit[0]: not drawn: x/y/th must be numbers",
+        f"{bad}:11: Laser parameters.LaserStartDegrees: 'left' is not a number of degrees; "
+        "the driver's default is drawn",
+    ]
+    root = ET.fromstring(result.svg.encode())
+    assert classed(root, "sonar") == []
+
+
+def test_nice_scale_lengths():
+    assert [nice_length(s) for s in (600, 1000, 2400, 5000, 3)] == [100, 200, 500, 1000, 1]
+
+
+# -- --check ------------------------------------------------------------------------------
+
+
+def test_check_reports_each_oddity_with_file_and_line(monkeypatch):
+    monkeypatch.chdir(REPO)
+    r = run("params", "plot", "--check", "tests/data/plot/odd-type.yaml")
+    assert r.exit_code == 0
+    f = "tests/data/plot/odd-type.yaml"
+    assert r.stdout.splitlines() == [
+        f"{f}:12: warning: SonarNum is 5 but there are 4 SonarUnit entries; no entry for 4 "
+        "(ARIA puts those at 0,0 heading 0)",
+        f"{f}:15: warning: SonarUnit[1] at x=150 y=-100 is inside the footprint and faces inward (th=90); "
+        "check the sign of th, x or y",
+        f"{f}:17: warning: SonarUnit[3] has the same position and heading as SonarUnit[2] (x=190 y=0 th=360)",
+        f"{f}:21: warning: Laser parameters: the laser at x=400 y=0 is 200 mm outside the footprint, "
+        "more than its own size (105 mm); check LaserX/LaserY and RobotLength/RobotWidth",
+    ]
+
+
+def test_check_clean_file_and_name_file_layered(monkeypatch):
+    monkeypatch.chdir(REPO)
+    r = run("params", "plot", "--check", "tests/data/plot/good-type.yaml")
+    assert (r.exit_code, r.stdout) == (0, "no geometric oddities found\n")
+    r = run("params", "plot", "--check", "tests/data/plot/good-type.yaml", "tests/data/plot/Rover.yaml")
+    assert r.exit_code == 0
+    assert r.stdout == ("tests/data/plot/Rover.yaml:6: warning: SonarUnit[1] at x=100 y=-100 is inside the "
+                        "footprint and faces inward (th=150); check the sign of th, x or y\n")
+
+
+def test_check_json_and_many_type_files(monkeypatch):
+    monkeypatch.chdir(REPO)
+    r = run("params", "plot", "--check", "-o", "json", "params/powerbot.yaml", "params/p3dx-sh.yaml",
+            "tests/data/plot/good-type.yaml")
+    assert r.exit_code == 0
+    doc = json.loads(r.stdout)
+    assert doc["ok"] is True and doc["svg"] is None and doc["written"] is None
+    assert [rb["subclass"] for rb in doc["robots"]] == ["powerbot", "p3dx-sh", "good-type"]
+    first = doc["warnings"][0]
+    assert first == {"file": "params/powerbot.yaml", "line": 60, "code": "sonarunit-count",
+                     "message": "SonarNum is 32 but there are 31 SonarUnit entries; no entry for 31 "
+                                "(ARIA puts those at 0,0 heading 0)"}
+    assert {w["file"] for w in doc["warnings"]} == {"params/powerbot.yaml"}
+
+
+def test_check_shipped_types_only_flags_known_oddities():
+    """The shipped files' only hints: PowerBot's placeholder sonars (0,0,-180) and its SonarNum."""
+    codes = set()
+    for name in TYPES:
+        result = plot([read_yaml(SHIPPED / name)], with_checks=True)
+        for finding in result.findings:
+            codes.add(finding.code)
+            assert name.startswith("powerbot"), str(finding)
+    assert codes == {"sonar-duplicate", "sonarunit-count"}
+
+
+# -- the command: output, writing, refusals -------------------------------------------------
+
+
+def test_svg_to_stdout_and_json(monkeypatch):
+    monkeypatch.chdir(REPO)
+    r = run("params", "plot", "params/p3dx-sh.yaml")
+    assert r.exit_code == 0 and r.stdout.startswith('<?xml version="1.0" encoding="UTF-8"?>\n<svg ')
+    ET.fromstring(r.stdout.encode())
+    r = run("params", "plot", "params/p3dx-sh.yaml", "-o", "json")
+    doc = json.loads(r.stdout)
+    assert doc["robots"][0]["sonars"] == 16 and doc["svg"].startswith("<?xml")
+
+
+def test_writes_the_file_atomically(tmp_path):
+    out = tmp_path / "robot.svg"
+    out.write_text("old")
+    r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(out))
+    assert r.exit_code == 0 and r.stdout == ""
+    assert out.read_text().startswith("<?xml") and os.listdir(tmp_path) == ["robot.svg"]
+
+
+def test_refuses_read_only_unless_forced(tmp_path):
+    out = tmp_path / "robot.svg"
+    out.write_text("keep me")
+    out.chmod(0o444)
+    r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(out))
+    assert r.exit_code == 1 and "is read-only; not overwritten" in r.stderr
+    assert out.read_text() == "keep me"
+    r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(out), "--force")
+    assert r.exit_code == 0 and out.read_text().startswith("<?xml")
+    assert stat.S_IMODE(out.stat().st_mode) == 0o444
+
+
+def test_refuses_a_fifo_and_fails_in_json(tmp_path):
+    fifo = tmp_path / "pipe.svg"
+    os.mkfifo(fifo)
+    r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(fifo), "-o", "json")
+    assert r.exit_code == 1
+    doc = json.loads(r.stdout)
+    assert doc["ok"] is False and "is not a regular file; not overwritten" in doc["error"]["message"]
+    assert stat.S_ISFIFO(fifo.stat().st_mode)
+
+
+def test_two_type_files_are_two_robots_not_one_drawing():
+    r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), str(SHIPPED / "p3at-sh.yaml"))
+    assert r.exit_code == 1
+    assert "2 robot-type files given: a drawing shows one robot" in r.stderr
+    assert "--compare" in r.stderr
+
+
+def test_unreadable_file_is_a_clear_error(tmp_path):
+    r = run("params", "plot", str(tmp_path / "missing.yaml"))
+    assert r.exit_code == 1 and "cannot read" in r.stderr and "Traceback" not in r.stderr
+
+
+# -- the README's picture ---------------------------------------------------------------------
+
+
+def test_docs_picture_is_current(monkeypatch, tmp_path):
+    """docs/peoplebot-sh-lms1xx.svg is what the command the README shows makes today."""
+    monkeypatch.chdir(REPO)
+    assert "p2cfg " + " ".join(DOCS_COMMAND) in (REPO / "README.md").read_text()
+    fresh = tmp_path / "fresh.svg"
+    r = run(*DOCS_COMMAND[:-1], str(fresh))
+    assert r.exit_code == 0
+    assert DOCS_PICTURE.read_text() == fresh.read_text(), "regenerate it: p2cfg " + " ".join(DOCS_COMMAND)
