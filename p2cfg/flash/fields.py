@@ -148,3 +148,41 @@ def image_problems(data: Any) -> list[str]:
 def iter_fields(names: Iterable[str]) -> list[FieldSpec]:
     specs = field_specs()
     return [specs[n] for n in names if n in specs]
+
+
+def safe_range(spec: FieldSpec) -> tuple[int | None, int | None]:
+    """The working values p2cfg sends for a field: the schema's push range, else its range.
+
+    The one table of safe ranges: ``robot push`` and the change-working-value
+    commands of ``command`` and ``console`` are all checked against it.
+    """
+    lo = spec.push_minimum if spec.push_minimum is not None else spec.minimum
+    hi = spec.push_maximum if spec.push_maximum is not None else spec.maximum
+    return lo, hi
+
+
+def _safe_range_problems(spec: FieldSpec, value: int) -> list[str]:
+    lo, hi = safe_range(spec)
+    unit = f" {spec.unit}" if spec.unit else ""
+    out = []
+    if lo is not None and value < lo:
+        out.append(f"{spec.name}: {value}{unit} is below the minimum p2cfg sends ({lo})")
+    if hi is not None and value > hi:
+        out.append(f"{spec.name}: {value}{unit} is above the maximum of {hi}")
+    return out
+
+
+def working_value_problems(number: int, arg: int) -> list[str]:
+    """Why command ``number`` with integer ``arg`` would set a working value out of its safe range.
+
+    The field it sets is found through the schema's ``x-command``/``x-arg``
+    (SETA +N sets TransAccel, SETA -N TransDecel); commands that set no
+    CONFIG field give no problems.
+    """
+    specs = [s for s in field_specs().values() if s.settable and s.command == number]
+    if not specs:
+        return []
+    spec = next((s for s in specs if s.arg == "negative"), None) if arg < 0 else None
+    if spec is None:
+        spec = next((s for s in specs if s.arg != "negative"), specs[0])
+    return _safe_range_problems(spec, -arg if spec.arg == "negative" else arg)
