@@ -290,20 +290,6 @@ def plot(files: tuple[str, ...], compare: tuple[str, ...], svg_path: str | None,
       p2cfg params plot --check params/powerbot.yaml
       p2cfg params plot --check params/*.yaml -o json
     """
-    from p2cfg.errors import P2cfgError
-
-    try:
-        _plot(files, compare, svg_path, check, force, output)
-    except P2cfgError as exc:
-        if output != "json":
-            raise
-        echo_json({"ok": False, "error": {"message": str(exc), "hint": exc.hint or None,
-                                          "exit_code": exc.exit_code}})
-        sys.exit(exc.exit_code)
-
-
-def _plot(files: tuple[str, ...], compare: tuple[str, ...], svg_path: str | None, check: bool,
-          force: bool, output: str) -> None:
     from p2cfg.params.plot import plot as draw
     from p2cfg.text import safe
 

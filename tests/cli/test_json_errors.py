@@ -66,6 +66,7 @@ def _failing(command: str, tmp: Path, image: Path) -> tuple[list[str], int, str]
                        "setting-error"),
         "params diff": (["params", "diff", str(bad), str(tmp / "missing.yaml")], 1,
                         "param-file-error"),
+        "params plot": (["params", "plot", str(tmp / "missing.yaml")], 1, "param-file-error"),
         "validate": (["validate", str(bad)], 1, "invalid"),
         "aria import": (["aria", "import", str(garbage), "--to", str(tmp)], 1, "param-file-error"),
         "aria export": (["aria", "export", str(tmp / "missing.yaml"), "--to", str(tmp)], 1,

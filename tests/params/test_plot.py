@@ -247,6 +247,7 @@ def test_refuses_a_fifo_and_fails_in_json(tmp_path):
     assert r.exit_code == 1
     doc = json.loads(r.stdout)
     assert doc["ok"] is False and "is not a regular file; not overwritten" in doc["error"]["message"]
+    assert doc["error"]["exit"] == 1
     assert stat.S_ISFIFO(fifo.stat().st_mode)
 
 
