@@ -4,7 +4,14 @@ from __future__ import annotations
 
 import click
 
-from p2cfg.cli._context import echo_json, get_app, handle_errors, outcome, output_option
+from p2cfg.cli._context import (
+    echo_json,
+    error_document,
+    get_app,
+    handle_errors,
+    outcome,
+    output_option,
+)
 
 
 @click.group()
@@ -33,7 +40,8 @@ def _run(convert, files: tuple[str, ...], to: str, output: str, **kwargs) -> Non
             failures += 1
             last_error = exc
             if output == "json":
-                done.append({"source": f, "error": str(exc)})
+                done.append({"source": f, "error": error_document(
+                    exc.code, safe(str(exc)), exc.exit_code, safe(exc.hint))["error"]})
             else:
                 click.echo(f"p2cfg: error: {safe(str(exc))}", err=True)
                 if exc.hint:

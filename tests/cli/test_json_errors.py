@@ -141,3 +141,13 @@ def test_pull_to_stdout_with_json_is_a_usage_error() -> None:
     r = CliRunner().invoke(cli, ["--port", SIM, "robot", "pull", "-", "-o", "json"])
     assert r.exit_code == 2
     assert _one_document(r.stdout)["error"]["code"] == "usage"
+
+
+def test_each_failed_file_of_aria_import_has_the_same_error_object(tmp_path: Path) -> None:
+    garbage = tmp_path / "garbage.p"
+    garbage.write_bytes(b"\x00\xff" * 20)
+    r = CliRunner().invoke(cli, ["aria", "import", str(garbage), "--to", str(tmp_path), "-o", "json"])
+    doc = _one_document(r.stdout)
+    (entry,) = doc["files"]
+    assert set(entry["error"]) - {"hint"} == {"code", "message", "exit"}
+    assert entry["error"]["code"] == doc["error"]["code"] == "param-file-error"
