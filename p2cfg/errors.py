@@ -14,6 +14,7 @@ Exit codes (documented in the README):
 * 2 usage error (click's own)
 * 3 robot unreachable: the port could not be opened, the handshake failed,
   or the robot stopped answering
+* 130 interrupted (Ctrl-C)
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ EXIT_OK = 0
 EXIT_FAILED = 1
 EXIT_USAGE = 2
 EXIT_UNREACHABLE = 3
+EXIT_INTERRUPTED = 130
 
 
 class P2cfgError(Exception):
@@ -84,6 +86,12 @@ class LinkTimeout(LinkError, TimeoutError):
 
 class ConnectionLost(LinkError):
     """The robot or the transport went away in the middle of a session."""
+
+
+class Interrupted(LinkError):
+    """The user stopped the run (Ctrl-C): links are closed, CLOSE sent where connected."""
+
+    exit_code = EXIT_INTERRUPTED
 
 
 # -- files, schemas, settings ---------------------------------------------------

@@ -26,6 +26,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "name": ("p2cfg.cli.name", "name", "Print or set the robot's name."),
     "command": ("p2cfg.cli.command", "command", "Send one client command to the robot."),
     "console": ("p2cfg.cli.console", "console", "Interactive console on an open robot connection."),
+    "fleet": ("p2cfg.cli.fleet", "fleet", "Inventory, back up, audit and push every robot of a lab at once."),
     "sim": ("p2cfg.cli.sim", "sim", "Serve simulated P2OS robots on TCP or a pseudo-terminal."),
     "demo": ("p2cfg.cli.demo", "demo", "Walk through the main job against an embedded simulated robot."),
 }

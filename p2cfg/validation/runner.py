@@ -81,6 +81,16 @@ def robot_name_of(doc: YamlDoc, kind: str | None, path: str) -> tuple[str | None
 _VALUE_PROBLEMS = frozenset(["ambiguous-scalar", "tag"])
 
 
+def _fleet_problems(doc: YamlDoc) -> list[Problem]:
+    from p2cfg.fleet.model import fleet_problems
+
+    return fleet_problems(doc)
+
+
+#: checks a kind needs beyond its schema (what JSON Schema cannot say)
+KIND_CHECKS = {"fleet": _fleet_problems}
+
+
 def check_doc(doc: YamlDoc, schema: Schema | None = None, schema_dir: Path | None = None) -> list[Problem]:
     """Every problem of one parsed document: YAML-level ones, then schema ones."""
     from p2cfg.validation.messages import schema_problems
@@ -139,6 +149,8 @@ def check_file(path: str, schema: Schema | None = None, schema_dir: Path | None 
         return FileResult(path, [Problem(1, 1, (), "unreadable", exc.bare_message)])
     problems = check_doc(doc, schema, schema_dir)
     kind = doc.kind if schema is None or isinstance(doc.data, dict) else None
+    if schema is None and kind in KIND_CHECKS:
+        problems = sorted(problems + KIND_CHECKS[kind](doc), key=lambda p: (p.line, p.column))
     name, pos = (None, (1, 1))
     if kind in KINDS_WITH_NAMES:
         name, pos = robot_name_of(doc, kind, path)

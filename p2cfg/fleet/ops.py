@@ -1,0 +1,758 @@
+"""Fleet operations: status, pull, audit and push of every robot at once, and init.
+
+Every operation runs the single-robot machinery (:mod:`p2cfg.link` for the
+handshake, :mod:`p2cfg.flash` for images, differences and pushes,
+:mod:`p2cfg.params.lookup` and the validation runner for parameter files) once
+per robot, concurrently (:func:`p2cfg.fleet.run.run_all`), and returns a
+:class:`FleetResult`: one typed result per robot, in the fleet file's order.
+Per-robot failures are results, never exceptions; only a broken fleet file
+raises.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Generic, TypeVar
+
+from p2cfg.errors import (
+    EXIT_FAILED,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    EXIT_UNREACHABLE,
+    Interrupted,
+    LinkError,
+    LinkTimeout,
+    P2cfgError,
+)
+from p2cfg.fleet.model import DEFAULT_JOBS, Fleet, FleetRobot
+from p2cfg.fleet.run import ProgressFn, StopClock, run_all
+
+# robot states shared by every operation
+OK = "ok"
+UNREACHABLE = "unreachable"
+DIFFERENT = "different"  # another robot than the fleet file names answered
+SIMULATOR = "simulator"  # a simulator answered where a robot was expected
+INTERRUPTED = "interrupted"
+NOT_STARTED = "not-started"
+INVALID = "invalid"  # a file (image, parameters) is missing or does not validate
+DRIFT = "drift"  # audit: CONFIG differs from the image
+# pull
+WRITTEN = "written"
+UPDATED = "updated"
+UNCHANGED = "unchanged"
+PARTIAL = "partial"  # the robot sent fewer fields than the image has: kept
+# push
+VERIFIED = "verified"
+WOULD_SEND = "would-send"
+REFUSED = "refused"
+NOT_VERIFIED = "not-verified"
+LOST = "lost"
+
+OK_STATES = {
+    "status": (OK,),
+    "pull": (WRITTEN, UPDATED, UNCHANGED),
+    "audit": (OK,),
+    "push": (VERIFIED, UNCHANGED, WOULD_SEND),
+    "init": (OK, SIMULATOR),
+}
+#: states that make the whole run exit 3 (a robot could not be reached)
+UNREACHABLE_STATES = (UNREACHABLE,)
+
+
+@dataclass
+class Settings:
+    """The command line's link settings (a fleet file's own values win) and the concurrency."""
+
+    timeout: float = 5.0
+    baud_rates: list[int] | None = None
+    jobs: int = DEFAULT_JOBS
+    progress: ProgressFn | None = None
+
+
+# ---------------------------------------------------------------- results
+
+
+@dataclass
+class FileProblem:
+    """A problem of a file a robot depends on (its image, its parameter files)."""
+
+    path: str
+    line: int
+    column: int
+    message: str
+    key: str = ""
+    severity: str = "error"
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"file": self.path, "line": self.line, "column": self.column, "path": self.key,
+                "severity": self.severity, "message": self.message}
+
+
+@dataclass
+class RobotResult:
+    """What happened to one robot."""
+
+    robot: FleetRobot
+    state: str = NOT_STARTED
+    info: Any = None  # p2cfg.link.RobotInfo once the robot answered
+    #: why the robot is not the one expected (identity), or other messages
+    problems: list[str] = field(default_factory=list)
+    error: str = ""
+    hint: str = ""
+    seconds: float = 0.0
+
+    def as_dict(self) -> dict[str, Any]:
+        r = self.robot
+        actual = None
+        if self.info is not None:
+            ident = self.info.identity
+            actual = {"name": ident.name, "class": ident.robot_class, "subclass": ident.subclass,
+                      "serial": self.info.serial, "firmware": self.info.firmware,
+                      "simulator": self.info.simulator[0]}
+        return {
+            "name": r.name, "port": r.port, "state": self.state,
+            "expected": {"name": r.name, "class": r.robot_class, "subclass": r.subclass,
+                         "serial": r.serial, "simulator": r.simulator},
+            "actual": actual, "problems": list(self.problems),
+            "error": {"message": self.error, "hint": self.hint} if self.error else None,
+            "seconds": round(self.seconds, 3),
+        }
+
+
+@dataclass
+class AuditResult(RobotResult):
+    drift: list[Drift] = field(default_factory=list)
+    files: list[FileProblem] = field(default_factory=list)
+    image: str = ""
+    params_files: list[str] = field(default_factory=list)
+
+    def as_dict(self) -> dict[str, Any]:
+        out = super().as_dict()
+        out.update(image=self.image, drift=[d.as_dict() for d in self.drift],
+                   file_problems=[f.as_dict() for f in self.files], params_files=self.params_files)
+        return out
+
+
+@dataclass
+class PullResult(RobotResult):
+    image: str = ""
+    fields: int = 0
+    absent: list[str] = field(default_factory=list)
+
+    def as_dict(self) -> dict[str, Any]:
+        out = super().as_dict()
+        out.update(image=self.image, fields=self.fields, absent=self.absent)
+        return out
+
+
+@dataclass
+class PushResult(RobotResult):
+    image: str = ""
+    report: Any = None  # p2cfg.flash.PushReport when a plan was run
+
+    def as_dict(self) -> dict[str, Any]:
+        out = super().as_dict()
+        rep = self.report
+        out.update(image=self.image,
+                   sent=list(rep.sent) if rep is not None else [],
+                   counts=rep.counts() if rep is not None else {},
+                   fields=[s.as_dict() for s in rep.steps] if rep is not None else [])
+        return out
+
+
+@dataclass
+class Drift:
+    """One CONFIG field whose live value differs from the image, and where the image says it."""
+
+    name: str
+    live: Any
+    image: Any
+    unit: str | None
+    settable: bool
+    line: int
+    column: int
+    absent: bool = False
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"name": self.name, "live": self.live, "image": self.image, "unit": self.unit,
+                "settable": self.settable, "absent": self.absent, "line": self.line,
+                "column": self.column}
+
+
+RR = TypeVar("RR", bound=RobotResult)
+
+
+@dataclass
+class FleetResult(Generic[RR]):
+    command: str
+    fleet: str
+    robots: list[RR]
+    interrupted: bool = False
+    seconds: float = 0.0
+
+    def counts(self) -> dict[str, int]:
+        out: dict[str, int] = {}
+        for r in self.robots:
+            out[r.state] = out.get(r.state, 0) + 1
+        return out
+
+    @property
+    def ok(self) -> bool:
+        return not self.interrupted and all(r.state in OK_STATES[self.command] for r in self.robots)
+
+    def exit_code(self) -> int:
+        if self.interrupted:
+            return EXIT_INTERRUPTED
+        if any(r.state in UNREACHABLE_STATES for r in self.robots):
+            return EXIT_UNREACHABLE
+        return EXIT_OK if self.ok else EXIT_FAILED
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"command": f"fleet {self.command}", "fleet": self.fleet, "ok": self.ok,
+                "exit_code": self.exit_code(), "interrupted": self.interrupted,
+                "counts": self.counts(), "seconds": round(self.seconds, 3),
+                "robots": [r.as_dict() for r in self.robots]}
+
+
+# ---------------------------------------------------------------- shared steps
+
+
+@contextmanager
+def session(robot: FleetRobot, settings: Settings, clock: StopClock) -> Iterator[tuple[Any, Any, Any]]:
+    """A connected link to ``robot``, its RobotInfo and CONFIG; CLOSE on the way out."""
+    from p2cfg.flash import read_config
+    from p2cfg.link import Link
+
+    timeout = robot.timeout or settings.timeout
+    with Link(robot.port, baud_rates=robot.baud_rates(settings.baud_rates), timeout=timeout,
+              clock=clock) as link:
+        info = link.connect()
+        config = info.config
+        if config is None:
+            try:
+                config = read_config(link, min(timeout, 2.0))
+            except LinkTimeout as exc:
+                raise LinkTimeout(f"{exc}; the robot answered the handshake but sends no CONFIG "
+                                  "packet") from exc
+        yield link, info, config
+
+
+def identity_state(robot: FleetRobot, info: Any) -> tuple[str, list[str]]:
+    """OK, DIFFERENT or SIMULATOR for the robot that answered, and why."""
+    from p2cfg.text import safe
+
+    ident = info.identity
+    problems = []
+    if ident.name != robot.name:
+        problems.append(f"the robot on this port is {safe(ident.name)!r}, not {safe(robot.name)!r}")
+    if robot.robot_class is not None and ident.robot_class != robot.robot_class:
+        problems.append(f"class {safe(ident.robot_class)!r}, expected {safe(robot.robot_class)!r}")
+    if robot.subclass is not None and ident.subclass.lower() != robot.subclass.lower():
+        problems.append(f"subclass {safe(ident.subclass)!r}, expected {safe(robot.subclass)!r}")
+    if robot.serial is not None and info.serial != robot.serial:
+        problems.append(f"serial {safe(str(info.serial))!r}, expected {safe(robot.serial)!r}")
+    sim, why = info.simulator
+    if problems:
+        return DIFFERENT, problems
+    if sim and not robot.simulator:
+        return SIMULATOR, [f"a simulator answered where a robot was expected ({safe(why)}); "
+                           "say 'simulator: true' in the fleet file if that is intended"]
+    if robot.simulator and not sim:
+        return DIFFERENT, ["a real controller answered where the fleet file says simulator: true"]
+    return OK, []
+
+
+def _link_failed(res: RobotResult, exc: LinkError) -> None:
+    res.state = INTERRUPTED if isinstance(exc, Interrupted) else UNREACHABLE
+    res.error = str(exc)
+    res.hint = exc.hint
+
+
+def _run(command: str, fleet: Fleet | str, robots: list[FleetRobot], make: Any, work: Any,
+         settings: Settings) -> FleetResult[Any]:
+    import time
+
+    start = time.monotonic()
+    outcomes, interrupted = run_all(robots, work, jobs=settings.jobs, progress=settings.progress)
+    results = []
+    for robot, out in zip(robots, outcomes, strict=True):
+        res = out.result if out.result is not None else make(robot)
+        res.seconds = out.seconds
+        results.append(res)
+    where = str(fleet.path) if isinstance(fleet, Fleet) else fleet
+    return FleetResult(command, where, results, interrupted, time.monotonic() - start)
+
+
+# ---------------------------------------------------------------- status
+
+
+def _identify(settings: Settings, judge: Any) -> Any:
+    """A job that connects, keeps the RobotInfo and judges it with ``judge(robot, info)``."""
+
+    def work(robot: FleetRobot, clock: StopClock) -> RobotResult:
+        res = RobotResult(robot)
+        try:
+            with session(robot, settings, clock) as (_link, info, _config):
+                res.info = info
+        except LinkError as exc:
+            _link_failed(res, exc)
+            return res
+        res.state, res.problems = judge(robot, res.info)
+        return res
+
+    return work
+
+
+def status(fleet: Fleet, settings: Settings | None = None) -> FleetResult[RobotResult]:
+    """Identify every robot: is it there, and is it the one the fleet file names?"""
+    settings = settings or Settings()
+    return _run("status", fleet, fleet.robots, RobotResult, _identify(settings, identity_state),
+                settings)
+
+
+# ---------------------------------------------------------------- pull
+
+
+def _existing_image(path: Path) -> Any:
+    """The image at ``path``, None when there is none, False when it does not read as one."""
+    from p2cfg.flash import read_image
+
+    if not path.exists():
+        return None
+    try:
+        return read_image(path)
+    except P2cfgError:
+        return False
+
+
+def check_writable(path: Path, *, force: bool) -> None:
+    """Refuse a target that is not a regular file, or a read-only one unless ``force``."""
+    import os
+    import stat
+
+    from p2cfg.errors import ParamFileError
+
+    try:
+        st = os.lstat(path)
+    except FileNotFoundError:
+        return
+    except OSError as exc:
+        raise ParamFileError(f"cannot write: {exc.strerror or exc}", path=str(path)) from exc
+    if not stat.S_ISREG(st.st_mode):
+        raise ParamFileError("is not a regular file; not replacing it", path=str(path))
+    # the mode bits, not access(): root may write anything, but a read-only file says "keep me"
+    if not st.st_mode & 0o222 and not force:
+        raise ParamFileError("is read-only; not replacing it", path=str(path),
+                             hint="make it writable, or give --force")
+
+
+def write_file(path: Path, text: str, *, force: bool = False) -> None:
+    """Write ``text`` atomically to ``path`` (its directory is created if needed)."""
+    from p2cfg.errors import ParamFileError
+    from p2cfg.yamlio import atomic_write
+
+    check_writable(path, force=force)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ParamFileError(f"cannot create the directory: {exc.strerror or exc}",
+                             path=str(path.parent)) from exc
+    atomic_write(path, text)
+
+
+def _store_pull(res: PullResult, text: str, image: Any, *, force: bool) -> None:
+    """Write a pulled image unless it would lose fields or change nothing."""
+    from p2cfg.text import safe
+
+    path = res.robot.image
+    old = _existing_image(path)
+    if old:
+        lost = [n for n in old.values if n not in image.values]
+        if lost and not force:
+            res.state = PARTIAL
+            res.problems.append(
+                f"the robot sent no {', '.join(lost[:5])}{' ...' if len(lost) > 5 else ''} "
+                f"({len(lost)} fields the image has); the image was kept (--force replaces it)")
+            return
+        if old.values == image.values and old.identity == image.identity:
+            res.state = UNCHANGED
+            return
+    try:
+        write_file(path, text, force=force)
+    except P2cfgError as exc:
+        res.state = INVALID
+        res.error = safe(str(exc))
+        res.hint = exc.hint
+        return
+    res.state = UPDATED if old is not None else WRITTEN
+    if old is False:
+        res.problems.append("replaced an image that did not read as a valid FLASH image")
+
+
+def pull(fleet: Fleet, settings: Settings | None = None, *, force: bool = False,
+         date: str = "", tool: str = "p2cfg fleet pull") -> FleetResult[PullResult]:
+    """Back up every robot's CONFIG values to its image; never a partial or a wrong robot's."""
+    from p2cfg.flash import image_problems, pull_text
+    from p2cfg.yamlio import load_yaml
+
+    settings = settings or Settings()
+
+    def work(robot: FleetRobot, clock: StopClock) -> PullResult:
+        res = PullResult(robot, image=str(robot.image))
+        try:
+            with session(robot, settings, clock) as (_link, info, config):
+                res.info = info
+        except LinkError as exc:
+            _link_failed(res, exc)
+            return res
+        res.state, res.problems = identity_state(robot, info)
+        if res.state != OK:
+            res.problems.append("not written: the image is for another robot")
+            return res
+        text, image = pull_text(info, config, date=date, tool=tool)
+        res.fields, res.absent = len(image.values), image.absent
+        bad = image_problems(load_yaml(text).data)
+        if bad:
+            res.state = INVALID
+            res.problems = [f"the robot's values do not validate ({bad[0]}); not written"]
+            return res
+        _store_pull(res, text, image, force=force)
+        return res
+
+    return _run("pull", fleet, fleet.robots, PullResult, work, settings)
+
+
+# ---------------------------------------------------------------- push
+
+
+def push(fleet: Fleet, settings: Settings | None = None, *, only: tuple[str, ...] = (),
+         dry_run: bool = False, force: bool = False) -> FleetResult[PushResult]:
+    """Push each robot's image as working values, verified per robot (see ``robot push``)."""
+    settings = settings or Settings()
+    robots = fleet.select(only)
+
+    def work(robot: FleetRobot, clock: StopClock) -> PushResult:
+        from p2cfg.flash import read_wanted
+
+        res = PushResult(robot, image=str(robot.image))
+        try:
+            wanted = read_wanted(robot.image)
+        except P2cfgError as exc:
+            res.state, res.error, res.hint = INVALID, str(exc), exc.hint
+            return res
+        try:
+            with session(robot, settings, clock) as (link, info, config):
+                res.info = info
+                _push_session(res, link, dict(config.values), wanted, settings, dry_run, force)
+        except LinkError as exc:
+            _link_failed(res, exc)
+        if clock.stop.is_set() and res.state not in (VERIFIED, UNCHANGED, WOULD_SEND):
+            res.state = INTERRUPTED
+        return res
+
+    return _run("push", fleet, robots, PushResult, work, settings)
+
+
+def _push_session(res: PushResult, link: Any, live: dict[str, Any], wanted: Any,
+                  settings: Settings, dry_run: bool, force: bool) -> None:
+    from p2cfg.flash import plan_push, run_push
+    from p2cfg.text import safe
+
+    state, problems = identity_state(res.robot, res.info)
+    if state != OK:
+        res.state, res.problems = REFUSED, problems + ["nothing was sent"]
+        return
+    img_sub, live_sub = wanted.values.get("SubType"), live.get("SubType")
+    if (img_sub is not None and live_sub is not None and not force
+            and str(img_sub).lower() != str(live_sub).lower()):
+        res.state = REFUSED
+        res.problems = [f"the image is for a {safe(str(img_sub))!r} robot, this one is "
+                        f"{safe(str(live_sub))!r}; nothing was sent (--force pushes it anyway)"]
+        return
+    try:
+        plan = plan_push(wanted.values, live)
+    except P2cfgError as exc:
+        res.state, res.error, res.hint = REFUSED, str(exc), exc.hint
+        return
+    timeout = res.robot.timeout or settings.timeout
+    res.report = report = run_push(link, plan, readback_timeout=min(timeout, 2.0), dry_run=dry_run)
+    if report.error:
+        res.state, res.error = LOST, report.error
+    elif not report.ok:
+        res.state = NOT_VERIFIED
+    elif dry_run:
+        res.state = WOULD_SEND if plan.to_send else UNCHANGED
+    else:
+        res.state = VERIFIED if report.sent else UNCHANGED
+
+
+# ---------------------------------------------------------------- audit
+
+
+class _FileCache:
+    """Validation results of parameter files, shared by the robots of one audit."""
+
+    def __init__(self) -> None:
+        self.lock = threading.Lock()
+        self.results: dict[str, Any] = {}
+
+    def check(self, path: str) -> Any:
+        from p2cfg.validation.runner import check_file
+
+        with self.lock:
+            found = self.results.get(path)
+        if found is None:
+            found = check_file(path)
+            with self.lock:
+                self.results[path] = found
+        return found
+
+
+def _problems_of(path: str, problems: list[Any]) -> list[FileProblem]:
+    return [FileProblem(path, p.line, p.column, p.message, p.dotted, p.severity) for p in problems]
+
+
+def _audit_image(res: AuditResult) -> tuple[Any, Any]:
+    """The robot's image and its parsed document (for positions), or (None, None)."""
+    from p2cfg.flash import IMAGE_KIND, image_from_data
+    from p2cfg.text import safe
+    from p2cfg.validation.runner import check_doc
+    from p2cfg.yamlio import read_yaml
+
+    path = res.robot.image
+    where = str(path)
+    if not path.exists():
+        res.files.append(FileProblem(where, 1, 1, "no such image; 'p2cfg fleet pull' writes it"))
+        return None, None
+    try:
+        doc = read_yaml(path)
+    except P2cfgError as exc:
+        res.files.append(FileProblem(where, 1, 1, getattr(exc, "bare_message", str(exc))))
+        return None, None
+    problems = check_doc(doc)
+    res.files += _problems_of(where, problems)
+    if any(p.severity == "error" for p in problems):
+        return None, None
+    if doc.kind != IMAGE_KIND:
+        res.files.append(FileProblem(where, 1, 1, f"kind {safe(str(doc.kind))!r}, expected a FLASH "
+                                     f"image (kind: {IMAGE_KIND})"))
+        return None, None
+    image = image_from_data(doc.data, where)
+    if image.name is not None and image.name != res.robot.name:
+        line, col = doc.position(("flash", "Name")) if "Name" in image.values else (1, 1)
+        res.files.append(FileProblem(where, line, col, f"the image is for robot {safe(image.name)!r}, "
+                                     f"the fleet file names {safe(res.robot.name)!r}", "flash.Name"))
+    return image, doc
+
+
+def _audit_drift(res: AuditResult, live: dict[str, Any], image: Any, doc: Any) -> None:
+    from p2cfg.flash import differences
+
+    for d in differences(live, image.values):
+        line, col = doc.position(("flash", d.name))
+        res.drift.append(Drift(d.name, d.live, d.wanted, d.unit, d.settable, line, col, d.absent))
+
+
+def _ident_for_params(res: AuditResult, image: Any) -> tuple[str | None, str | None]:
+    """The class and subclass to look the parameter files up with: the robot's, else the image's."""
+    if res.info is not None and res.state not in (DIFFERENT,):
+        return res.info.identity.robot_class, res.info.identity.subclass
+    if image is not None and image.identity.get("subclass"):
+        return image.identity.get("class"), image.identity["subclass"]
+    return res.robot.robot_class, res.robot.subclass
+
+
+def _audit_params(res: AuditResult, image: Any, doc: Any, cache: _FileCache) -> None:
+    """The robot's parameter files, found as ARIA would, each valid; the name file agrees."""
+    from p2cfg.params.lookup import lookup
+    from p2cfg.resources import params_dir
+    from p2cfg.text import safe
+
+    pdir = params_dir(res.robot.params)
+    if not pdir.is_dir():
+        res.files.append(FileProblem(str(pdir), 1, 1, "the params directory does not exist"))
+        return
+    robot_class, subclass = _ident_for_params(res, image)
+    if not subclass:
+        res.problems.append("the robot's subclass is unknown (no answer, no image): its parameter "
+                            "files were not checked")
+        return
+    try:
+        found = lookup(robot_class, subclass, res.robot.name, pdir)
+    except P2cfgError as exc:
+        res.files.append(FileProblem(str(pdir), 1, 1, str(exc)))
+        return
+    where, name_pos = str(pdir), (1, 1)
+    if doc is not None:
+        where = str(res.robot.image)
+        name_pos = doc.position(("flash", "Name") if "Name" in image.values else ("identity", "name"))
+    for entry in found.files:
+        if entry.exists:
+            res.params_files.append(entry.path)
+        if entry.role == "name" and not entry.exists and res.robot.params is not None:
+            line, col = name_pos
+            res.files.append(FileProblem(
+                where, line, col, f"no name (override) file for robot {safe(res.robot.name)!r} in "
+                f"{safe(str(pdir))}; ARIA will use the type file alone (p2cfg name NEW --image FILE "
+                "--params-dir DIR creates one)", "name" if where != str(pdir) else "",
+                severity="warning"))
+        if not entry.exists or entry.format != "yaml":
+            continue
+        checked = cache.check(entry.path)
+        res.files += _problems_of(entry.path, checked.problems)
+        if entry.role == "name" and checked.robot_name not in (None, res.robot.name):
+            line, col = checked.name_pos
+            res.files.append(FileProblem(entry.path, line, col, f"the name file says "
+                                         f"{safe(checked.robot_name)!r}, the fleet file and image "
+                                         f"{safe(res.robot.name)!r}", "name"))
+
+
+def _audit_state(res: AuditResult) -> str:
+    if res.state in (UNREACHABLE, INTERRUPTED, DIFFERENT, SIMULATOR):
+        return res.state
+    if any(f.severity == "error" for f in res.files):
+        return INVALID
+    return DRIFT if res.drift else OK
+
+
+def audit(fleet: Fleet, settings: Settings | None = None) -> FleetResult[AuditResult]:
+    """Identity, CONFIG against the image key by key, parameter files, name file and image."""
+    settings = settings or Settings()
+    cache = _FileCache()
+
+    def work(robot: FleetRobot, clock: StopClock) -> AuditResult:
+        res = AuditResult(robot, image=str(robot.image))
+        image, doc = _audit_image(res)
+        try:
+            with session(robot, settings, clock) as (_link, info, config):
+                res.info = info
+            res.state, res.problems = identity_state(robot, info)
+            if image is not None and res.state != DIFFERENT:
+                _audit_drift(res, dict(config.values), image, doc)
+        except LinkError as exc:
+            _link_failed(res, exc)
+        _audit_params(res, image, doc, cache)
+        res.state = _audit_state(res)
+        return res
+
+    return _run("audit", fleet, fleet.robots, AuditResult, work, settings)
+
+
+# ---------------------------------------------------------------- init
+
+
+def expand_ports(ports: tuple[str, ...] | list[str], ranges: tuple[str, ...] | list[str]) -> list[str]:
+    """The ports given, then every port of each ``[socket://]HOST:P1-P2`` range, each once."""
+    import re
+
+    from p2cfg.errors import SettingError
+    from p2cfg.link import normalize_url
+    from p2cfg.text import safe
+
+    out = [normalize_url(p) for p in ports]
+    for spec in ranges:
+        m = re.fullmatch(r"(?:(socket|rfc2217)://)?(.+):(\d{1,5})-(\d{1,5})", spec)
+        if not m:
+            raise SettingError(f"{safe(spec)!r} is not a port range; write socket://HOST:P1-P2")
+        scheme, host, lo, hi = m.group(1) or "socket", m.group(2), int(m.group(3)), int(m.group(4))
+        if not 0 < lo <= hi <= 65535 or hi - lo >= 4096:
+            raise SettingError(f"{safe(spec)!r}: the range must be 1..65535, low to high, at most "
+                               "4096 ports")
+        out += [f"{scheme}://{host}:{p}" for p in range(lo, hi + 1)]
+    return list(dict.fromkeys(out))
+
+
+def discover(ports: list[str], settings: Settings | None = None) -> FleetResult[RobotResult]:
+    """Identify the robot on each port (for ``fleet init``)."""
+    settings = settings or Settings()
+    robots = [FleetRobot(name="", port=p, image=Path()) for p in ports]
+
+    def judge(robot: FleetRobot, info: Any) -> tuple[str, list[str]]:
+        return (SIMULATOR if info.simulator[0] else OK), []
+
+    return _run("init", "", robots, RobotResult, _identify(settings, judge), settings)
+
+
+@dataclass
+class InitResult:
+    path: str
+    found: FleetResult[RobotResult]
+    entries: list[Any] = field(default_factory=list)
+    written: bool = False
+    problems: list[str] = field(default_factory=list)
+
+    def exit_code(self) -> int:
+        if self.found.interrupted:
+            return EXIT_INTERRUPTED
+        if any(r.state in UNREACHABLE_STATES for r in self.found.robots):
+            return EXIT_UNREACHABLE
+        return EXIT_FAILED if self.problems or not self.written else EXIT_OK
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"command": "fleet init", "fleet": self.path, "ok": self.exit_code() == EXIT_OK,
+                "exit_code": self.exit_code(), "written": self.written,
+                "interrupted": self.found.interrupted, "problems": list(self.problems),
+                "robots": [r.as_dict() for r in self.found.robots]}
+
+
+def _relative(path: str, base: Path) -> str:
+    """``path`` (as the user gave it, relative to the working directory) relative to ``base``."""
+    import os
+
+    try:
+        return Path(os.path.relpath(os.path.abspath(path), os.path.abspath(base))).as_posix()
+    except ValueError:  # another drive (Windows)
+        return os.path.abspath(path)
+
+
+def init(out: str, found: FleetResult[RobotResult], *, images: str | None = None,
+         params: str | None = None, force: bool = False) -> InitResult:
+    """Write the fleet file for the robots :func:`discover` found (none written on a name clash)."""
+    import os
+
+    from p2cfg.errors import ParamFileError
+    from p2cfg.flash import check_robot_name, default_image_name
+    from p2cfg.fleet.model import DEFAULT_IMAGES, Entry, render_fleet
+    from p2cfg.text import safe
+    from p2cfg.validation.runner import check_doc
+    from p2cfg.yamlio import load_yaml
+
+    base = Path(out).parent
+    result = InitResult(out, found)
+    if os.path.lexists(out) and not force:
+        raise ParamFileError("already exists; not overwriting it", path=out,
+                             hint="give --force to replace it, or another file name")
+    image_dir = _relative(images, base) if images else DEFAULT_IMAGES
+    seen: dict[str, str] = {}
+    for res in found.robots:
+        if res.info is None:
+            continue
+        ident = res.info.identity
+        try:
+            check_robot_name(ident.name)
+        except P2cfgError as exc:
+            result.problems.append(f"{safe(res.robot.port)}: {safe(str(exc))}; a fleet file cannot "
+                                   "name this robot")
+            continue
+        if ident.name in seen:
+            result.problems.append(f"two robots call themselves {safe(ident.name)!r} ({safe(seen[ident.name])} "
+                                   f"and {safe(res.robot.port)}); give one another name first")
+            continue
+        seen[ident.name] = res.robot.port
+        result.entries.append(Entry(
+            ident.name, res.robot.port, f"{image_dir}/{default_image_name(ident.name)}",
+            ident.robot_class, ident.subclass, res.info.serial, res.info.simulator[0]))
+    if result.problems or not result.entries or found.interrupted:
+        return result
+    text = render_fleet(result.entries, params=_relative(params, base) if params else None)
+    bad = [p for p in check_doc(load_yaml(text, out)) if p.severity == "error"]
+    if bad:  # pragma: no cover - defensive: names and ports were checked
+        result.problems.append(f"the fleet file would not validate: {bad[0].message}")
+        return result
+    write_file(Path(out), text, force=force)
+    result.written = True
+    return result
