@@ -39,6 +39,30 @@ def _imports() -> tuple[Any, Any]:
     return matrix, yaml
 
 
+def _fleet_matrix() -> Any:
+    _imports()
+    from tests.reliability import fleet_matrix
+
+    return fleet_matrix
+
+
+def fleet_section(table: str | None = None) -> str:
+    fm = _fleet_matrix()
+    legend = (
+        "Each cell runs `python -m p2cfg --timeout 3 fleet COMMAND fleet.yaml -o json` on a fleet of "
+        "two simulated robots, `Healthy` and `Faulty` (the row's fault, or another robot answering "
+        "on its port), whose images a fault-free `fleet pull` wrote (for `fleet push`, with "
+        f"{fm.PUSH_FIELD} changed to {fm.PUSH_VALUE}).  A cell gives the faulty robot's state and the "
+        "run's exit code.  In every cell: exactly one JSON document on stdout, no traceback, the "
+        "healthy robot as on a fault-free run (" + ", ".join(
+            f"`{c}` {s}" for c, s in fm.HEALTHY.items()) + "), the whole run (start-up not "
+        f"counted) within one robot's --timeout + {fm.SLACK:g} s, a pull that wrote nothing "
+        "changed no image, a push changed no image."
+    )
+    return "\n".join(["### Fleet rows: one faulty robot next to a healthy one", "", legend, "",
+                      table if table is not None else fm.render_table()])
+
+
 def missing_commands() -> dict[str, str]:
     matrix, _ = _imports()
     out = {}
@@ -142,7 +166,7 @@ def bugs_section() -> str:
     return "\n".join(lines)
 
 
-def deterministic(table: str) -> str:
+def deterministic(table: str, fleet_table: str | None = None) -> str:
     matrix, _ = _imports()
     legend = (
         "Each cell runs `python -m p2cfg --port 'sim://p3dx-sh?name=Matrix&pace=0&fault=FAULT' "
@@ -175,6 +199,8 @@ def deterministic(table: str) -> str:
         "pseudo-terminal `p2cfg sim --pty` (none, baud:38400 with auto and with 9600, garbage:0.3 "
         "pull), in-process through CliRunner with a check that no simulator thread or port is left "
         "open, and a check that no child process is left running.",
+        "",
+        fleet_section(fleet_table),
         "",
         bugs_section(),
         "",
@@ -220,6 +246,7 @@ def run_matrix() -> tuple[str, str]:
                 unexpected[cell] = "UNEXPECTED: passes now (remove it from KNOWN_BUGS)"
         elif bad:
             unexpected[cell] = "UNEXPECTED: " + _md(bad[-1])[:160]
+    fleet_table, fleet_measured = run_fleet_rows()
     table = matrix.render_table(missing)
     if unexpected:
         lines = table.splitlines()
@@ -248,7 +275,40 @@ def run_matrix() -> tuple[str, str]:
         measured.append(f"| `{row.label}` | " + " | ".join(cells_txt) + " |")
     if missing:
         measured += ["", "Not run: " + "; ".join(missing.values())]
-    return deterministic(table), "\n".join(measured) + "\n"
+    measured += fleet_measured
+    return deterministic(table, fleet_table), "\n".join(measured) + "\n"
+
+
+def run_fleet_rows() -> tuple[str, list[str]]:
+    """Run the fleet rows; their table (UNEXPECTED where a cell failed) and measured lines."""
+    fm = _fleet_matrix()
+    cells = [(r.label, c) for r in fm.ROWS for c in fm.COMMANDS]
+    t0 = time.monotonic()
+    with tempfile.TemporaryDirectory(prefix="p2cfg-fleet-matrix-") as tmp:
+        results = fm.run_cells(cells, Path(tmp))
+    wall = time.monotonic() - t0
+    lines = fm.render_table().splitlines()
+    for (row, cmd), res in results.items():
+        bad = fm.violations(res)
+        if not bad:
+            continue
+        for i, line in enumerate(lines):
+            if line.startswith(f"| `{row}` |"):
+                parts = line[2:-2].split(" | ")
+                parts[fm.COMMANDS.index(cmd) + 1] = "UNEXPECTED: " + _md(bad[-1])[:160]
+                lines[i] = "| " + " | ".join(parts) + " |"
+    measured = ["", f"Fleet rows: {len(results)} cells in {wall:.1f} s wall time.  Seconds per run "
+                "(whole process; the run itself in brackets):", "",
+                "| fault | " + " | ".join(f"`{c}`" for c in fm.COMMANDS) + " |",
+                "|" + "---|" * (len(fm.COMMANDS) + 1)]
+    for row in fm.ROWS:
+        texts = []
+        for cmd in fm.COMMANDS:
+            res = results[(row.label, cmd)]
+            ran = res.doc.get("seconds") if isinstance(res.doc, dict) else None
+            texts.append(f"{res.seconds:.2f} s" + (f" ({ran:.2f} s)" if ran is not None else ""))
+        measured.append(f"| `{row.label}` | " + " | ".join(texts) + " |")
+    return "\n".join(lines), measured
 
 
 def _machine() -> str:

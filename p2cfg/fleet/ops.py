@@ -319,14 +319,10 @@ def status(fleet: Fleet, settings: Settings | None = None) -> FleetResult[RobotR
 
 def _existing_image(path: Path) -> Any:
     """The image at ``path``, None when there is none, False when it does not read as one."""
-    from p2cfg.flash import read_image
-
     if not path.exists():
         return None
-    try:
-        return read_image(path)
-    except P2cfgError:
-        return False
+    image, _doc, _problems = load_image(path)
+    return image if image is not None else False
 
 
 def check_writable(path: Path, *, force: bool) -> None:
@@ -396,7 +392,8 @@ def _store_pull(res: PullResult, text: str, image: Any, *, force: bool) -> None:
 def pull(fleet: Fleet, settings: Settings | None = None, *, force: bool = False,
          date: str = "", tool: str = "p2cfg fleet pull") -> FleetResult[PullResult]:
     """Back up every robot's CONFIG values to its image; never a partial or a wrong robot's."""
-    from p2cfg.flash import image_problems, pull_text
+    from p2cfg.flash import pull_text
+    from p2cfg.validation.runner import check_doc
     from p2cfg.yamlio import load_yaml
 
     settings = settings or Settings()
@@ -415,10 +412,11 @@ def pull(fleet: Fleet, settings: Settings | None = None, *, force: bool = False,
             return res
         text, image = pull_text(info, config, date=date, tool=tool)
         res.fields, res.absent = len(image.values), image.absent
-        bad = image_problems(load_yaml(text).data)
+        bad = [p for p in check_doc(load_yaml(text, str(robot.image))) if p.severity == "error"]
         if bad:
             res.state = INVALID
-            res.problems = [f"the robot's values do not validate ({bad[0]}); not written"]
+            res.problems = [f"the robot's values do not validate ({bad[0].dotted}: {bad[0].message}); "
+                            "not written"]
             return res
         _store_pull(res, text, image, force=force)
         return res
@@ -516,36 +514,46 @@ def _problems_of(path: str, problems: list[Any]) -> list[FileProblem]:
     return [FileProblem(path, p.line, p.column, p.message, p.dotted, p.severity) for p in problems]
 
 
-def _audit_image(res: AuditResult) -> tuple[Any, Any]:
-    """The robot's image and its parsed document (for positions), or (None, None)."""
-    from p2cfg.flash import IMAGE_KIND, image_from_data
+def load_image(path: Path) -> tuple[Any, Any, list[FileProblem]]:
+    """A FLASH image judged as ``p2cfg validate`` does: (Image or None, its document, problems)."""
+    from p2cfg.flash import IMAGE_KIND, Image
     from p2cfg.text import safe
     from p2cfg.validation.runner import check_doc
     from p2cfg.yamlio import read_yaml
 
-    path = res.robot.image
     where = str(path)
     if not path.exists():
-        res.files.append(FileProblem(where, 1, 1, "no such image; 'p2cfg fleet pull' writes it"))
-        return None, None
+        return None, None, [FileProblem(where, 1, 1, "no such image; 'p2cfg fleet pull' writes it")]
     try:
         doc = read_yaml(path)
     except P2cfgError as exc:
-        res.files.append(FileProblem(where, 1, 1, getattr(exc, "bare_message", str(exc))))
-        return None, None
-    problems = check_doc(doc)
-    res.files += _problems_of(where, problems)
+        return None, None, [FileProblem(where, 1, 1, getattr(exc, "bare_message", str(exc)))]
+    problems = _problems_of(where, check_doc(doc))
     if any(p.severity == "error" for p in problems):
-        return None, None
+        return None, doc, problems
     if doc.kind != IMAGE_KIND:
-        res.files.append(FileProblem(where, 1, 1, f"kind {safe(str(doc.kind))!r}, expected a FLASH "
-                                     f"image (kind: {IMAGE_KIND})"))
+        return None, doc, problems + [FileProblem(
+            where, 1, 1, f"kind {safe(str(doc.kind))!r}, expected a FLASH image (kind: {IMAGE_KIND})")]
+    # check_doc judged it (image_from_data would check it again, with jsonschema: slowly)
+    data = doc.data
+    image = Image(dict(data.get("flash", {})), dict(data.get("identity", {})),
+                  dict(data.get("source", {})), where, data.get("comment"))
+    return image, doc, problems
+
+
+def _audit_image(res: AuditResult) -> tuple[Any, Any]:
+    """The robot's image and its parsed document (for positions), or (None, None)."""
+    from p2cfg.text import safe
+
+    image, doc, problems = load_image(res.robot.image)
+    res.files += problems
+    if image is None:
         return None, None
-    image = image_from_data(doc.data, where)
     if image.name is not None and image.name != res.robot.name:
         line, col = doc.position(("flash", "Name")) if "Name" in image.values else (1, 1)
-        res.files.append(FileProblem(where, line, col, f"the image is for robot {safe(image.name)!r}, "
-                                     f"the fleet file names {safe(res.robot.name)!r}", "flash.Name"))
+        res.files.append(FileProblem(str(res.robot.image), line, col, f"the image is for robot "
+                                     f"{safe(image.name)!r}, the fleet file names "
+                                     f"{safe(res.robot.name)!r}", "flash.Name"))
     return image, doc
 
 
