@@ -2,47 +2,18 @@
 
 from __future__ import annotations
 
-import functools
 import sys
 from collections.abc import Callable
 from typing import Any, TypeVar
 
 import click
 
-from p2cfg.cli._context import AppContext, echo_json, fail, get_app
+from p2cfg.cli._context import AppContext, echo_json, get_app, handle_errors, outcome
 
 F = TypeVar("F", bound=Callable[..., Any])
 
 INTERRUPTED_NOTE = ("interrupted: every open link was closed (CLOSE sent where connected); "
                     "robots not reached are listed as not-started")
-
-
-def fleet_errors(func: F) -> F:
-    """Errors as ``p2cfg: error:`` (text) or one JSON document with ``ok: false`` (-o json)."""
-
-    @functools.wraps(func)
-    def wrapper(*args: Any, **kwargs: Any) -> Any:
-        from p2cfg.errors import EXIT_INTERRUPTED, P2cfgError
-
-        as_json = kwargs.get("output") == "json" or kwargs.get("fmt") == "json"
-        try:
-            return func(*args, **kwargs)
-        except P2cfgError as exc:
-            if not as_json:
-                fail(exc)
-            echo_json({"ok": False, "error": {"type": type(exc).__name__, "message": str(exc),
-                                              "hint": exc.hint or None, "exit_code": exc.exit_code}})
-            sys.exit(exc.exit_code)
-        except KeyboardInterrupt:
-            if as_json:
-                echo_json({"ok": False, "interrupted": True,
-                           "error": {"type": "Interrupted", "message": "interrupted",
-                                     "hint": None, "exit_code": EXIT_INTERRUPTED}})
-            else:
-                click.echo("p2cfg: interrupted", err=True)
-            sys.exit(EXIT_INTERRUPTED)
-
-    return wrapper  # type: ignore[return-value]
 
 
 def jobs_option(func: F) -> F:
@@ -106,10 +77,26 @@ def _load(path: str) -> Any:
     return fleet
 
 
+def json_document(result: Any) -> dict[str, Any]:
+    """The result as the one JSON document: ``ok`` and, when not ok, the error object first."""
+    doc = result.as_dict()
+    code = result.exit_code()
+    if code == 130:
+        head = outcome(False, "interrupted", INTERRUPTED_NOTE, code)
+    elif code:
+        bad = [r for r in result.robots if r.state not in result.ok_states]
+        what = "unreachable" if code == 3 else "not-as-expected"
+        head = outcome(False, what, f"{len(bad)} of {len(result.robots)} robots: " + ", ".join(
+            f"{r.robot.name} {r.state}" for r in bad[:10]) + (" ..." if len(bad) > 10 else ""), code)
+    else:
+        head = outcome(True)
+    return {**head, **{k: v for k, v in doc.items() if k != "ok"}}
+
+
 def _finish(result: Any, output: str, render: Callable[[Any], None]) -> None:
     """Print the result (one JSON document, or text), then exit with its code."""
     if output == "json":
-        echo_json(result.as_dict())
+        echo_json(json_document(result))
     else:
         render(result)
         if result.interrupted:
@@ -222,7 +209,7 @@ def fleet() -> None:
 @click.option("--format", "output", type=click.Choice(["text", "json"]), default="text",
               show_default=True, help="Report format: text for people, json for scripts.")
 @jobs_option
-@fleet_errors
+@handle_errors
 def init_cmd(ports: tuple[str, ...], ranges: tuple[str, ...], out: str, images: str | None,
              params: str | None, force: bool, output: str, jobs: int) -> None:
     """Find the robots on the given ports and write a fleet file.
@@ -251,8 +238,14 @@ def init_cmd(ports: tuple[str, ...], ranges: tuple[str, ...], out: str, images: 
                            "socket://HOST:P1-P2")
     found = _run("init", jobs, lambda settings: discover(urls, settings))
     result = init(out, found, images=images, params=params, force=force)
+    code = result.exit_code()
     if output == "json":
-        echo_json(result.as_dict())
+        why = "; ".join(result.problems) or (
+            "a port did not answer" if code == 3 else INTERRUPTED_NOTE if code == 130 else
+            f"{out} not written")
+        head = outcome(code == 0, {3: "unreachable", 130: "interrupted"}.get(code, "not-written"),
+                       why, code)
+        echo_json({**head, **{k: v for k, v in result.as_dict().items() if k != "ok"}})
     else:
         for res in found.robots:
             if res.info is None:
@@ -270,15 +263,15 @@ def init_cmd(ports: tuple[str, ...], ranges: tuple[str, ...], out: str, images: 
             click.echo(f"p2cfg: error: {safe(out)} not written", err=True)
         if found.interrupted:
             click.echo(f"p2cfg: {INTERRUPTED_NOTE}", err=True)
-    if result.exit_code():
-        sys.exit(result.exit_code())
+    if code:
+        sys.exit(code)
 
 
 @fleet.command("status")
 @click.argument("fleet_file", metavar="FLEET", type=click.Path(dir_okay=False))
 @output_option
 @jobs_option
-@fleet_errors
+@handle_errors
 def status_cmd(fleet_file: str, output: str, jobs: int) -> None:
     """Identify every robot: expected and actual name, subclass, serial, firmware, port, state.
 
@@ -321,7 +314,7 @@ def _render_pull(result: Any) -> None:
               help="Replace an image even if the robot sent fewer fields than it has, or it is read-only.")
 @output_option
 @jobs_option
-@fleet_errors
+@handle_errors
 def pull_cmd(fleet_file: str, force: bool, output: str, jobs: int) -> None:
     """Back up every robot's FLASH (CONFIG) values to its image.
 
@@ -408,7 +401,7 @@ def _github_audit(result: Any) -> None:
 @click.option("-o", "--output", type=click.Choice(["text", "json"]), default=None,
               help="Same as --format text|json.")
 @jobs_option
-@fleet_errors
+@handle_errors
 def audit_cmd(fleet_file: str, fmt: str, output: str | None, jobs: int) -> None:
     """Check every robot against what was committed.
 
@@ -469,7 +462,7 @@ def _render_push(result: Any) -> None:
 @click.option("--force", is_flag=True, help="Push an image made for another subclass.")
 @output_option
 @jobs_option
-@fleet_errors
+@handle_errors
 def push_cmd(fleet_file: str, only: tuple[str, ...], dry_run: bool, force: bool, output: str,
              jobs: int) -> None:
     """Push each robot's image as working values, verified per robot, with one summary.

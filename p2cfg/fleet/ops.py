@@ -201,8 +201,12 @@ class FleetResult(Generic[RR]):
         return out
 
     @property
+    def ok_states(self) -> tuple[str, ...]:
+        return OK_STATES[self.command]
+
+    @property
     def ok(self) -> bool:
-        return not self.interrupted and all(r.state in OK_STATES[self.command] for r in self.robots)
+        return not self.interrupted and all(r.state in self.ok_states for r in self.robots)
 
     def exit_code(self) -> int:
         if self.interrupted:
@@ -434,14 +438,16 @@ def push(fleet: Fleet, settings: Settings | None = None, *, only: tuple[str, ...
     robots = fleet.select(only)
 
     def work(robot: FleetRobot, clock: StopClock) -> PushResult:
-        from p2cfg.flash import read_wanted
+        from p2cfg.flash import IMAGE_KIND, Wanted
 
         res = PushResult(robot, image=str(robot.image))
-        try:
-            wanted = read_wanted(robot.image)
-        except P2cfgError as exc:
-            res.state, res.error, res.hint = INVALID, str(exc), exc.hint
+        image, _doc, problems = load_image(robot.image)
+        if image is None:
+            first = next(p for p in problems if p.severity == "error")
+            where = f"{first.path}:{first.line}:{first.column}: " + (f"{first.key}: " if first.key else "")
+            res.state, res.error = INVALID, where + first.message + "; nothing was sent"
             return res
+        wanted = Wanted(str(robot.image), IMAGE_KIND, dict(image.values), image=image)
         try:
             with session(robot, settings, clock) as (link, info, config):
                 res.info = info

@@ -76,6 +76,12 @@ def _failing(command: str, tmp: Path, image: Path) -> tuple[list[str], int, str]
         "name": (["name", "x" * 25, "--image", str(image), "--params-dir", str(tmp)], 1,
                  "setting-error"),
         "command": (["--port", SIM, "command", "TICKSMM", "0"], 1, "refused-command"),
+        # fleet init's -o names the fleet file it writes (its report format is --format)
+        "fleet init": (["fleet", "init", "--format", "json"], 1, "setting-error"),
+        "fleet status": (["fleet", "status", str(tmp / "missing.yaml")], 1, "param-file-error"),
+        "fleet pull": (["fleet", "pull", str(tmp / "missing.yaml")], 1, "param-file-error"),
+        "fleet audit": (["fleet", "audit", str(tmp / "missing.yaml")], 1, "param-file-error"),
+        "fleet push": (["fleet", "push", str(tmp / "missing.yaml")], 1, "param-file-error"),
     }
     assert command in cases, f"add a failing case for 'p2cfg {command} -o json' to this test"
     return cases[command]

@@ -70,7 +70,7 @@ def test_fleet_errors_as_one_json_document(tmp_path: Path, run) -> None:
     assert result.exit_code == 1
     doc = json.loads(result.stdout)
     assert doc["ok"] is False and "no such fleet file" in doc["error"]["message"]
-    assert doc["error"]["exit_code"] == 1
+    assert (doc["error"]["code"], doc["error"]["exit"]) == ("param-file-error", 1)
 
 
 def test_init_writes_the_fleet_file_and_reports_unreachable_ports(tmp_path: Path, lab_factory, run) -> None:

@@ -229,3 +229,19 @@ def test_push_refuses_a_different_robot(tmp_path: Path, lab_factory, run) -> Non
     assert robot["state"] == "refused" and robot["problems"] == [
         "the robot on this port is 'Intruder', not 'Rover'", "nothing was sent"]
     assert not any(c == 6 for c, _ in lab.robots["Swap"].commands())
+
+
+def test_push_of_a_missing_or_invalid_image_sends_nothing(tmp_path: Path, lab_factory, run) -> None:
+    lab = lab_factory({"Rover": ("p3dx-sh", "", None), "Scout": ("p3dx-sh", "", None)})
+    fleet = lab.fleet(tmp_path / "fleet.yaml")
+    images = tmp_path / "images"
+    images.mkdir()
+    (images / "Scout.flash.yaml").write_text("kind: flash-image\nflash: {TransVelMax: yes}\n")
+    result = run("fleet", "push", str(fleet), "-o", "json")
+    assert result.exit_code == 1
+    doc = json.loads(result.stdout)
+    assert _states(doc) == {"Rover": "invalid", "Scout": "invalid"}
+    assert doc["robots"][0]["error"]["message"] == (
+        f"{images / 'Rover.flash.yaml'}:1:1: no such image; 'p2cfg fleet pull' writes it; nothing was sent")
+    assert doc["robots"][1]["error"]["message"].startswith(f"{images / 'Scout.flash.yaml'}:2:22: ")
+    assert lab.robots["Rover"].commands() == [] and lab.robots["Scout"].commands() == []
