@@ -229,9 +229,10 @@ def init_cmd(ports: tuple[str, ...], ranges: tuple[str, ...], out: str, images: 
     did not answer (the file holds the robots that did).
     """
     from p2cfg.errors import SettingError
-    from p2cfg.fleet.ops import discover, expand_ports, init
+    from p2cfg.fleet.ops import check_init_target, discover, expand_ports, init
     from p2cfg.text import safe
 
+    check_init_target(out, force=force)
     urls = expand_ports(ports, ranges)
     if not urls:
         raise SettingError("no ports given", hint="give --port URL (repeatable) or --port-range "

@@ -321,76 +321,72 @@ def status(fleet: Fleet, settings: Settings | None = None) -> FleetResult[RobotR
 # ---------------------------------------------------------------- pull
 
 
-def _existing_image(path: Path) -> Any:
-    """The image at ``path``, None when there is none, False when it does not read as one."""
-    if not path.exists():
-        return None
-    image, _doc, _problems = load_image(path)
-    return image if image is not None else False
-
-
-def check_writable(path: Path, *, force: bool) -> None:
-    """Refuse a target that is not a regular file, or a read-only one unless ``force``."""
-    import os
-    import stat
-
+def write_file(path: Path, text: str, *, force: bool = False, new_only: bool = False) -> None:
+    """Write ``text`` to ``path`` with :func:`p2cfg.fileio.write_text` (its directory made if needed)."""
     from p2cfg.errors import ParamFileError
+    from p2cfg.fileio import write_text
 
-    try:
-        st = os.lstat(path)
-    except FileNotFoundError:
-        return
-    except OSError as exc:
-        raise ParamFileError(f"cannot write: {exc.strerror or exc}", path=str(path)) from exc
-    if not stat.S_ISREG(st.st_mode):
-        raise ParamFileError("is not a regular file; not replacing it", path=str(path))
-    # the mode bits, not access(): root may write anything, but a read-only file says "keep me"
-    if not st.st_mode & 0o222 and not force:
-        raise ParamFileError("is read-only; not replacing it", path=str(path),
-                             hint="make it writable, or give --force")
-
-
-def write_file(path: Path, text: str, *, force: bool = False) -> None:
-    """Write ``text`` atomically to ``path`` (its directory is created if needed)."""
-    from p2cfg.errors import ParamFileError
-    from p2cfg.yamlio import atomic_write
-
-    check_writable(path, force=force)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise ParamFileError(f"cannot create the directory: {exc.strerror or exc}",
                              path=str(path.parent)) from exc
-    atomic_write(path, text)
+    write_text(path, text, force=force, new_only=new_only)
+
+
+def _keep_or_replace(res: PullResult, old_text: str | None, image: Any, *, force: bool) -> bool:
+    """Whether the pulled image replaces the one in ``old_text`` (sets ``res.state`` if not)."""
+    if old_text is None:
+        return True
+    old, _doc, _problems = image_of_text(old_text, str(res.robot.image))
+    if old is None:
+        res.problems.append("replaced an image that did not read as a valid FLASH image")
+        return True
+    lost = [n for n in old.values if n not in image.values]
+    if lost and not force:
+        res.state = PARTIAL
+        res.problems.append(
+            f"the robot sent no {', '.join(lost[:5])}{' ...' if len(lost) > 5 else ''} "
+            f"({len(lost)} fields the image has); the image was kept (--force replaces it)")
+        return False
+    if old.values == image.values and old.identity == image.identity:
+        res.state = UNCHANGED
+        return False
+    return True
 
 
 def _store_pull(res: PullResult, text: str, image: Any, *, force: bool) -> None:
-    """Write a pulled image unless it would lose fields or change nothing."""
+    """Write a pulled image unless it would lose fields or change nothing.
+
+    The decision is taken under the file's lock on its latest content
+    (:func:`p2cfg.fileio.update_text`), so two pulls at once cannot undo each other.
+    """
+    from p2cfg.errors import ParamFileError
+    from p2cfg.fileio import update_text
     from p2cfg.text import safe
 
     path = res.robot.image
-    old = _existing_image(path)
-    if old:
-        lost = [n for n in old.values if n not in image.values]
-        if lost and not force:
-            res.state = PARTIAL
-            res.problems.append(
-                f"the robot sent no {', '.join(lost[:5])}{' ...' if len(lost) > 5 else ''} "
-                f"({len(lost)} fields the image has); the image was kept (--force replaces it)")
-            return
-        if old.values == image.values and old.identity == image.identity:
-            res.state = UNCHANGED
-            return
+    existed: list[bool] = []
+
+    def transform(old_text: str | None) -> str:
+        existed.append(old_text is not None)
+        if _keep_or_replace(res, old_text, image, force=force):
+            return text
+        assert old_text is not None
+        return old_text
+
     try:
-        write_file(path, text, force=force)
-    except P2cfgError as exc:
-        res.state = INVALID
-        res.error = safe(str(exc))
-        res.hint = exc.hint
+        path.parent.mkdir(parents=True, exist_ok=True)
+        update_text(path, transform, force=force)
+    except OSError as exc:
+        res.state, res.error = INVALID, safe(str(ParamFileError(
+            f"cannot create the directory: {exc.strerror or exc}", path=str(path.parent))))
         return
-    res.state = UPDATED if old is not None else WRITTEN
-    if old is False:
-        res.problems.append("replaced an image that did not read as a valid FLASH image")
+    except P2cfgError as exc:
+        res.state, res.error, res.hint = INVALID, safe(str(exc)), exc.hint
+        return
+    if res.state not in (PARTIAL, UNCHANGED):
+        res.state = UPDATED if existed and existed[0] else WRITTEN
 
 
 def pull(fleet: Fleet, settings: Settings | None = None, *, force: bool = False,
@@ -522,9 +518,6 @@ def _problems_of(path: str, problems: list[Any]) -> list[FileProblem]:
 
 def load_image(path: Path) -> tuple[Any, Any, list[FileProblem]]:
     """A FLASH image judged as ``p2cfg validate`` does: (Image or None, its document, problems)."""
-    from p2cfg.flash import IMAGE_KIND, Image
-    from p2cfg.text import safe
-    from p2cfg.validation.runner import check_doc
     from p2cfg.yamlio import read_yaml
 
     where = str(path)
@@ -534,6 +527,21 @@ def load_image(path: Path) -> tuple[Any, Any, list[FileProblem]]:
         doc = read_yaml(path)
     except P2cfgError as exc:
         return None, None, [FileProblem(where, 1, 1, getattr(exc, "bare_message", str(exc)))]
+    return _image_of_doc(doc, where)
+
+
+def image_of_text(text: str, where: str) -> tuple[Any, Any, list[FileProblem]]:
+    """:func:`load_image` for the text of a file."""
+    from p2cfg.yamlio import load_yaml
+
+    return _image_of_doc(load_yaml(text, where), where)
+
+
+def _image_of_doc(doc: Any, where: str) -> tuple[Any, Any, list[FileProblem]]:
+    from p2cfg.flash import IMAGE_KIND, Image
+    from p2cfg.text import safe
+    from p2cfg.validation.runner import check_doc
+
     problems = _problems_of(where, check_doc(doc))
     if any(p.severity == "error" for p in problems):
         return None, doc, problems
@@ -723,12 +731,21 @@ def _relative(path: str, base: Path) -> str:
         return os.path.abspath(path)
 
 
-def init(out: str, found: FleetResult[RobotResult], *, images: str | None = None,
-         params: str | None = None, force: bool = False) -> InitResult:
-    """Write the fleet file for the robots :func:`discover` found (none written on a name clash)."""
+def check_init_target(out: str, *, force: bool = False) -> None:
+    """Refuse an existing fleet file unless ``force`` (before any robot is asked; again on writing)."""
     import os
 
     from p2cfg.errors import ParamFileError
+
+    if os.path.lexists(out) and not force:
+        raise ParamFileError("already exists; not overwriting it", path=out,
+                             hint="give --force to replace it, or another file name")
+
+
+def init(out: str, found: FleetResult[RobotResult], *, images: str | None = None,
+         params: str | None = None, force: bool = False) -> InitResult:
+    """Write the fleet file for the robots :func:`discover` found (none written on a name clash)."""
+
     from p2cfg.flash import check_robot_name, default_image_name
     from p2cfg.fleet.model import DEFAULT_IMAGES, Entry, render_fleet
     from p2cfg.text import safe
@@ -737,9 +754,7 @@ def init(out: str, found: FleetResult[RobotResult], *, images: str | None = None
 
     base = Path(out).parent
     result = InitResult(out, found)
-    if os.path.lexists(out) and not force:
-        raise ParamFileError("already exists; not overwriting it", path=out,
-                             hint="give --force to replace it, or another file name")
+    check_init_target(out, force=force)
     image_dir = _relative(images, base) if images else DEFAULT_IMAGES
     seen: dict[str, str] = {}
     for res in found.robots:
@@ -767,6 +782,6 @@ def init(out: str, found: FleetResult[RobotResult], *, images: str | None = None
     if bad:  # pragma: no cover - defensive: names and ports were checked
         result.problems.append(f"the fleet file would not validate: {bad[0].message}")
         return result
-    write_file(Path(out), text, force=force)
+    write_file(Path(out), text, force=force, new_only=not force)
     result.written = True
     return result
