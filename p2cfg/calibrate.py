@@ -608,21 +608,15 @@ def write_image_values(path: str, values: dict[str, int]) -> list[str]:
 def image_values(path: str) -> dict[str, int]:
     """The calibration values an image holds; refuses one that cannot be written back."""
     import os
-    import stat
 
     from p2cfg.errors import ParamFileError
+    from p2cfg.fileio import check_writable
     from p2cfg.flash import read_image
 
-    try:
-        st = os.stat(path)
-    except OSError as exc:
-        raise ParamFileError(f"cannot use as the calibration image: {exc.strerror or exc}", path=path,
-                             hint="pull one first: p2cfg robot pull FILE") from exc
-    if not stat.S_ISREG(st.st_mode):
-        raise ParamFileError("is not a regular file; nothing was driven", path=path)
-    if not os.access(path, os.W_OK) or not st.st_mode & 0o222:  # root may write anything
-        raise ParamFileError("is read-only; nothing was driven", path=path,
-                             hint="make it writable (chmod u+w) or give another --image")
+    if not os.path.lexists(path):
+        raise ParamFileError("no such calibration image; nothing was driven", path=path,
+                             hint="pull one first: p2cfg robot pull FILE")
+    check_writable(path)  # a link, a non-regular or a read-only file: refused before driving
     image = read_image(path)
     return {k: v for k, v in image.values.items() if k in CAL_FIELDS and isinstance(v, int)}
 
@@ -640,8 +634,9 @@ def client_factors(info: Any) -> dict[str, Any]:
     for section in found.effective.values():
         if isinstance(section, dict):
             for key in ("DistConvFactor", "AngleConvFactor", "DiffConvFactor"):
-                if key in section:
-                    out[key] = section[key]
+                value = section.get(key)
+                if isinstance(value, (int, float)) and not isinstance(value, bool):
+                    out[key] = value  # numbers only: the file may be hostile
     return out
 
 

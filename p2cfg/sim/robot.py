@@ -184,6 +184,23 @@ def garble(data: bytes, sent_baud: int, heard_baud: int) -> bytes:
     return bytes(((b * 73 + k + 11) % 0xF0) for b in data[::step])
 
 
+def _check_truth(path: str) -> str:
+    """A truth file must be a regular file (or new): never a FIFO, device, directory or link."""
+    import os
+    import stat
+
+    try:
+        st = os.lstat(path)
+    except FileNotFoundError:
+        return path
+    except OSError as exc:
+        raise SettingError(f"truth file {path}: {exc.strerror or exc}") from exc
+    if not stat.S_ISREG(st.st_mode):
+        raise SettingError(f"truth file {path} is not a regular file; the simulator only appends "
+                           "to regular files", hint="give the path of a new or existing file")
+    return path
+
+
 class SimRobot:
     """One simulated controller.  Not thread-safe: transports serialise calls."""
 
@@ -267,7 +284,7 @@ class SimRobot:
         self._sonar_next = 0
         self.physics = physics or Physics()
         #: file the true pose is appended to at every SIP cycle (JSON lines)
-        self.truth_path = truth
+        self.truth_path = _check_truth(truth) if truth is not None else None
         self.drive = Drive(track_mm(self.spec.subclass), self.physics)
         #: faults that have fired (stall, bump, disconnect:motion fire once per robot)
         self._fired: set[str] = set()

@@ -200,13 +200,15 @@ def test_a_read_only_image_is_refused_before_anything_moves(tmp_path: Path) -> N
     before = len(bench.robot.received)
     os.chmod(image, 0o444)
     try:
-        with pytest.raises(P2cfgError, match="read-only; nothing was driven"):
+        with pytest.raises(P2cfgError, match="is read-only"):
             bench.run(["ticks"], image=str(image))
     finally:
         os.chmod(image, 0o644)
     assert len(bench.robot.received) == before
     with pytest.raises(P2cfgError, match="not a regular file"):
         bench.run(["ticks"], image=str(tmp_path))
+    with pytest.raises(P2cfgError, match="no such calibration image"):
+        bench.run(["ticks"], image=str(tmp_path / "missing.yaml"))
 
 
 # ---------------------------------------------------------------- the CLI

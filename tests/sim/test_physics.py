@@ -167,8 +167,20 @@ def test_truth_file_gets_one_json_line_per_sip(tmp_path: Path) -> None:
     assert all(b - a == pytest.approx(0.1) for a, b in zip(times, times[1:], strict=False))
 
 
+def test_truth_file_must_be_a_regular_file(tmp_path: Path) -> None:
+    import os
+
+    from p2cfg.errors import SettingError
+
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    for target in (tmp_path, fifo):
+        with pytest.raises(SettingError, match="not a regular file"):
+            SimRobot("p3dx-sh", truth=str(target))
+
+
 def test_unwritable_truth_file_is_dropped_not_fatal(tmp_path: Path) -> None:
-    robot = SimRobot("p3dx-sh", truth=str(tmp_path))  # a directory
+    robot = SimRobot("p3dx-sh", truth=str(tmp_path / "no-such-dir" / "truth.jsonl"))
     host = VirtualHost(robot)
     host.handshake()
     host.run(0.5)
