@@ -4,6 +4,7 @@
 * :mod:`p2cfg.params.io`     - :func:`load_param_file` (the one YAML reader), atomic writes
 * :mod:`p2cfg.params.aria`   - ARIA ``.p`` reader and writer, file conversion
 * :mod:`p2cfg.params.lookup` - which files apply to a robot, as ARIA decides
+* :mod:`p2cfg.params.subtypes` - ARIA's subtypes and built-in defaults (shared by the two above)
 * :mod:`p2cfg.params.names`  - robot names to file names, safely
 
 The format is described in ``docs/params-format.md``.  Submodules are imported

@@ -860,7 +860,7 @@ def export_file(
 
 def _export_notes(data: dict[str, Any], stem: str) -> list[str]:
     """Warnings when ARIA would not load ``<stem>.p`` for the robot the data is for."""
-    from p2cfg.params.lookup import FILE_ALIASES, ascii_lower
+    from p2cfg.params.subtypes import FILE_ALIASES, ascii_lower
     from p2cfg.text import safe
 
     notes: list[str] = []

@@ -24,75 +24,16 @@ from pathlib import Path
 from typing import Any
 
 from p2cfg.errors import LookupFailed, ParamFileError
-from p2cfg.params.model import KIND_NAME, KIND_TYPE, load_catalog, merge
+from p2cfg.params.model import KIND_NAME, KIND_TYPE, merge
+from p2cfg.params.subtypes import (
+    BUILTIN_SUBTYPES,
+    FILE_ALIASES,
+    MAX_SUBTYPE,
+    ascii_lower,
+    builtin_defaults,
+    generic_defaults,
+)
 
-#: every subtype ARIA has built-in defaults for -> stem of the shipped type file
-#: holding those defaults (None: ARIA has them but p2cfg does not know them)
-BUILTIN_SUBTYPES: dict[str, str | None] = {
-    **{
-        s: s
-        for s in (
-            "p2dx",
-            "p2ce",
-            "p2de",
-            "p2df",
-            "p2d8",
-            "p2d8+",
-            "p2at",
-            "p2at8",
-            "p2at8+",
-            "p2it",
-            "p2pb",
-            "p2pp",
-            "p3dx",
-            "p3at",
-            "p3dx-sh",
-            "p3at-sh",
-            "p3atiw-sh",
-            "p3dx-sh-lms1xx",
-            "p3at-sh-lms1xx",
-            "p3dx-sh-lms500",
-            "p3at-sh-lms500",
-            "amigo",
-            "amigo-sh",
-            "amigo-sh-tim3xx",
-            "perfpb",
-            "perfpb+",
-            "peoplebot-sh",
-            "peoplebot-sh-lms1xx",
-            "peoplebot-sh-lms500",
-            "pion1m",
-            "pion1x",
-            "pionat",
-            "psos1m",
-            "psos1x",
-            "psos43m",
-            "powerbot",
-            "powerbot-sh",
-            "powerbot-sh-uarcs",
-            "powerbot-sh-lms500",
-            "patrolbot-sh",
-            "wheelchair-sh",
-            "seekur",
-            "seekurjr",
-            "mt400",
-            "pioneer-lx",
-            "pioneer-lx-ld",
-        )
-    },
-    "amigo-sh-tim5xx": "amigo-sh-tim3xx",
-    "researchpb": "researchPB",
-    "researchpb-lms500": "researchPB-lms500",
-    "marc_devel": "pioneer-lx",
-    "lx": "pioneer-lx",
-    "lynx": "pioneer-lx",
-    "mappr": None,
-}
-
-#: ARIA's one special case of file name: the subtype marc_devel reads pioneer-lx.p
-FILE_ALIASES = {"marc_devel": "pioneer-lx"}
-
-MAX_SUBTYPE = 254  # ARIA copies the subtype into a 255-byte buffer
 DEAD_KEYS = {"LatVelMax": "TransVelMax", "LatAccel": "TransAccel", "LatDecel": "TransDecel"}
 
 
@@ -155,14 +96,6 @@ def _jsonable(value: Any) -> Any:
     return value
 
 
-def ascii_lower(text: str) -> str:
-    """Lower-case A-Z only, as C ``tolower`` in the "C" locale."""
-    return text.translate(_LOWER)
-
-
-_LOWER = str.maketrans("ABCDEFGHIJKLMNOPQRSTUVWXYZ", "abcdefghijklmnopqrstuvwxyz")
-
-
 def _listing(directory: Path) -> list[str]:
     try:
         return os.listdir(directory)
@@ -215,21 +148,33 @@ def _read(path: Path, fmt: str, *, name: str | None) -> tuple[dict[str, Any], li
     return res.data, res.warnings, res.keys_before_section
 
 
-def _generic_defaults() -> dict[str, Any]:
-    from p2cfg.params.model import load_schema
-
-    schema = load_schema(KIND_TYPE)
-    out: dict[str, Any] = {"kind": KIND_TYPE}
-    for sname in load_catalog().sections:
-        sdef = schema["$defs"][schema["properties"][sname]["$ref"].rsplit("/", 1)[-1]]
-        out[sname] = {k: v["default"] for k, v in sdef["properties"].items() if "default" in v}
-    return out
-
-
 def _suggestions(sub: str, stems: list[str]) -> str:
     pool = sorted(set(BUILTIN_SUBTYPES) | {ascii_lower(s) for s in stems})
     close = difflib.get_close_matches(sub, pool, n=3, cutoff=0.6)
     return f"; did you mean {', '.join(close)}?" if close else ""
+
+
+@dataclass
+class _Listing:
+    """The names in a params directory, exact and case-folded."""
+
+    directory: Path
+    names: set[str]
+    lower: dict[str, str]
+
+    def find(self, stem: str, *, fold: bool) -> tuple[str | None, str | None]:
+        return _find(self.directory, self.names, self.lower, stem, fold=fold)
+
+    def stems(self) -> list[str]:
+        return [Path(e).stem for e in self.names]
+
+
+def _scan(directory: Path) -> _Listing:
+    entries = _listing(directory)
+    lower: dict[str, str] = {}
+    for e in sorted(entries):
+        lower.setdefault(ascii_lower(e), e)
+    return _Listing(directory, set(entries), lower)
 
 
 def lookup(
@@ -246,13 +191,10 @@ def lookup(
     ``defaults_dir``: where the built-in defaults (type files) are read from; the
     shipped params directory unless given (tests).
     """
-    from p2cfg.params.names import check_name, safe_join
-    from p2cfg.resources import default_params_dir
+    from p2cfg.params.names import check_name
     from p2cfg.resources import params_dir as resolve_dir
-    from p2cfg.text import safe
 
     pdir = resolve_dir(params_dir)
-    ddir = Path(defaults_dir) if defaults_dir is not None else default_params_dir()
     if not subclass:
         raise LookupFailed(
             "the robot reports no subclass (subtype), so no parameter file can be chosen"
@@ -260,99 +202,108 @@ def lookup(
     sub = ascii_lower(subclass[:MAX_SUBTYPE])
     check_name(sub, what="subclass")
     stem = FILE_ALIASES.get(sub, sub)
-    entries = _listing(pdir)
-    names = set(entries)
-    lower_names: dict[str, str] = {}
-    for e in sorted(entries):
-        lower_names.setdefault(ascii_lower(e), e)
+    listing = _scan(pdir)
     warnings: list[str] = []
-    files: list[FileEntry] = []
-    known = sub in BUILTIN_SUBTYPES
-    shown_sub = safe(subclass)
+    files = [_subclass_entry(listing, subclass, stem, warnings)]
+    if name is not None:
+        entry = _name_entry(listing, name, stem, warnings)
+        if entry is not None:
+            files.append(entry)
+    defaults, defaults_src = _defaults(sub, stem, defaults_dir, warnings)
+    effective = _apply_files(defaults, files, name, warnings)
+    _class_warning(robot_class, effective, warnings)
+    effective["kind"] = KIND_TYPE
+    return LookupResult(
+        robot=RobotId(robot_class, subclass, name),
+        params_dir=str(pdir),
+        file_stem=stem,
+        known_subclass=sub in BUILTIN_SUBTYPES,
+        defaults=defaults_src,
+        files=files,
+        warnings=warnings,
+        effective=effective,
+    )
 
-    # -- the subclass file
-    fname, how = _find(pdir, names, lower_names, stem, fold=True)
-    warnings += _both_forms(names, stem, "subclass")
-    if fname is not None:
-        path = safe_join(pdir, fname)
-        fmt = "yaml" if fname.endswith(".yaml") else "aria"
-        if how == "exact":
-            reason = (
-                f"ARIA loads params/{stem}.p for subclass '{shown_sub}' (lower-cased, as ARIA does)"
-            )
-            if sub in FILE_ALIASES:
-                reason = f"ARIA reads params/{stem}.p for subclass {sub!r} (its one special case)"
-        else:
-            reason = (
-                f"found by a case-insensitive match; ARIA looks for params/{stem}.p and, on a case-sensitive "
-                "filesystem (Linux), does not find this file"
-            )
-            warnings.append(
-                f"{fname}: ARIA looks for params/{stem}.p (lower-cased); on Linux it would not find "
-                f"{Path(fname).stem}.p and would use its built-in defaults instead (identical unless the file was edited)"
-            )
-        files.append(FileEntry("subclass", str(path), True, reason, fmt))
-    else:
-        path = pdir / f"{stem}.yaml"
-        if known:
-            reason = f"no file for subclass {sub!r}; ARIA finds no params/{stem}.p and uses its built-in defaults"
-        else:
+
+def _subclass_entry(listing: _Listing, subclass: str, stem: str, warnings: list[str]) -> FileEntry:
+    """The subclass file ARIA loads (or its absence); an unknown subclass without one fails."""
+    from p2cfg.params.names import safe_join
+    from p2cfg.text import safe
+
+    sub = ascii_lower(subclass[:MAX_SUBTYPE])
+    pdir = listing.directory
+    fname, how = listing.find(stem, fold=True)
+    warnings += _both_forms(listing.names, stem, "subclass")
+    if fname is None:
+        if sub not in BUILTIN_SUBTYPES:
             raise LookupFailed(
-                f"unknown subclass '{shown_sub}': ARIA has no built-in defaults for it and there is no "
-                f"{stem}.yaml or {stem}.p in {pdir}{_suggestions(sub, [Path(e).stem for e in entries])}",
+                f"unknown subclass '{safe(subclass)}': ARIA has no built-in defaults for it and there is no "
+                f"{stem}.yaml or {stem}.p in {pdir}{_suggestions(sub, listing.stems())}",
                 hint="check the subclass, or add a type file for it to the params directory",
             )
-        files.append(FileEntry("subclass", str(path), False, reason))
-
-    # -- the name file
-    if name is not None:
-        if name == "":
-            warnings.append(
-                "the robot reports an empty name; ARIA would try params/.p, p2cfg reads no name file"
-            )
-        else:
-            check_name(name)
-            nfile, _ = _find(pdir, names, lower_names, name, fold=False)
-            warnings += _both_forms(names, name, "name")
-            if nfile is not None:
-                npath = safe_join(pdir, nfile)
-                files.append(
-                    FileEntry(
-                        "name",
-                        str(npath),
-                        True,
-                        f"ARIA loads params/{safe(name)}.p for robot name '{safe(name)}' (exact case) on top of the subclass",
-                        "yaml" if nfile.endswith(".yaml") else "aria",
-                    )
-                )
-            else:
-                reason = f"no file for robot name '{safe(name)}'; ARIA tries params/{safe(name)}.p (exact case)"
-                folded = lower_names.get(ascii_lower(name + ".yaml")) or lower_names.get(
-                    ascii_lower(name + ".p")
-                )
-                if folded:
-                    reason += f"; {folded} differs only in case and is not used"
-                files.append(FileEntry("name", str(pdir / f"{name}.yaml"), False, reason))
-            if ascii_lower(name) in BUILTIN_SUBTYPES or name == stem:
-                warnings.append(
-                    f"the robot's name '{safe(name)}' is also a subclass name, so its name file is a type file"
-                )
-
-    # -- defaults
-    dstem = BUILTIN_SUBTYPES.get(sub) if known else None
-    if dstem is not None:
-        try:
-            defaults = _read(safe_join(ddir, f"{dstem}.yaml"), "yaml", name=None)[0]
-            defaults_src = str(ddir / f"{dstem}.yaml")
-        except ParamFileError as exc:
-            raise LookupFailed(f"cannot read the built-in defaults for {sub!r}: {exc}") from exc
-        if dstem != stem and sub not in FILE_ALIASES and ascii_lower(dstem) != sub:
-            warnings.append(
-                f"ARIA uses the built-in defaults of {dstem} for subclass {sub!r}; there is no {sub}.p"
-            )
+        reason = f"no file for subclass {sub!r}; ARIA finds no params/{stem}.p and uses its built-in defaults"
+        return FileEntry("subclass", str(pdir / f"{stem}.yaml"), False, reason)
+    fmt = "yaml" if fname.endswith(".yaml") else "aria"
+    if how == "exact":
+        reason = f"ARIA loads params/{stem}.p for subclass '{safe(subclass)}' (lower-cased, as ARIA does)"
+        if sub in FILE_ALIASES:
+            reason = f"ARIA reads params/{stem}.p for subclass {sub!r} (its one special case)"
     else:
-        defaults = _generic_defaults()
-        defaults_src = "generic"
+        reason = (
+            f"found by a case-insensitive match; ARIA looks for params/{stem}.p and, on a case-sensitive "
+            "filesystem (Linux), does not find this file"
+        )
+        warnings.append(
+            f"{fname}: ARIA looks for params/{stem}.p (lower-cased); on Linux it would not find "
+            f"{Path(fname).stem}.p and would use its built-in defaults instead (identical unless the file was edited)"
+        )
+    return FileEntry("subclass", str(safe_join(pdir, fname)), True, reason, fmt)
+
+
+def _name_entry(listing: _Listing, name: str, stem: str, warnings: list[str]) -> FileEntry | None:
+    """The robot-name file ARIA loads on top of the subclass file (or its absence)."""
+    from p2cfg.params.names import check_name, safe_join
+    from p2cfg.text import safe
+
+    if name == "":
+        warnings.append(
+            "the robot reports an empty name; ARIA would try params/.p, p2cfg reads no name file"
+        )
+        return None
+    check_name(name)
+    pdir = listing.directory
+    nfile, _ = listing.find(name, fold=False)
+    warnings += _both_forms(listing.names, name, "name")
+    if nfile is not None:
+        entry = FileEntry(
+            "name",
+            str(safe_join(pdir, nfile)),
+            True,
+            f"ARIA loads params/{safe(name)}.p for robot name '{safe(name)}' (exact case) on top of the subclass",
+            "yaml" if nfile.endswith(".yaml") else "aria",
+        )
+    else:
+        reason = f"no file for robot name '{safe(name)}'; ARIA tries params/{safe(name)}.p (exact case)"
+        folded = listing.lower.get(ascii_lower(name + ".yaml")) or listing.lower.get(
+            ascii_lower(name + ".p")
+        )
+        if folded:
+            reason += f"; {folded} differs only in case and is not used"
+        entry = FileEntry("name", str(pdir / f"{name}.yaml"), False, reason)
+    if ascii_lower(name) in BUILTIN_SUBTYPES or name == stem:
+        warnings.append(
+            f"the robot's name '{safe(name)}' is also a subclass name, so its name file is a type file"
+        )
+    return entry
+
+
+def _defaults(
+    sub: str, stem: str, defaults_dir: str | os.PathLike[str] | None, warnings: list[str]
+) -> tuple[dict[str, Any], str]:
+    """The built-in defaults ARIA starts from for ``sub``, and where p2cfg read them."""
+    known = sub in BUILTIN_SUBTYPES
+    dstem = BUILTIN_SUBTYPES.get(sub)
+    if dstem is None:
         if known:
             warnings.append(
                 f"ARIA has built-in defaults for {sub!r} that p2cfg does not know; showing ARIA's generic defaults"
@@ -361,7 +312,22 @@ def lookup(
             warnings.append(
                 f"subclass {sub!r} is not one ARIA knows: it applies {stem}.p on top of its generic defaults"
             )
+        return generic_defaults(), "generic"
+    try:
+        defaults, source = builtin_defaults(sub, defaults_dir)
+    except ParamFileError as exc:
+        raise LookupFailed(f"cannot read the built-in defaults for {sub!r}: {exc}") from exc
+    if dstem != stem and sub not in FILE_ALIASES and ascii_lower(dstem) != sub:
+        warnings.append(
+            f"ARIA uses the built-in defaults of {dstem} for subclass {sub!r}; there is no {sub}.p"
+        )
+    return defaults, source
 
+
+def _apply_files(
+    defaults: dict[str, Any], files: list[FileEntry], name: str | None, warnings: list[str]
+) -> dict[str, Any]:
+    """The defaults with each existing file merged on, as ARIA applies them in turn."""
     effective = dict(defaults)
     flags = _defaults_flags(defaults)
     layers_with_flags = 0
@@ -371,51 +337,55 @@ def lookup(
         data, file_warnings, above = _read(Path(entry.path), entry.format or "yaml", name=name)
         warnings.extend(file_warnings)
         base = Path(entry.path).name
-        # ArConfig rejects sectionless keys only in a file after the first one it
-        # parsed; without a subclass file the name file is that first file
-        if entry.role == "name" and above and files[0].exists:
-            lines = ", ".join(map(str, above[:5]))
-            warnings.append(
-                f"{base}: keys above the first Section line (line {lines}) are errors for ARIA in a name file: "
-                "it ignores them and reports the file as not loaded"
-            )
-        kind = data.get("kind")
-        if entry.role == "subclass" and kind == KIND_NAME:
-            warnings.append(f"{base}: is a robot-name file but is used as the subclass file")
-        if entry.role == "name" and kind == KIND_NAME and data.get("name") not in (None, name):
-            warnings.append(
-                f"{base}: says name '{safe(str(data.get('name')))}', but is read for robot '{safe(name or '')}'"
-            )
-        mv = data.get("Movement control parameters")
-        if isinstance(mv, dict):
-            for dead, live in DEAD_KEYS.items():
-                if mv.get(dead) not in (None, 0):
-                    warnings.append(
-                        f"{base}: ARIA ignores {dead} {mv[dead]} from files; it uses {live} instead"
-                    )
+        warnings.extend(_layer_warnings(entry, data, above, name, first_file=files[0].exists))
         effective, notes = merge(effective, data)
         layers_with_flags += _apply_flag_bug(flags, data)
         warnings.extend(f"{base}: {n}" for n in notes)
-
     if layers_with_flags:
         _sonar_flag_bug(effective, flags, warnings)
+    return effective
+
+
+def _layer_warnings(
+    entry: FileEntry, data: dict[str, Any], above: list[int], name: str | None, *, first_file: bool
+) -> list[str]:
+    """What ARIA does differently with one file than its values say."""
+    from p2cfg.text import safe
+
+    out: list[str] = []
+    base = Path(entry.path).name
+    # ArConfig rejects sectionless keys only in a file after the first one it
+    # parsed; without a subclass file the name file is that first file
+    if entry.role == "name" and above and first_file:
+        lines = ", ".join(map(str, above[:5]))
+        out.append(
+            f"{base}: keys above the first Section line (line {lines}) are errors for ARIA in a name file: "
+            "it ignores them and reports the file as not loaded"
+        )
+    kind = data.get("kind")
+    if entry.role == "subclass" and kind == KIND_NAME:
+        out.append(f"{base}: is a robot-name file but is used as the subclass file")
+    if entry.role == "name" and kind == KIND_NAME and data.get("name") not in (None, name):
+        out.append(
+            f"{base}: says name '{safe(str(data.get('name')))}', but is read for robot '{safe(name or '')}'"
+        )
+    mv = data.get("Movement control parameters")
+    if isinstance(mv, dict):
+        for dead, live in DEAD_KEYS.items():
+            if mv.get(dead) not in (None, 0):
+                out.append(f"{base}: ARIA ignores {dead} {mv[dead]} from files; it uses {live} instead")
+    return out
+
+
+def _class_warning(robot_class: str | None, effective: dict[str, Any], warnings: list[str]) -> None:
+    from p2cfg.text import safe
+
     gen = effective.get("General settings", {})
     if robot_class and isinstance(gen, dict) and gen.get("Class") not in (None, robot_class):
         warnings.append(
             f"the robot's class is '{safe(robot_class)}' but the parameters say Class '{safe(str(gen.get('Class')))}'; "
             "ARIA does not use the class to choose files"
         )
-    effective["kind"] = KIND_TYPE
-    return LookupResult(
-        robot=RobotId(robot_class, subclass, name),
-        params_dir=str(pdir),
-        file_stem=stem,
-        known_subclass=known,
-        defaults=defaults_src,
-        files=files,
-        warnings=warnings,
-        effective=effective,
-    )
 
 
 def _mtx_units(data: dict[str, Any]) -> list[dict[str, Any]]:
