@@ -18,56 +18,73 @@ def aria() -> None:
     """
 
 
-def _run(convert, files: tuple[str, ...], to: str, output: str, **kwargs) -> None:
-    from p2cfg.errors import P2cfgError
-    from p2cfg.text import safe
+def _run(convert, files: tuple[str, ...], to: str, output: str, suffix: str, **kwargs) -> None:
+    from p2cfg.params.aria import convert_all, expand_sources
 
-    app = get_app()
-    done = []
-    failures = 0
-    last_error: P2cfgError | None = None
-    for f in files:
-        try:
-            result = convert(f, to, **kwargs)
-        except P2cfgError as exc:
-            failures += 1
-            last_error = exc
-            if output == "json":
-                done.append({"source": f, "error": str(exc)})
-            else:
-                click.echo(f"p2cfg: error: {safe(str(exc))}", err=True)
-                if exc.hint:
-                    click.echo(f"  hint: {safe(exc.hint)}", err=True)
-            continue
-        if output == "json":
-            done.append(
+    sources, is_batch = expand_sources(files, suffix)
+    batch = convert_all(convert, sources, to, **kwargs)
+    if output == "json":
+        _render_json(batch)
+    else:
+        _render_text(batch, detail=not is_batch or get_app().verbosity >= 1, summary=is_batch)
+    failed = batch.failed
+    if failed:
+        raise SystemExit(failed[-1][1].exit_code)
+
+
+def _render_json(batch) -> None:
+    from p2cfg.params.aria import Converted
+
+    files = []
+    for source, item in batch.items:
+        if isinstance(item, Converted):
+            files.append(
                 {
-                    "source": result.source,
-                    "target": result.target,
-                    "status": result.status,
-                    "kind": result.kind,
-                    "warnings": result.warnings,
+                    "source": item.source,
+                    "target": item.target,
+                    "status": item.status,
+                    "kind": item.kind,
+                    "warnings": item.warnings,
                 }
             )
         else:
-            for w in result.warnings:
+            files.append({"source": source, "error": str(item)})
+    summary = batch.summary()
+    echo_json({"ok": not summary["failed"], "files": files, "failed": summary["failed"],
+               "summary": summary})
+
+
+def _render_text(batch, *, detail: bool, summary: bool) -> None:
+    """A line per file and its warnings (``detail``), errors always, then the summary."""
+    from p2cfg.params.aria import Converted
+    from p2cfg.text import safe
+
+    app = get_app()
+    for _, item in batch.items:
+        if not isinstance(item, Converted):
+            click.echo(f"p2cfg: error: {safe(str(item))}", err=True)
+            if item.hint:
+                click.echo(f"  hint: {safe(item.hint)}", err=True)
+        elif detail:
+            for w in item.warnings:
                 app.info(f"warning: {safe(w)}")
-            click.echo(f"{result.status}: {safe(result.target)} ({result.kind})")
-    if output == "json":
-        echo_json({"files": done, "failed": failures})
-    if failures:
-        raise SystemExit(last_error.exit_code if last_error else 1)
+            click.echo(f"{item.status}: {safe(item.target)} ({item.kind})")
+    if summary:
+        for line in batch.summary_lines():
+            click.echo(safe(line))
+        if not detail and any(c.warnings for c in batch.done):
+            app.info("(p2cfg -v aria ... lists every file and its warnings)")
 
 
 @aria.command("import")
-@click.argument("files", nargs=-1, required=True, metavar="FILE.p...")
+@click.argument("files", nargs=-1, required=True, metavar="FILE.p|DIR...")
 @click.option("--to", "to", required=True, metavar="DIR", help="Directory to write FILE.yaml into.")
 @click.option(
     "--kind",
     type=click.Choice(["auto", "robot-type", "robot-name"]),
     default="auto",
     show_default=True,
-    help="File kind to write: auto = robot-type for a complete file, robot-name for a partial one.",
+    help="File kind to write: auto = robot-type for the file ARIA loads for a subclass (stem = a known subclass or the file's own Subclass), robot-name otherwise.",
 )
 @click.option("--force", is_flag=True, help="Replace an existing YAML file that differs.")
 @output_option
@@ -75,27 +92,34 @@ def _run(convert, files: tuple[str, ...], to: str, output: str, **kwargs) -> Non
 def import_cmd(files: tuple[str, ...], to: str, kind: str, force: bool, output: str) -> None:
     """Convert ARIA .p files into p2cfg YAML parameter files (DIR/<stem>.yaml).
 
-    Reads every ARIA layout (including 2.9.x files and hand-edited ones).
-    Lines ARIA would ignore are reported as warnings on stderr; lines ARIA
-    would reject stop that file with an error naming the line.  Files are
-    written atomically; an existing file with other content is left alone
-    unless --force is given, and an identical one is reported "unchanged".
+    A directory stands for all its .p files.  Reads every ARIA layout
+    (including 2.9.x files and hand-edited ones).  Kind as ARIA loads the
+    file: one whose stem is a subclass ARIA knows, or equals its own
+    Subclass, is a robot-type file, and the keys it lacks (an older ARIA
+    release's file) take ARIA's built-in defaults; any other file is a robot
+    name's file.  Lines ARIA would ignore are reported as warnings on
+    stderr; lines ARIA would reject stop that file with an error naming the
+    line.  Several files (or a directory) print one summary; p2cfg -v shows
+    every file and warning.  Files are written atomically; an existing file
+    with other content is left alone unless --force is given, and an
+    identical one is reported "unchanged".
 
     \b
     Examples:
       p2cfg aria import /usr/local/Aria/params/p3dx-sh.p --to params/
-      p2cfg aria import old/*.p --to params/ --force
+      p2cfg aria import /usr/local/Aria/params --to params/
+      p2cfg -v aria import old/*.p --to params/ --force
       p2cfg aria import Rover.p --to params/ --kind robot-name -o json
 
     Exit codes: 0 all converted, 1 a file could not be read or written.
     """
     from p2cfg.params.aria import import_file
 
-    _run(import_file, files, to, output, kind=None if kind == "auto" else kind, force=force)
+    _run(import_file, files, to, output, ".p", kind=None if kind == "auto" else kind, force=force)
 
 
 @aria.command("export")
-@click.argument("files", nargs=-1, required=True, metavar="FILE.yaml...")
+@click.argument("files", nargs=-1, required=True, metavar="FILE.yaml|DIR...")
 @click.option("--to", "to", required=True, metavar="DIR", help="Directory to write FILE.p into.")
 @click.option("--force", is_flag=True, help="Replace an existing .p file that differs.")
 @output_option
@@ -103,6 +127,8 @@ def import_cmd(files: tuple[str, ...], to: str, kind: str, force: bool, output: 
 def export_cmd(files: tuple[str, ...], to: str, force: bool, output: str) -> None:
     """Convert p2cfg YAML parameter files into ARIA .p files (DIR/<stem>.p).
 
+    A directory stands for all its .yaml files; several files print one
+    summary (p2cfg -v shows each).
     The output has the layout of ARIA's own writer, so exporting an imported
     ARIA file gives the same bytes back.  Each file is checked against its
     schema first.  Files are written atomically; an existing file with other
@@ -117,4 +143,4 @@ def export_cmd(files: tuple[str, ...], to: str, force: bool, output: str) -> Non
     """
     from p2cfg.params.aria import export_file
 
-    _run(export_file, files, to, output, force=force)
+    _run(export_file, files, to, output, ".yaml", force=force)

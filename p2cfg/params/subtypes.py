@@ -11,6 +11,7 @@ build on it without importing each other.
 
 from __future__ import annotations
 
+import functools
 import os
 from pathlib import Path
 from typing import Any
@@ -132,4 +133,27 @@ def builtin_defaults(
     if dstem is None:
         return generic_defaults(), "generic"
     ddir = Path(defaults_dir) if defaults_dir is not None else default_params_dir()
-    return load_param_file(safe_join(ddir, f"{dstem}.yaml")), str(ddir / f"{dstem}.yaml")
+    path = safe_join(ddir, f"{dstem}.yaml")
+    try:
+        st = os.stat(path)
+    except OSError:
+        return load_param_file(path), str(ddir / f"{dstem}.yaml")  # says why it cannot
+    # a directory import reads the same few type files again and again
+    data = _load_type_file(str(path), st.st_mtime_ns, st.st_size)
+    return _copy(data), str(ddir / f"{dstem}.yaml")
+
+
+def _copy(value: Any) -> Any:
+    """A copy of a parameter set (dicts and lists copied; the scalars are immutable)."""
+    if isinstance(value, dict):
+        return {k: _copy(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_copy(v) for v in value]
+    return value
+
+
+@functools.lru_cache(maxsize=64)
+def _load_type_file(path: str, mtime_ns: int, size: int) -> dict[str, Any]:
+    from p2cfg.params.io import load_param_file
+
+    return load_param_file(path)

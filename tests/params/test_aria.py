@@ -182,8 +182,9 @@ def test_mtx_sonar_sets_sonar_num():
         path="x.p",
     )
     # in an override file the count depends on the units ARIA already knows, so
-    # it is left to the merge (see test_lookup); a type file keeps the count
-    assert "SonarNum" not in r.data["Sonar parameters"]
+    # it is left to the merge (see test_lookup); the file's own SonarNum line stays,
+    # as export writes it before the SonarUnit lines, where ARIA reads it the same way
+    assert r.data["Sonar parameters"]["SonarNum"] == 1
     assert r.data["Sonar parameters"]["SonarUnit"][0]["useForAutonomousDriving"] is True
     assert "ARIA uses 3" in r.warnings[0]
     r = read_p(

@@ -156,26 +156,38 @@ def test_aria_export_refuses_to_overwrite(tmp_path):
 
 
 def test_aria_import_partial_and_broken(tmp_path, aria_data):
-    r = run(
-        "aria",
-        "import",
-        str(aria_data / "hand-edited.p"),
-        str(aria_data / "bad-value.p"),
-        "--to",
-        str(tmp_path),
-    )
+    args = ["aria", "import", str(aria_data / "hand-edited.p"), str(aria_data / "bad-value.p"),
+            "--to", str(tmp_path)]
+    r = run(*args)
     assert r.exit_code == 1
-    assert r.stdout == f"written: {tmp_path}/hand-edited.yaml (robot-name)\n"
-    err = _stderr(r)
-    assert f"warning: {aria_data}/hand-edited.p:10: unknown key 'RobotRaduis'" in err
-    assert (
-        f"p2cfg: error: {aria_data}/bad-value.p:3: 'abc' is not a number (and 1 more problem)"
-        in err
-    )
+    # several files: one summary, the error, no wall of warnings
+    assert r.stdout.splitlines() == [
+        f"2 files imported into {tmp_path}: 1 robot-name (1 written, 0 unchanged, 1 failed)",
+        "warnings (9):",
+        "  2  sonar lines ARIA reads differently",
+        "  2  unknown or misplaced keys (ARIA ignores them)",
+        "  1  keys above the first Section line (ARIA never applies them)",
+        "  1  keys without a value (ARIA keeps the earlier value)",
+        "  1  text ARIA ignores (after a value, or a wrapped comment without ';')",
+        "  1  repeated keys (the last value wins)",
+        "  1  unknown sections (ARIA keeps the lines without effect)",
+    ]
+    assert _stderr(r).splitlines() == [
+        f"p2cfg: error: {aria_data}/bad-value.p:3: 'abc' is not a number (and 1 more problem)",
+        "(p2cfg -v aria ... lists every file and its warnings)",
+    ]
     text = (tmp_path / "hand-edited.yaml").read_text()
     assert text.startswith(
         "# p2cfg robot parameters: hand-edited (robot name)\nkind: robot-name\nname: hand-edited\n"
     )
+    # -v: every file and warning, then the summary
+    r = run("-v", *args)
+    assert r.exit_code == 1
+    assert r.stdout.splitlines()[0] == f"unchanged: {tmp_path}/hand-edited.yaml (robot-name)"
+    assert r.stdout.splitlines()[1].startswith("2 files imported into")
+    err = _stderr(r)
+    assert f"warning: {aria_data}/hand-edited.p:10: unknown key 'RobotRaduis'" in err
+    assert len([line for line in err.splitlines() if line.startswith("warning: ")]) == 9
 
 
 def test_aria_import_json(tmp_path, aria_data):
@@ -183,6 +195,7 @@ def test_aria_import_json(tmp_path, aria_data):
     assert r.exit_code == 0
     d = json.loads(r.stdout)
     assert d == {
+        "ok": True,
         "files": [
             {
                 "source": str(aria_data / "old-layout.p"),
@@ -193,6 +206,14 @@ def test_aria_import_json(tmp_path, aria_data):
             }
         ],
         "failed": 0,
+        "summary": {
+            "files": 1,
+            "kinds": {"robot-type": 0, "robot-name": 1},
+            "written": 1,
+            "unchanged": 0,
+            "failed": 0,
+            "warnings": {},
+        },
     }
 
 
