@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import click
 
-from p2cfg.cli._context import echo_json, get_app, handle_errors, output_option
+from p2cfg.cli._context import echo_json, get_app, handle_errors, outcome, output_option
 
 
 @click.group()
@@ -49,9 +49,12 @@ def _render_json(batch) -> None:
             )
         else:
             files.append({"source": source, "error": str(item)})
-    summary = batch.summary()
-    echo_json({"ok": not summary["failed"], "files": files, "failed": summary["failed"],
-               "summary": summary})
+    failed = batch.failed
+    last = failed[-1][1] if failed else None
+    echo_json({"files": files, "failed": len(failed), "summary": batch.summary(),
+               **outcome(not failed, last.code if last else "",
+                         f"{len(failed)} of {len(batch.items)} files failed",
+                         last.exit_code if last else 1)})
 
 
 def _render_text(batch, *, detail: bool, summary: bool) -> None:
