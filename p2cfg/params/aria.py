@@ -60,6 +60,8 @@ COMMENT_COLUMN = 25
 WRAP_WIDTH = 80
 
 _WS = " \t\v\f\r\n"
+#: a run of characters that are not C isspace
+_TOKEN_RE = re.compile(r"[^ \t\v\f\r\n]+")
 _INT_RE = re.compile(r"^[+-]?[0-9]+$")
 #: ARIA strips a leading "0x" and hands the rest to strtol(base 16), which takes
 #: a sign and a second "0x" of its own: 0x10, 0x-10, 0x+0x10 are all valid
@@ -140,6 +142,8 @@ def parse_bool(token: str) -> bool:
 
 def tokenize(text: str) -> list[str]:
     """Split on whitespace; a backslash before a space keeps the space in the token."""
+    if "\\" not in text:
+        return _TOKEN_RE.findall(text)
     tokens: list[str] = []
     cur: list[str] = []
     i, n = 0, len(text)
@@ -174,10 +178,9 @@ def split_keyword(code: str) -> tuple[str, bool, str]:
         if end == -1:
             return text[1:], True, ""
         return text[1:end], True, text[end + 1 :]
-    i = 0
-    while i < len(text) and text[i] not in _WS:
-        i += 1
-    return text[:i], False, text[i:]
+    m = _TOKEN_RE.match(text)
+    head = m.group() if m else ""
+    return head, False, text[len(head) :]
 
 
 def _check_range(info: KeyInfo, value: float) -> None:

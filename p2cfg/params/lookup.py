@@ -135,7 +135,9 @@ def _find(directory: Path, names: set[str], lower_names: dict[str, str], stem: s
     return None, None
 
 
-def _read(path: Path, fmt: str, *, name: str | None) -> tuple[dict[str, Any], list[str], list[int]]:
+def _read(
+    path: Path, fmt: str, *, name: str | None, defaults_dir: str | os.PathLike[str] | None = None
+) -> tuple[dict[str, Any], list[str], list[int]]:
     """A file's parameter set, its warnings and (for .p) keys above the first section."""
     if fmt == "yaml":
         from p2cfg.params.io import load_param_file
@@ -144,7 +146,7 @@ def _read(path: Path, fmt: str, *, name: str | None) -> tuple[dict[str, Any], li
         return data, [], []
     from p2cfg.params.aria import read_p
 
-    res = read_p(path, name=name)
+    res = read_p(path, name=name, defaults_dir=defaults_dir)
     return res.data, res.warnings, res.keys_before_section
 
 
@@ -210,7 +212,7 @@ def lookup(
         if entry is not None:
             files.append(entry)
     defaults, defaults_src = _defaults(sub, stem, defaults_dir, warnings)
-    effective = _apply_files(defaults, files, name, warnings)
+    effective = _apply_files(defaults, files, name, warnings, defaults_dir)
     _class_warning(robot_class, effective, warnings)
     effective["kind"] = KIND_TYPE
     return LookupResult(
@@ -325,7 +327,11 @@ def _defaults(
 
 
 def _apply_files(
-    defaults: dict[str, Any], files: list[FileEntry], name: str | None, warnings: list[str]
+    defaults: dict[str, Any],
+    files: list[FileEntry],
+    name: str | None,
+    warnings: list[str],
+    defaults_dir: str | os.PathLike[str] | None,
 ) -> dict[str, Any]:
     """The defaults with each existing file merged on, as ARIA applies them in turn."""
     effective = dict(defaults)
@@ -334,7 +340,9 @@ def _apply_files(
     for entry in files:
         if not entry.exists:
             continue
-        data, file_warnings, above = _read(Path(entry.path), entry.format or "yaml", name=name)
+        data, file_warnings, above = _read(
+            Path(entry.path), entry.format or "yaml", name=name, defaults_dir=defaults_dir
+        )
         warnings.extend(file_warnings)
         base = Path(entry.path).name
         warnings.extend(_layer_warnings(entry, data, above, name, first_file=files[0].exists))
