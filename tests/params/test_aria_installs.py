@@ -302,6 +302,25 @@ def test_lab_directory_summary_json(tmp_path):
     }
 
 
+def test_directory_export_summary_with_a_file_that_does_not_validate(tmp_path):
+    y, p = tmp_path / "y", tmp_path / "p"
+    y.mkdir()
+    p.mkdir()
+    assert run("aria", "import", str(LAB), "--to", str(y)).exit_code == 0
+    r = run("aria", "export", str(y), "--to", str(p))
+    assert r.exit_code == 1
+    assert r.stdout.splitlines() == [
+        f"3 files exported into {p}: 1 robot-type, 1 robot-name (2 written, 0 unchanged, 1 failed)"
+    ]
+    assert _stderr(r).splitlines()[0].startswith(
+        f"p2cfg: error: {y}/labbot.yaml: not a valid parameter set: Conversion factors: "
+        "'DiffConvFactor' is a required property"
+    )
+    # what was exported loads in ARIA's reader with the values imported
+    for stem in ("p3dx", "Rover"):
+        assert read_p(p / f"{stem}.p").data == load_param_file(y / f"{stem}.yaml")
+
+
 def test_empty_directory_is_a_clear_error(tmp_path):
     (tmp_path / "empty").mkdir()
     r = run("aria", "import", str(tmp_path / "empty"), "--to", str(tmp_path))
