@@ -14,6 +14,7 @@ def aria() -> None:
     \b
     Examples:
       p2cfg aria import /usr/local/Aria/params/p3dx-sh.p --to params/
+      p2cfg aria import /usr/local/Aria/params --to params/
       p2cfg aria export params/p3dx-sh.yaml --to /usr/local/Aria/params/
     """
 

@@ -18,11 +18,17 @@ out-of-range values, malformed list entries) and text that is not a parameter
 file at all (binary data, non-ASCII keys or values, huge lines) raise
 :class:`p2cfg.errors.ParamFileError` with the path and line.
 
+The kind of a file is the one ARIA gives it (:func:`decide_kind`): the file
+ARIA loads for a subclass is a robot type, read on top of ARIA's built-in
+defaults for that subclass, so the keys an older release's file lacks take
+those defaults; any other file is a robot name's override file.  Warnings are
+:class:`Note` strings with a kind, which a summary counts.
+
 MTX ``SonarUnit`` lines set ``SonarNum`` in ARIA: a robot-type result holds
-the count they set; a robot-name result leaves it out, as it depends on the
-units known from earlier files (:func:`p2cfg.params.model.merge` works it
-out).  An MTX entry with board or unit position below 1 is taken in the
-classic form, with a warning.
+the count they set; a robot-name result holds only the file's own
+``SonarNum`` line, as the count depends on the units known from earlier
+files (:func:`p2cfg.params.model.merge` works it out).  An MTX entry with
+board or unit position below 1 is taken in the classic form, with a warning.
 
 The writer produces the layout of ARIA's ``ArConfig::writeFile`` (doubles with
 5 decimals, comments at column 25 wrapped at 80 columns, ``;SectionFlags``
@@ -798,7 +804,7 @@ class _Reader:
             self.result.warnings.append(
                 Note(
                     f"{self.where}: a robot-type file without {len(missing)} key(s) ARIA registers "
-                    f"({shown}); ARIA keeps {whose} for them, and so does the import",
+                    f"({shown}); ARIA keeps {whose} for them, and so does p2cfg",
                     "defaults",
                 )
             )
@@ -818,7 +824,7 @@ class _Reader:
         if kept:
             self.result.warnings.append(Note(
                 f"{self.where}: SonarUnit {_ranges(kept)} not in the file; ARIA keeps its built-in "
-                "entries for them, and so does the import",
+                "entries for them, and so does p2cfg",
                 "defaults",
             ))
         if isinstance(count, int) and count > 0:

@@ -105,7 +105,7 @@ def test_an_older_release_directory_imports_as_type_files(old_release_dir, tmp_p
         "registers (PTZ 1 parameters/PTZUsername, PTZ 1 parameters/PTZPassword, PTZ 2 "
         "parameters/PTZUsername, PTZ 2 parameters/PTZPassword, PTZ 3 parameters/PTZUsername, PTZ 3 "
         "parameters/PTZPassword, ... (32 in all)); ARIA keeps its built-in defaults for "
-        "'wheelchair-sh' for them, and so does the import"
+        "'wheelchair-sh' for them, and so does p2cfg"
     )
 
 
