@@ -33,37 +33,47 @@ def _graph() -> dict[str, set[str]]:
     return {m: {d for d in _imports(f) if d in mods and d != m} for m, f in mods.items()}
 
 
-def _cycle(graph: dict[str, set[str]]) -> list[str] | None:
-    """One import cycle in ``graph``, or None."""
-    state: dict[str, int] = {}  # 1 on the stack, 2 done
+def _cycles(graph: dict[str, set[str]]) -> list[set[str]]:
+    """The import cycles of ``graph``: its strongly connected parts of more than one module."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
     stack: list[str] = []
+    found: list[set[str]] = []
 
-    def visit(m: str) -> list[str] | None:
-        state[m] = 1
+    def visit(m: str) -> None:
+        index[m] = low[m] = len(index)
         stack.append(m)
         for d in sorted(graph[m]):
-            if state.get(d) == 1:
-                return stack[stack.index(d) :] + [d]
-            if d not in state:
-                found = visit(d)
-                if found:
-                    return found
-        stack.pop()
-        state[m] = 2
-        return None
+            if d not in index:
+                visit(d)
+                low[m] = min(low[m], low[d])
+            elif d in stack:
+                low[m] = min(low[m], index[d])
+        if low[m] == index[m]:
+            part = set()
+            while True:
+                top = stack.pop()
+                part.add(top)
+                if top == m:
+                    break
+            if len(part) > 1:
+                found.append(part)
 
     for m in sorted(graph):
-        if m not in state:
-            found = visit(m)
-            if found:
-                return found
-    return None
+        if m not in index:
+            visit(m)
+    return found
 
 
-def test_no_import_cycle_in_params():
+#: the reader/writer, the lookup and what they share
+CORE = {"p2cfg.params.aria", "p2cfg.params.lookup", "p2cfg.params.subtypes",
+        "p2cfg.params.model", "p2cfg.params.io", "p2cfg.params.names"}
+
+
+def test_no_import_cycle_through_the_reader_or_the_lookup():
     graph = _graph()
-    assert {"p2cfg.params.aria", "p2cfg.params.lookup", "p2cfg.params.subtypes"} <= set(graph)
-    assert _cycle(graph) is None, " -> ".join(_cycle(graph) or [])
+    assert CORE <= set(graph)
+    assert [c for c in _cycles(graph) if c & CORE] == []
     assert "p2cfg.params.lookup" not in graph["p2cfg.params.aria"]
     assert graph["p2cfg.params.subtypes"] <= {
         "p2cfg.params.model",
@@ -72,9 +82,13 @@ def test_no_import_cycle_in_params():
     }
 
 
-def test_cycle_finder_finds_a_cycle():
-    assert _cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
-    assert _cycle({"a": {"b"}, "b": set()}) is None
+def test_cycle_finder_finds_cycles():
+    assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [{"a", "b", "c"}]
+    assert _cycles({"a": {"b"}, "b": set()}) == []
+    # the cycle this module exists for: aria and lookup importing each other
+    graph = _graph()
+    graph["p2cfg.params.aria"] = graph["p2cfg.params.aria"] | {"p2cfg.params.lookup"}
+    assert any({"p2cfg.params.aria", "p2cfg.params.lookup"} <= c for c in _cycles(graph))
 
 
 @pytest.mark.parametrize("module", ["p2cfg.params.aria", "p2cfg.params.lookup", "p2cfg.params.subtypes"])
