@@ -1,8 +1,148 @@
 """p2cfg: configuration tool and simulator for Pioneer-family robots.
 
+The Python API (docs/api.md)::
+
+    import p2cfg
+
+    with p2cfg.connect("sim://p3dx-sh?name=Rover") as robot:
+        print(robot.identity.name, robot.config()["TransVelMax"])
+    problems = p2cfg.validate(["params/"])
+
 The package is imported by the ``p2cfg`` command at start-up, so it imports
-nothing heavy: the protocol core, pyserial, PyYAML and jsonschema load only
-when a command needs them.
+nothing heavy: the names below load on first use (module ``__getattr__``),
+and the protocol core, pyserial, PyYAML and jsonschema only when a function
+needs them.
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
 __version__ = "0.1.0"
+
+_API = "p2cfg.api"
+_ERRORS = "p2cfg.errors"
+_LAZY = {
+    "connect": _API,
+    "lookup": _API,
+    "validate": _API,
+    "load_params": _API,
+    "Robot": _API,
+    "Identity": _API,
+    "Handshake": _API,
+    "PushResult": _API,
+    "FieldResult": _API,
+    "Sent": _API,
+    "Problem": _API,
+    "Problems": _API,
+    "Params": _API,
+    "LookupResult": "p2cfg.params.lookup",
+    "P2cfgError": _ERRORS,
+    "LinkError": _ERRORS,
+    "PortOpenError": _ERRORS,
+    "HandshakeError": _ERRORS,
+    "LinkTimeout": _ERRORS,
+    "ConnectionLost": _ERRORS,
+    "ParamFileError": _ERRORS,
+    "InvalidParams": _ERRORS,
+    "SchemaError": _ERRORS,
+    "LookupFailed": _ERRORS,
+    "UnsafeName": _ERRORS,
+    "SettingError": _ERRORS,
+    "RefusedCommand": _ERRORS,
+    "VerificationFailed": _ERRORS,
+    "ProtocolError": _ERRORS,
+    "LocalProtocolError": _ERRORS,
+    "RemoteProtocolError": _ERRORS,
+    "ArgumentSyntaxError": "p2cfg.commandtable",
+}
+
+# a literal list, so that type checkers see what is exported
+__all__ = [
+    "__version__",
+    "connect",
+    "lookup",
+    "validate",
+    "load_params",
+    "Robot",
+    "Identity",
+    "Handshake",
+    "PushResult",
+    "FieldResult",
+    "Sent",
+    "Problem",
+    "Problems",
+    "Params",
+    "LookupResult",
+    "P2cfgError",
+    "LinkError",
+    "PortOpenError",
+    "HandshakeError",
+    "LinkTimeout",
+    "ConnectionLost",
+    "ParamFileError",
+    "InvalidParams",
+    "SchemaError",
+    "LookupFailed",
+    "UnsafeName",
+    "SettingError",
+    "RefusedCommand",
+    "VerificationFailed",
+    "ProtocolError",
+    "LocalProtocolError",
+    "RemoteProtocolError",
+    "ArgumentSyntaxError",
+]
+
+if TYPE_CHECKING:
+    from p2cfg.api import (
+        FieldResult,
+        Handshake,
+        Identity,
+        Params,
+        Problem,
+        Problems,
+        PushResult,
+        Robot,
+        Sent,
+        connect,
+        load_params,
+        lookup,
+        validate,
+    )
+    from p2cfg.commandtable import ArgumentSyntaxError
+    from p2cfg.errors import (
+        ConnectionLost,
+        HandshakeError,
+        InvalidParams,
+        LinkError,
+        LinkTimeout,
+        LocalProtocolError,
+        LookupFailed,
+        P2cfgError,
+        ParamFileError,
+        PortOpenError,
+        ProtocolError,
+        RefusedCommand,
+        RemoteProtocolError,
+        SchemaError,
+        SettingError,
+        UnsafeName,
+        VerificationFailed,
+    )
+    from p2cfg.params.lookup import LookupResult
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'p2cfg' has no attribute {name!r}")
+    from importlib import import_module
+
+    value = getattr(import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))

@@ -116,6 +116,19 @@ class ParamFileError(P2cfgError, ValueError):
         self.bare_message = message
 
 
+class InvalidParams(ParamFileError):
+    """Parameter files that do not validate, where valid ones are needed.
+
+    ``problems`` holds every problem found (``p2cfg.Problem`` records), as
+    ``p2cfg validate`` reports them.
+    """
+
+    def __init__(self, message: str, *, problems: list[object] | None = None,
+                 hint: str = "") -> None:
+        super().__init__(message, hint=hint)
+        self.problems = list(problems or [])
+
+
 class SchemaError(P2cfgError):
     """A JSON Schema is broken or cannot be found."""
 

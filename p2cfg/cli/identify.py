@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import click
 
-from p2cfg.cli._context import echo_json, get_app, handle_errors, output_option
+from p2cfg.cli._context import AppContext, echo_json, get_app, handle_errors, output_option
+
+if TYPE_CHECKING:
+    from p2cfg.api import Handshake, Identity
 
 
 @click.command()
@@ -27,39 +32,61 @@ def identify(output: str) -> None:
     Exit codes: 0 identified, 3 no robot answered (the message says what was
     tried and what came back).
     """
-    from p2cfg.link import identify_robot
-    from p2cfg.text import safe
+    from p2cfg.api import connect
 
     app = get_app()
-    info = identify_robot(
-        app.port_url,
-        baud_rates=app.baud_rates(),
-        timeout=app.timeout,
-        trace=app.trace_writer(),
-    )
+    with connect(app.port_url, timeout=app.timeout, baud=app.baud_rates(),
+                 trace=app.trace_writer()) as robot:
+        ident, hs = robot.identity, robot.handshake
     if output == "json":
-        echo_json(info.as_dict())
+        echo_json(identity_dict(ident, hs))
         return
-    data = info.as_dict()
-    sim, why = info.simulator
-    port = safe(info.port) + (f" at {info.baud} baud" if info.baud else "")
+    _print_text(ident, hs, app)
+
+
+def identity_dict(ident: Identity, hs: Handshake) -> dict[str, Any]:
+    """What ``identify -o json`` prints: the identity, then how the handshake went."""
+    return {
+        "name": ident.name,
+        "class": ident.robot_class,
+        "subclass": ident.subclass,
+        "serial": ident.serial,
+        "firmware": ident.firmware,
+        "port": ident.port,
+        "baud": ident.baud,
+        "simulator": ident.simulator,
+        "simulator_reason": ident.simulator_reason,
+        "config_received": hs.config_received,
+        "handshake_seconds": round(hs.seconds, 4),
+        "tries": hs.tries,
+        "corrupt_frames": hs.corrupt_frames,
+        "garbage_bytes": hs.garbage_bytes,
+        "notes": list(hs.notes),
+    }
+
+
+def _print_text(ident: Identity, hs: Handshake, app: AppContext) -> None:
+    from p2cfg.text import safe
+
+    port = safe(ident.port) + (f" at {ident.baud} baud" if ident.baud else "")
+    no_config = "(no CONFIG reply)"
     rows = [
-        ("name", safe(data["name"])),
-        ("class", safe(data["class"])),
-        ("subclass", safe(data["subclass"])),
-        ("serial", safe(data["serial"]) if data["serial"] is not None else "(no CONFIG reply)"),
-        ("firmware", safe(data["firmware"]) if data["firmware"] is not None else "(no CONFIG reply)"),
+        ("name", safe(ident.name)),
+        ("class", safe(ident.robot_class)),
+        ("subclass", safe(ident.subclass)),
+        ("serial", safe(ident.serial) if ident.serial is not None else no_config),
+        ("firmware", safe(ident.firmware) if ident.firmware is not None else no_config),
         ("port", port),
-        ("simulator", f"yes ({why})" if sim else "no"),
+        ("simulator", f"yes ({ident.simulator_reason})" if ident.simulator else "no"),
     ]
     for key, value in rows:
         click.echo(f"{key + ':':<11}{value}")
     if app.verbosity >= 1:
-        click.echo(f"{'handshake:':<11}{info.handshake_seconds * 1000:.0f} ms, {info.tries} tries")
-    for note in info.notes:
+        click.echo(f"{'handshake:':<11}{hs.seconds * 1000:.0f} ms, {hs.tries} tries")
+    for note in hs.notes:
         app.info(f"note: {safe(note)}")
-    if info.corrupt_frames or info.garbage_bytes:
+    if hs.corrupt_frames or hs.garbage_bytes:
         app.info(
-            f"note: {info.corrupt_frames} packets with bad checksums and {info.garbage_bytes} "
+            f"note: {hs.corrupt_frames} packets with bad checksums and {hs.garbage_bytes} "
             "bytes of line garbage were skipped (a noisy line or USB adapter?)"
         )

@@ -2,14 +2,9 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, cast
-
 import click
 
 from p2cfg.cli._context import echo_json, get_app, handle_errors, output_option
-
-if TYPE_CHECKING:
-    from p2cfg.protocol.packets import Identity
 
 
 @click.command()
@@ -60,26 +55,20 @@ def lookup(
 
     Exit codes: 0 found, 1 unknown subclass or unsafe name, 3 robot unreachable.
     """
-    from p2cfg.params.lookup import lookup as do_lookup
+    from p2cfg.api import connect
+    from p2cfg.api import lookup as do_lookup
     from p2cfg.text import safe
 
     app = get_app()
     if not subclass:
-        from p2cfg.link import identify_robot
-
-        info = identify_robot(
-            app.port_url,
-            baud_rates=app.baud_rates(),
-            timeout=app.timeout,
-            trace=app.trace_writer(),
-        )
-        # a RobotInfo, or anything shaped like an Identity (the tests pass one)
-        ident = cast("Identity", getattr(info, "identity", info))
+        with connect(app.port_url, timeout=app.timeout, baud=app.baud_rates(),
+                     trace=app.trace_writer()) as live:
+            ident = live.identity
         subclass = ident.subclass
         robot_class = robot_class or ident.robot_class
         if name is None:
             name = ident.name
-    result = do_lookup(robot_class, subclass, name, params_dir)
+    result = do_lookup(subclass, name=name, robot_class=robot_class, params_dir=params_dir)
     if output == "json":
         echo_json(result.to_dict())
         return

@@ -63,14 +63,16 @@ def validate(
 
     Exit status: 0 when everything is valid, 1 when anything is not.
     """
+    from p2cfg.api import validate as run_validate
     from p2cfg.validation import report as render
-    from p2cfg.validation.runner import validate_paths
 
     if output is not None:
         fmt = output
     app = get_app()
     quiet = quiet or app.verbosity < 0
-    result = validate_paths(paths, schema_file=schema_file, jobs=jobs)
+    problems = run_validate(paths, schema=schema_file, jobs=jobs)
+    assert problems.report is not None
+    result = problems.report
     if fmt == "json":
         click.echo(render.json_text(result))
     elif fmt == "github":

@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import shutil
 from pathlib import Path
 
-import pytest
 from click.testing import CliRunner
 
 from p2cfg.cli import cli
@@ -99,22 +97,20 @@ def test_lookup_hostile_name_is_escaped(params_dir):
 
 
 def test_lookup_live_robot(params_dir, monkeypatch):
-    if importlib.util.find_spec("p2cfg.link") is None:
-        pytest.skip("p2cfg.link not available yet")
-    import p2cfg.link
+    import contextlib
+    import types
 
-    class Ident:
-        name = "Rover"
-        robot_class = "Pioneer"
-        subclass = "P3AT-SH"
+    import p2cfg.api
 
     calls = []
 
-    def fake(url, *, baud_rates=None, timeout=5.0, trace=None):
-        calls.append((url, baud_rates, timeout))
-        return Ident()
+    @contextlib.contextmanager
+    def fake(url, timeout=5.0, baud=None, allow_motion=False, *, trace=None):
+        calls.append((url, baud, timeout))
+        yield types.SimpleNamespace(identity=types.SimpleNamespace(
+            name="Rover", robot_class="Pioneer", subclass="P3AT-SH"))
 
-    monkeypatch.setattr(p2cfg.link, "identify_robot", fake)
+    monkeypatch.setattr(p2cfg.api, "connect", fake)
     r = run("--port", "socket://127.0.0.1:1", "--baud", "9600", "lookup", "-o", "json")
     assert r.exit_code == 0, r.output
     assert calls == [("socket://127.0.0.1:1", [9600], 5.0)]

@@ -1,0 +1,468 @@
+"""p2cfg's Python API: the names exported from :mod:`p2cfg` (documented in docs/api.md).
+
+Everything here is built on the library the CLI uses (:mod:`p2cfg.link`,
+:mod:`p2cfg.flash`, :mod:`p2cfg.params.lookup`, :mod:`p2cfg.validation`); the
+``identify``, ``lookup`` and ``validate`` commands call these functions, so a
+script and the CLI get the same answers.  Every error raised on purpose is a
+:class:`p2cfg.errors.P2cfgError`; a robot that does not answer raises a
+:class:`p2cfg.errors.LinkError` (the CLI's exit code 3).
+
+Heavy modules (pyserial, PyYAML, jsonschema, the protocol core) load on first
+use, inside the functions.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from p2cfg.errors import InvalidParams, RefusedCommand, SettingError
+
+if TYPE_CHECKING:
+    from p2cfg.flash import PushReport
+    from p2cfg.link import Link, RobotInfo
+    from p2cfg.params.lookup import LookupResult
+    from p2cfg.validation.runner import Report
+
+__all__ = [
+    "FieldResult",
+    "Handshake",
+    "Identity",
+    "Params",
+    "Problem",
+    "Problems",
+    "PushResult",
+    "Robot",
+    "Sent",
+    "connect",
+    "load_params",
+    "lookup",
+    "validate",
+]
+
+#: a CONFIG value: a number, or text (Name, SerialNumber, firmware versions)
+ConfigValue = int | str
+PathLike = str | os.PathLike[str]
+TraceFn = Callable[[str], None]
+
+#: seconds a CONFIG read-back may take at most (as ``robot show`` and ``robot push``)
+CONFIG_WAIT = 2.0
+
+
+# ---------------------------------------------------------------- the robot
+
+
+@dataclass(frozen=True)
+class Identity:
+    """Who the robot is: its SYNC2 reply, and the CONFIG fields that identify it."""
+
+    name: str
+    robot_class: str
+    subclass: str
+    #: ``None`` when the robot sent no CONFIG packet (very old firmware)
+    serial: str | None
+    firmware: str | None
+    #: the port URL as opened (``HOST:PORT`` becomes ``socket://HOST:PORT``)
+    port: str
+    #: whether the robot looks like a simulator rather than a real controller
+    simulator: bool
+    simulator_reason: str
+    #: the baud rate the handshake succeeded at (``None`` over TCP)
+    baud: int | None
+
+
+@dataclass(frozen=True)
+class Handshake:
+    """How the connection went."""
+
+    seconds: float
+    tries: int
+    config_received: bool
+    notes: tuple[str, ...]
+    corrupt_frames: int
+    garbage_bytes: int
+
+
+@dataclass(frozen=True)
+class FieldResult:
+    """One field of a push: what it was, what was wanted, what the robot reads back."""
+
+    name: str
+    old: ConfigValue | None
+    wanted: ConfigValue
+    readback: ConfigValue | None
+    #: changed, unchanged, refused, not-settable, absent, unverified, not-sent or would-send
+    status: str
+    #: the command that sets it (``None`` when nothing is sent for it)
+    command: str | None
+    note: str
+
+
+@dataclass(frozen=True)
+class PushResult:
+    """The outcome of :meth:`Robot.push`, verified by reading CONFIG back."""
+
+    #: fields the robot now reports with the wanted value (after a command was sent)
+    changed: tuple[str, ...]
+    #: fields that already had the wanted value (nothing sent)
+    unchanged: tuple[str, ...]
+    #: fields that do not have the wanted value afterwards: read back different, not
+    #: settable by a client command (FLASH only), not reported by this robot, or not
+    #: verified because the link was lost (``fields`` says which, ``error`` why)
+    refused: tuple[str, ...]
+    fields: tuple[FieldResult, ...]
+    #: names of the fields a command was sent for, in order
+    sent: tuple[str, ...]
+    warnings: tuple[str, ...]
+    #: why the push stopped (the link was lost), else ``None``
+    error: str | None
+    dry_run: bool
+
+    @property
+    def ok(self) -> bool:
+        """Every field has its wanted value (or, in a dry run, would be sent)."""
+        return not self.refused and self.error is None
+
+
+@dataclass(frozen=True)
+class Sent:
+    """A command as it went out."""
+
+    name: str
+    number: int
+    arg: int | bytes | None
+    #: the whole frame, header and checksum included
+    frame: bytes
+
+
+CommandPayload = int | bytes | str | tuple[int, int] | None
+
+
+class Robot:
+    """A connected robot.  Made by :func:`connect`; a context manager that closes it.
+
+    The link stays open between calls; :meth:`close` (or leaving the ``with``
+    block) sends CLOSE and closes the port.  Not safe to share between threads.
+    """
+
+    def __init__(self, link: Link, info: RobotInfo, *, allow_motion: bool = False) -> None:
+        self._link = link
+        self._info = info
+        self.allow_motion = allow_motion
+        sim, why = info.simulator
+        self.identity = Identity(
+            name=info.identity.name, robot_class=info.identity.robot_class,
+            subclass=info.identity.subclass, serial=info.serial, firmware=info.firmware,
+            port=info.port, simulator=sim, simulator_reason=why, baud=info.baud,
+        )
+        self.handshake = Handshake(
+            seconds=info.handshake_seconds, tries=info.tries,
+            config_received=info.config is not None, notes=tuple(info.notes),
+            corrupt_frames=info.corrupt_frames, garbage_bytes=info.garbage_bytes,
+        )
+
+    def __enter__(self) -> Robot:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __repr__(self) -> str:
+        state = "open" if self.is_open else "closed"
+        return f"<p2cfg.Robot {self.identity.name!r} on {self.identity.port} ({state})>"
+
+    @property
+    def is_open(self) -> bool:
+        return self._link.port is not None
+
+    def close(self) -> None:
+        """Send CLOSE and close the port.  Safe to call twice."""
+        self._link.close()
+
+    def config(self) -> dict[str, ConfigValue]:
+        """The robot's CONFIG values by field name, read from the robot on each call.
+
+        Fields this firmware does not send are absent from the mapping (not zero).
+        Raises :class:`~p2cfg.errors.LinkTimeout` when no CONFIG comes within the
+        connection's timeout (at most 2 s), :class:`~p2cfg.errors.ConnectionLost`
+        when the link is gone.
+        """
+        return dict(self._read_config().values)
+
+    def _read_config(self) -> Any:
+        from p2cfg.errors import LinkTimeout
+        from p2cfg.flash import read_config
+
+        try:
+            return read_config(self._link, min(self._link.timeout, CONFIG_WAIT))
+        except LinkTimeout as exc:
+            if self._info.config is None:
+                raise LinkTimeout(
+                    f"{exc}; the robot answered the handshake but sends no CONFIG packet",
+                    hint="very old PSOS firmware has no CONFIG packet; p2cfg needs it to read "
+                    "the robot's settings",
+                ) from exc
+            raise
+
+    def push(self, values: Mapping[str, ConfigValue], *, dry_run: bool = False) -> PushResult:
+        """Set working values, then read CONFIG back and verify every one.
+
+        Only values that differ from the robot's are sent, with the documented
+        change-working-value commands (as ``p2cfg robot push``).  Everything is
+        checked first: an unknown field raises :class:`~p2cfg.errors.SettingError`,
+        an out-of-range value :class:`~p2cfg.errors.RefusedCommand`, and then
+        nothing is sent.  A link lost mid-push does not raise: the result says
+        what was sent (``error``, ``refused``).  Working values last until the
+        controller is reset; FLASH is not written.
+        """
+        from p2cfg.flash import plan_push, run_push
+
+        live = dict(self._read_config().values)
+        plan = plan_push(dict(values), live)
+        report = run_push(self._link, plan, readback_timeout=min(self._link.timeout, CONFIG_WAIT),
+                          dry_run=dry_run)
+        return _push_result(report)
+
+    def command(self, name: str | int, payload: CommandPayload = None, *,
+                raw: bool = False) -> Sent:
+        """Send one client command by name (``"SAY"``) or number, as ``p2cfg command``.
+
+        ``payload`` is what the command takes: an int, bytes or text for string
+        commands, ``(hi, lo)`` for two-byte commands, or ``None``.  Commands that
+        can move the robot or enable its motors raise
+        :class:`~p2cfg.errors.RefusedCommand` unless the robot was connected with
+        ``allow_motion=True``; HOSTBAUD, RESET and MAINTENANCE need ``raw=True``.
+        Nothing is sent when a command is refused.  Read working values back
+        with :meth:`config`.
+        """
+        from p2cfg.commandtable import prepare
+
+        text: str | None = None
+        data: bytes | None = None
+        if isinstance(payload, bool):
+            raise SettingError(f"a command argument must be a number or bytes, not {payload!r}")
+        if isinstance(payload, tuple):
+            hi, lo = payload
+            text = f"{int(hi)},{int(lo)}"
+        elif isinstance(payload, int):
+            text = str(payload)
+        elif isinstance(payload, (bytes, bytearray)):
+            data = bytes(payload)
+        elif isinstance(payload, str):
+            text = payload
+        try:
+            prepared = prepare(str(name), text, data=data, allow_motion=self.allow_motion, raw=raw)
+        except RefusedCommand as exc:
+            if self.allow_motion:
+                raise
+            # refused for motion alone?  Then say how the API allows it (not the CLI flag).
+            try:
+                prepare(str(name), text, data=data, allow_motion=True, raw=raw)
+            except RefusedCommand:
+                raise exc from None
+            raise RefusedCommand(str(exc), hint="connect with allow_motion=True if the robot has "
+                                 "room to move and someone is watching; STOP and E_STOP are "
+                                 "always allowed") from None
+        self._link.send(prepared.number, prepared.arg, nul=prepared.nul)
+        return Sent(prepared.name, prepared.number, prepared.arg, prepared.frame)
+
+
+def _push_result(report: PushReport) -> PushResult:
+    from p2cfg.flash import STATUS_CHANGED, STATUS_UNCHANGED, STATUS_WOULD_SEND
+
+    fields = tuple(
+        FieldResult(s.name, s.old, s.wanted, s.readback, s.status, s.command_name, s.note)
+        for s in report.steps
+    )
+    ok = (STATUS_CHANGED, STATUS_UNCHANGED, STATUS_WOULD_SEND)
+    return PushResult(
+        changed=tuple(f.name for f in fields if f.status == STATUS_CHANGED),
+        unchanged=tuple(f.name for f in fields if f.status == STATUS_UNCHANGED),
+        refused=tuple(f.name for f in fields if f.status not in ok),
+        fields=fields,
+        sent=tuple(report.sent),
+        warnings=tuple(report.warnings),
+        error=report.error or None,
+        dry_run=report.dry_run,
+    )
+
+
+def _baud_rates(baud: int | Sequence[int] | None) -> list[int] | None:
+    if baud is None:
+        return None
+    rates = [baud] if isinstance(baud, int) else list(baud)
+    if not rates or any(isinstance(r, bool) or not isinstance(r, int) or r <= 0 for r in rates):
+        raise SettingError(f"baud must be a positive integer (or several, or None for auto), "
+                           f"not {baud!r}")
+    return rates
+
+
+def connect(
+    url: str,
+    timeout: float = 5.0,
+    baud: int | Sequence[int] | None = None,
+    allow_motion: bool = False,
+    *,
+    trace: TraceFn | None = None,
+) -> Robot:
+    """Open ``url`` (any port URL the CLI's ``--port`` takes) and do the handshake.
+
+    ``baud``: the rate, several rates to try in order, or ``None`` to scan
+    9600, 38400, 19200, 57600, 115200 on serial lines (a TCP port has none).
+    ``timeout`` bounds the handshake.  ``trace`` gets one line per packet both
+    ways.  Raises :class:`~p2cfg.errors.PortOpenError` or
+    :class:`~p2cfg.errors.HandshakeError` (both :class:`~p2cfg.errors.LinkError`,
+    exit code 3 on the CLI); the port is closed again when it does.
+    """
+    from p2cfg.link import Link
+
+    link = Link(url, baud_rates=_baud_rates(baud), timeout=timeout, trace=trace)
+    try:
+        info = link.connect()
+    except BaseException:
+        link.close()
+        raise
+    return Robot(link, info, allow_motion=allow_motion)
+
+
+# ---------------------------------------------------------------- parameter files
+
+
+def lookup(
+    subclass: str,
+    name: str | None = None,
+    robot_class: str | None = None,
+    params_dir: PathLike | None = None,
+) -> LookupResult:
+    """The parameter files ARIA would load for a robot, in order, with reasons.
+
+    ``params_dir``: the directory to look in, else ``$P2CFG_PARAMS``, else the
+    shipped one.  The result has ``files`` (role, path, exists, reason),
+    ``warnings``, ``effective`` (the merged parameters) and ``to_dict()`` (what
+    ``p2cfg lookup -o json`` prints).  Raises :class:`~p2cfg.errors.LookupFailed`
+    for an empty subclass and :class:`~p2cfg.errors.UnsafeName` for a name that
+    cannot be a file name.
+    """
+    from p2cfg.params.lookup import lookup as do_lookup
+
+    return do_lookup(robot_class, subclass, name, params_dir)
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One problem ``p2cfg validate`` reports."""
+
+    file: str
+    line: int
+    column: int
+    #: the key, as ``Section.Key`` or ``Section.List[3].x`` (empty for the whole file)
+    path: str
+    #: a stable identifier: schema, duplicate-key, ambiguous-scalar, no-kind, ...
+    code: str
+    #: ``error`` (the file is invalid) or ``warning``
+    severity: str
+    message: str
+
+    def __str__(self) -> str:
+        where = f"{self.file}:{self.line}:{self.column}: "
+        if self.severity == "warning":
+            where += "warning: "
+        return where + (f"{self.path}: " if self.path else "") + self.message
+
+
+class Problems(list[Problem]):
+    """The problems :func:`validate` found (a list), and how many files it checked."""
+
+    def __init__(self, problems: Iterable[Problem] = (), *, files_checked: int = 0,
+                 report: Report | None = None) -> None:
+        super().__init__(problems)
+        self.files_checked = files_checked
+        #: the validation report the CLI renders from (``p2cfg.validation.runner.Report``)
+        self.report = report
+
+    @property
+    def errors(self) -> list[Problem]:
+        return [p for p in self if p.severity == "error"]
+
+    @property
+    def ok(self) -> bool:
+        """Valid: no problem of severity ``error`` (warnings do not make a file invalid)."""
+        return not self.errors
+
+
+def _as_paths(paths: PathLike | Iterable[PathLike]) -> list[str]:
+    if isinstance(paths, (str, os.PathLike)):
+        return [os.fspath(paths)]
+    return [os.fspath(p) for p in paths]
+
+
+def validate(
+    paths: PathLike | Iterable[PathLike],
+    *,
+    schema: PathLike | None = None,
+    jobs: int | None = None,
+) -> Problems:
+    """Validate parameter files and FLASH images, exactly as ``p2cfg validate``.
+
+    ``paths``: files and directories (searched for ``*.yaml``/``*.yml``), or one
+    path.  ``schema``: check every file against this JSON Schema instead of the
+    one its ``kind`` names.  Invalid files are results, not exceptions; a broken
+    ``schema`` raises :class:`~p2cfg.errors.SchemaError`.
+    """
+    from p2cfg.validation.runner import validate_paths
+
+    report = validate_paths(_as_paths(paths), schema_file=os.fspath(schema) if schema else None,
+                            jobs=jobs)
+    problems = (
+        Problem(r.path, p.line, p.column, p.dotted, p.code, p.severity, p.message)
+        for r in report.results
+        for p in r.problems
+    )
+    return Problems(problems, files_checked=report.files_checked, report=report)
+
+
+class Params(dict[str, Any]):
+    """Effective parameters (section -> key -> value), and how they were made."""
+
+    def __init__(self, data: Mapping[str, Any], *, files: Sequence[str],
+                 notes: Sequence[str]) -> None:
+        super().__init__(data)
+        #: the files layered, in order
+        self.files = list(files)
+        #: values ARIA would not apply as written (an empty string keeps the earlier value, ...)
+        self.notes = list(notes)
+
+
+def load_params(*files: PathLike, check: bool = True) -> Params:
+    """Layer parameter files in order, as ARIA applies ``<subclass>.p`` then ``<name>.p``.
+
+    Later files replace the keys they hold; list records (SonarUnit, IRUnit)
+    merge by ``index``.  The files are first judged as :func:`validate` judges
+    them: an invalid one raises :class:`~p2cfg.errors.InvalidParams` (with the
+    ``problems``), unless ``check=False``.  A file that cannot be read at all
+    raises :class:`~p2cfg.errors.ParamFileError`.
+    """
+    from p2cfg import editing
+
+    if not files:
+        raise SettingError("load_params needs at least one file (a type file, then name files)")
+    names = [os.fspath(f) for f in files]
+    if check:
+        problems = validate(names)
+        if not problems.ok:
+            first = problems.errors[0]
+            more = len(problems.errors) - 1
+            raise InvalidParams(
+                f"{first}" + (f" (and {more} more problem{'s' if more != 1 else ''})" if more else ""),
+                problems=list(problems),
+                hint="run p2cfg validate on the files for the full report, or pass check=False",
+            )
+    data: dict[str, Any] = editing.read_checked(Path(names[0])).data
+    notes: list[str] = []
+    for other in names[1:]:
+        data, more_notes = editing.merge(data, editing.read_checked(Path(other)).data)
+        notes.extend(more_notes)
+    return Params(data, files=names, notes=notes)
