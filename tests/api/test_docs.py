@@ -1,0 +1,88 @@
+"""Every example in docs/api.md runs, and prints what the page says it prints.
+
+The page's ``yaml`` blocks whose first line is ``# file: PATH`` are written to a
+scratch directory (which also has the shipped ``params/``); each ``python``
+block then runs there, and when a ``text`` block follows it, the block's output
+must be exactly that text.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import re
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+DOC = ROOT / "docs" / "api.md"
+FENCE = re.compile(r"^```(\w+)\n(.*?)^```\n", re.S | re.M)
+
+
+def blocks() -> list[tuple[str, str]]:
+    return [(m.group(1), m.group(2)) for m in FENCE.finditer(DOC.read_text(encoding="utf-8"))]
+
+
+def examples() -> list[tuple[str, str | None]]:
+    found = blocks()
+    out = []
+    for i, (lang, body) in enumerate(found):
+        if lang != "python":
+            continue
+        after = found[i + 1] if i + 1 < len(found) else None
+        out.append((body, after[1] if after and after[0] == "text" else None))
+    return out
+
+
+def files() -> dict[str, str]:
+    out = {}
+    for lang, body in blocks():
+        first, _, rest = body.partition("\n")
+        if lang == "yaml" and first.startswith("# file: "):
+            out[first[len("# file: "):]] = rest
+    return out
+
+
+@pytest.fixture
+def workdir(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    (tmp_path / "params").symlink_to(ROOT / "params", target_is_directory=True)
+    for name, text in files().items():
+        path = tmp_path / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text, encoding="utf-8")
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("P2CFG_PARAMS", raising=False)
+    return tmp_path
+
+
+def test_the_page_has_examples_with_output() -> None:
+    found = examples()
+    assert len(found) >= 10
+    assert sum(1 for _code, out in found if out is not None) == len(found)
+    assert set(files()) == {"my-robots/Rover.yaml", "my-robots/Scout.yaml"}
+
+
+@pytest.mark.parametrize("index", range(len(examples())))
+def test_example_runs_as_documented(index: int, workdir: Path) -> None:
+    code, expected = examples()[index]
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        exec(compile(code, f"{DOC}:example-{index + 1}", "exec"), {"__name__": "__docs__"})
+    if expected is not None:
+        assert out.getvalue() == expected
+    assert os.getcwd() == str(workdir)
+
+
+def test_readme_from_python_example_runs(monkeypatch: pytest.MonkeyPatch) -> None:
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    section = text[text.index("## From Python"):text.index("## In CI")]
+    codes = [m.group(2) for m in FENCE.finditer(section) if m.group(1) == "python"]
+    assert len(codes) == 1
+    monkeypatch.chdir(ROOT)
+    monkeypatch.delenv("P2CFG_PARAMS", raising=False)
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        exec(compile(codes[0], "README.md:From Python", "exec"), {"__name__": "__docs__"})
+    assert out.getvalue() == "Rover p3dx-sh True\n('TransVelMax',) () ()\n"
