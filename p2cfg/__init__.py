@@ -54,7 +54,11 @@ _LAZY = {
     "ProtocolError": _ERRORS,
     "LocalProtocolError": _ERRORS,
     "RemoteProtocolError": _ERRORS,
+    "Interrupted": _ERRORS,
     "ArgumentSyntaxError": "p2cfg.commandtable",
+    "WriteRefused": "p2cfg.fileio",
+    "FileBusy": "p2cfg.fileio",
+    "MotionStopped": "p2cfg.calibrate",
 }
 
 # a literal list, so that type checkers see what is exported
@@ -91,7 +95,11 @@ __all__ = [
     "ProtocolError",
     "LocalProtocolError",
     "RemoteProtocolError",
+    "Interrupted",
     "ArgumentSyntaxError",
+    "WriteRefused",
+    "FileBusy",
+    "MotionStopped",
 ]
 
 if TYPE_CHECKING:
@@ -110,10 +118,12 @@ if TYPE_CHECKING:
         lookup,
         validate,
     )
+    from p2cfg.calibrate import MotionStopped
     from p2cfg.commandtable import ArgumentSyntaxError
     from p2cfg.errors import (
         ConnectionLost,
         HandshakeError,
+        Interrupted,
         InvalidParams,
         LinkError,
         LinkTimeout,
@@ -130,6 +140,7 @@ if TYPE_CHECKING:
         UnsafeName,
         VerificationFailed,
     )
+    from p2cfg.fileio import FileBusy, WriteRefused
     from p2cfg.params.lookup import LookupResult
 
 

@@ -78,3 +78,43 @@ def test_validate_step_refuses_empty_paths(tmp_path: Path) -> None:
     result = run_validate_step(tmp_path, " \n ")
     assert result.returncode == 2
     assert result.stdout == "::error::p2cfg validate: the 'paths' input is empty\n"
+
+
+def _p2cfg_lines(text: str) -> list[list[str]]:
+    """The ``p2cfg ...`` commands of a page's ``run:`` steps, as argument lists."""
+    import re
+    import shlex
+
+    out = []
+    for line in re.findall(r"run: (.*)", text):
+        for part in re.split(r"&&|\|\|", line):
+            words = shlex.split(part.split(">")[0])
+            if words and words[0].endswith("/p2cfg"):
+                out.append(words[1:])
+    return out
+
+
+def test_the_ci_page_uses_commands_and_options_that_exist() -> None:
+    import click
+
+    from p2cfg.cli import cli
+
+    commands = _p2cfg_lines((ROOT / "docs" / "ci.md").read_text(encoding="utf-8"))
+    commands += _p2cfg_lines((ROOT / "README.md").read_text(encoding="utf-8"))
+    assert ["fleet", "audit", "fleet.yaml", "--format", "github"] in commands
+    assert any(c[:2] == ["validate", "--format"] for c in commands)
+    ctx = click.Context(cli)
+    for args in commands:
+        command: click.Command = cli
+        rest = list(args)
+        while isinstance(command, click.Group) and rest:
+            sub = command.get_command(ctx, rest[0])
+            if sub is None:
+                break
+            command = sub
+            rest.pop(0)
+        assert not isinstance(command, click.Group), args
+        known = {o for p in command.get_params(ctx) for o in p.opts}
+        for word in rest:
+            if word.startswith("-") and word != "--":
+                assert word in known, (args, word)

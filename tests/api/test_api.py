@@ -32,13 +32,20 @@ def test_every_exported_name_resolves_and_is_documented() -> None:
 
 
 def test_every_exception_is_exported_and_a_p2cfg_error() -> None:
-    import p2cfg.errors
+    import importlib
+    import pkgutil
 
     exported = {n for n in p2cfg.__all__ if isinstance(getattr(p2cfg, n), type)
                 and issubclass(getattr(p2cfg, n), BaseException)}
-    tree = {n for n, v in vars(p2cfg.errors).items() if isinstance(v, type)
-            and issubclass(v, p2cfg.errors.P2cfgError)}
-    assert exported == tree | {"ArgumentSyntaxError"} and len(tree) >= 17
+    # every P2cfgError subclass the library defines (the CLI translates them; it defines none)
+    defined: set[str] = set()
+    for info in pkgutil.walk_packages(p2cfg.__path__, "p2cfg."):
+        if info.name.startswith("p2cfg.cli") or info.name == "p2cfg.__main__":
+            continue
+        module = importlib.import_module(info.name)
+        defined |= {n for n, v in vars(module).items() if isinstance(v, type)
+                    and issubclass(v, p2cfg.P2cfgError) and v.__module__ == info.name}
+    assert exported == defined and len(defined) >= 18
     for name in exported:
         assert issubclass(getattr(p2cfg, name), p2cfg.P2cfgError)
 

@@ -86,3 +86,25 @@ def test_readme_from_python_example_runs(monkeypatch: pytest.MonkeyPatch) -> Non
     with contextlib.redirect_stdout(out):
         exec(compile(codes[0], "README.md:From Python", "exec"), {"__name__": "__docs__"})
     assert out.getvalue() == "Rover p3dx-sh True\n('TransVelMax',) () ()\n"
+
+
+def test_the_error_table_names_every_exception_with_its_exit_code() -> None:
+    import p2cfg
+
+    text = DOC.read_text(encoding="utf-8")
+    table = text[text.index("| exception |"):text.index("```python", text.index("| exception |"))]
+    named: set[str] = set()
+    for row in table.splitlines()[2:]:
+        cells = [c.strip() for c in row.strip("|").split("|")]
+        if len(cells) != 3:
+            continue
+        names = re.findall(r"`(\w+)`", cells[0])
+        codes = [int(c) for c in re.findall(r"\d+", cells[2])]
+        for name in names:
+            assert getattr(p2cfg, name).exit_code in codes, (name, codes)
+        named |= set(names)
+    exported = {n for n in p2cfg.__all__ if isinstance(getattr(p2cfg, n), type)
+                and issubclass(getattr(p2cfg, n), BaseException)}
+    # the root, and errors a script does not see from these functions (the link translates them)
+    not_in_table = {"P2cfgError", "ProtocolError", "LocalProtocolError", "RemoteProtocolError"}
+    assert named == exported - not_in_table
