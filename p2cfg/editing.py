@@ -611,6 +611,28 @@ def merge(base: dict[str, Any], overlay: dict[str, Any]) -> tuple[dict[str, Any]
         return out, []
 
 
+def layering_warnings(files: list[tuple[str, Any]]) -> list[str]:
+    """What is unlike ARIA in layering ``files`` (path, kind) in this order.
+
+    ARIA applies at most one robot-type file (``params/<subclass>.p``), first, and
+    then at most one robot-name file (``params/<name>.p``) on top of it.
+    """
+    out: list[str] = []
+    types = [i for i, (_, kind) in enumerate(files) if kind == "robot-type"]
+    names = [i for i, (_, kind) in enumerate(files) if kind == "robot-name"]
+    if len(types) > 1:
+        out.append(f"{files[types[1]][0]} is a second robot-type file (after {files[types[0]][0]}); "
+                   "ARIA loads one type file per robot, so this mix is not what any robot gets")
+    if types and names and names[0] < types[0]:
+        out.append(f"the name file {files[names[0]][0]} comes before the type file "
+                   f"{files[types[0]][0]}; ARIA applies the type file first and the name file "
+                   "on top: give the type file first")
+    if len(names) > 1:
+        out.append(f"{files[names[1]][0]} is a second robot-name file (after {files[names[0]][0]}); "
+                   "ARIA loads one name file per robot")
+    return out
+
+
 def semantic_diff(a: Any, b: Any) -> list[tuple[str, str, Any, Any]]:
     """Differences by section and key: ``(op, key, old, new)`` with op ``-``, ``+`` or ``~``.
 

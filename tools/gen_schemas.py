@@ -398,6 +398,8 @@ def key_schema(entry: dict) -> dict:
             "items": {"$ref": f"#/$defs/{item}"},
             "uniqueItems": True,
             "maxItems": 256,
+            # ARIA keeps one unit per number (a map): a repeated index overwrites the earlier one
+            "x-unique-by": "index",
         }
     else:  # pragma: no cover - the catalog has only these types
         raise SystemExit(f"unknown ARIA type {atype} for {name}")

@@ -69,7 +69,9 @@ def show(files: tuple[str, ...], from_robot: bool, params_dir: str | None, effec
 
     With --effective, FILE... are layered in order, each later file
     replacing the keys it contains (list records merge by index), which is
-    what ARIA does with params/<subclass>.p and params/<name>.p.
+    what ARIA does with params/<subclass>.p and params/<name>.p.  A warning
+    says when the order is one ARIA never uses (a name file before its type
+    file, two type files, two name files).
 
     \b
     Examples:
@@ -91,21 +93,22 @@ def show(files: tuple[str, ...], from_robot: bool, params_dir: str | None, effec
 
     if len(files) > 1 and not effective:
         raise SettingError("give one FILE, or several with --effective to merge them")
-    data = _read(files[0]).data
+    docs = [_read(f).data for f in files]
+    data = docs[0]
     notes: list[str] = []
-    for other in files[1:]:
-        data, more = editing.merge(data, _read(other).data)
+    for other in docs[1:]:
+        data, more = editing.merge(data, other)
         notes.extend(more)
     app = get_app()
-    for note in notes:
-        from p2cfg.text import safe
+    from p2cfg.text import safe
 
+    for warning in editing.layering_warnings([(f, d.get("kind")) for f, d in zip(files, docs, strict=True)]):
+        app.info(f"warning: {safe(warning)}")
+    for note in notes:
         app.info(f"note: {safe(note)}")
     if output == "json":
         echo_json(_jsonable(data))
     else:
-        from p2cfg.text import safe
-
         click.echo(safe(editing.show_text(data), keep_newlines=True), nl=False)
 
 

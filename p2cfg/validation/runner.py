@@ -111,23 +111,70 @@ def check_doc(doc: YamlDoc, schema: Schema | None = None, schema_dir: Path | Non
                 f" (known kinds: {', '.join(kinds_list)})" if kinds_list else "")
             problems.append(Problem(line, col, ("kind",), "bad-kind", f"unknown kind {safe(kind)!r}{hint}"))
             return problems
+    repeated = unique_by_problems(doc, schema)
+    problems.extend(repeated)
     if schema.is_valid(doc.data):
+        problems.sort(key=lambda p: (p.line, p.column))
         return problems
     # a value the YAML level already reported as unreadable (kept as its text) is not
     # reported again by the schema; other YAML problems (a duplicate key, ...) leave the
-    # value that is there to be checked
+    # value that is there to be checked; a list with a repeated index is not reported
+    # again as having two equal entries
     flagged = {p.path for p in problems if p.code in _VALUE_PROBLEMS}
+    same_entries = {p.path[:2] for p in repeated}
     found = schema_problems(doc, schema)
     if not found:
         # the fast checker said invalid and jsonschema found nothing: never let that pass
         found = [Problem(1, 1, (), "schema", "the schema rejects this file, but jsonschema names no "
                          "error (the fast checker and jsonschema disagree; please report this)")]
     for p in label_problems(doc.data, found):
-        if p.path in flagged:
+        if p.path in flagged or (p.code == "schema-uniqueItems" and p.path in same_entries):
             continue
         problems.append(p)
     problems.sort(key=lambda p: (p.line, p.column))
     return problems
+
+
+def unique_by_problems(doc: YamlDoc, schema: Schema) -> list[Problem]:
+    """Lists whose schema says ``x-unique-by: FIELD`` (SonarUnit, IRUnit: ``index``) with
+    one value of FIELD twice.  ARIA keeps one unit per number, so the later entry would
+    silently overwrite the earlier one."""
+    out: list[Problem] = []
+    data = doc.data if isinstance(doc.data, dict) else {}
+    for section, body in data.items():
+        if not isinstance(body, dict):
+            continue
+        for key, value in body.items():
+            if not isinstance(value, list) or not value:
+                continue
+            sub = schema.subschema((section, key))
+            name = sub.get("x-unique-by") if isinstance(sub, dict) else None
+            if isinstance(name, str):
+                out.extend(_repeated(doc, (section, key), value, name))
+    return label_problems(doc.data, out) if out else out
+
+
+def _repeated(doc: YamlDoc, where: tuple[str, str], items: list[object], name: str) -> list[Problem]:
+    from p2cfg.text import safe
+
+    first: dict[tuple[str, object], int] = {}
+    out = []
+    for i, item in enumerate(items):
+        if not isinstance(item, dict) or name not in item:
+            continue
+        value = item[name]
+        if isinstance(value, (dict, list)):
+            continue  # the schema reports the type
+        seen = first.setdefault((type(value).__name__, value), i)
+        if seen == i:
+            continue
+        line, col = doc.position((*where, i, name))
+        at, _ = doc.position((*where, seen, name))
+        out.append(Problem(line, col, (*where, i, name), "duplicate-index",
+                           f"{name} {safe(str(value))} is given twice in {safe(where[1])} (first at "
+                           f"line {at}); ARIA keeps one entry per {name}, the later overwriting the "
+                           f"earlier: give each {name} once"))
+    return out
 
 
 def check_file(path: str, schema: Schema | None = None, schema_dir: Path | None = None) -> FileResult:
@@ -147,12 +194,25 @@ def check_file(path: str, schema: Schema | None = None, schema_dir: Path | None 
 
 def iter_targets(paths: Iterable[str]) -> Iterator[tuple[str, Problem | None]]:
     """Files to check: given files as they are, directories recursed for *.yaml / *.yml
-    (hidden entries skipped), in sorted order.
+    (hidden entries skipped), in sorted order.  A file reached twice (given twice, or
+    through a directory and by name, or through a link) is checked once, under the
+    first path that reached it.
 
     Links to directories are not followed (so a link loop cannot trap the walk); in
     a directory, a FIFO, socket or device named *.yaml is skipped with a warning, as
     reading it could block for ever.
     """
+    seen: set[str] = set()
+    for path, problem in _walk_targets(paths):
+        if problem is None:
+            real = os.path.realpath(path)
+            if real in seen:
+                continue
+            seen.add(real)
+        yield path, problem
+
+
+def _walk_targets(paths: Iterable[str]) -> Iterator[tuple[str, Problem | None]]:
     import stat
 
     for given in paths:
