@@ -1,12 +1,13 @@
-"""Write docs/reliability.md: the fault matrix and the hostile-input tables.
+"""Write docs/reliability.md: the fault matrix, the hostile-input tables, concurrency and permissions.
 
     python -m bench.reliability --write      # run the matrix, write the doc
     python -m bench.reliability --check      # run the matrix, exit 1 if the doc's tables differ
     python -m bench.reliability --check --no-run   # compare with the expectations only (fast)
+    python -m bench.reliability --write --keep-matrix   # rerun only concurrency and permissions
 
 The deterministic part of the doc (everything above the ``<!-- measured -->`` marker)
-is rendered from the expectations in ``tests/reliability/matrix.py`` and the corpus
-manifests in ``tests/data/hostile/``; a cell whose run does not meet its expectation
+is rendered from the expectations in ``tests/reliability/matrix.py``, the corpus
+manifests in ``tests/data/hostile/`` and the cases in ``tests/fileio/concurrency.py``; a cell whose run does not meet its expectation
 is written as ``UNEXPECTED: ...`` instead, so the doc never claims what was not seen.
 The test suite checks the same rendering against the doc without re-running
 (``tests/reliability/test_reliability_doc.py``); the matrix tests check that every
@@ -142,8 +143,50 @@ def bugs_section() -> str:
     return "\n".join(lines)
 
 
-def deterministic(table: str) -> str:
+def _concurrency() -> Any:
+    _imports()
+    from tests.fileio import concurrency
+
+    return concurrency
+
+
+def run_concurrency() -> tuple[str, list[str]]:
+    """Run the concurrent writers and the permission cases: the section and measured lines."""
+    conc = _concurrency()
+    section = conc.render_expected()
+    with tempfile.TemporaryDirectory(prefix="p2cfg-conc-") as tmp:
+        rounds = [conc.concurrent_round(Path(tmp) / f"round{i}") for i in range(conc.BENCH_ROUNDS)]
+        cases = [conc.run_case(c, Path(tmp) / f"case{i}") for i, c in enumerate(conc.CASES)]
+    runs = sum(len(r.exits) for r in rounds)
+    ok_runs = sum(code == 0 for r in rounds for code in r.exits)
+    lost = sum(r.lost for r in rounds)
+    if lost or ok_runs != runs or any(r.leftovers for r in rounds):
+        section = section.replace(
+            "**lost updates: 0**",
+            f"UNEXPECTED: {runs - ok_runs} of {runs} runs failed, lost updates: {lost}, "
+            f"files left: {sorted({f for r in rounds for f in r.leftovers})}")
+    for res in cases:
+        if not res.ok:
+            c = res.case
+            section = section.replace(f"| {c.exit} | {c.outcome} |",
+                                      f"| {c.exit} | UNEXPECTED: exit {res.code}, {_md(res.problem)} |")
+    secs = sorted(r.seconds for r in rounds)
+    measured = [
+        "",
+        f"Concurrency: {len(rounds)} rounds of {conc.WRITERS} concurrent `params set` runs on one "
+        f"file: {runs} runs, {ok_runs} exited 0, {sum(r.keys_written for r in rounds)} keys in the "
+        f"files, lost updates: {lost}; seconds per round (all {conc.WRITERS} processes, start to "
+        f"last exit): min {secs[0]:.2f}, median {secs[len(secs) // 2]:.2f}, max {secs[-1]:.2f}.",
+        "Permission cases: " + "; ".join(f"{r.case.name}: exit {r.code} in {r.seconds:.2f} s"
+                                         for r in cases) + ".",
+    ]
+    return section, measured
+
+
+def deterministic(table: str, concurrency_section: str | None = None) -> str:
     matrix, _ = _imports()
+    if concurrency_section is None:
+        concurrency_section = _concurrency().render_expected()
     legend = (
         "Each cell runs `python -m p2cfg --port 'sim://p3dx-sh?name=Matrix&pace=0&fault=FAULT' "
         f"--timeout {matrix.TIMEOUT:g} [--baud ...] COMMAND` in a subprocess (hard limit "
@@ -181,6 +224,8 @@ def deterministic(table: str) -> str:
         "## Hostile inputs",
         "",
         hostile_tables(),
+        "",
+        concurrency_section,
         "",
         "## Fuzzing",
         "",
@@ -248,7 +293,9 @@ def run_matrix() -> tuple[str, str]:
         measured.append(f"| `{row.label}` | " + " | ".join(cells_txt) + " |")
     if missing:
         measured += ["", "Not run: " + "; ".join(missing.values())]
-    return deterministic(table), "\n".join(measured) + "\n"
+    section, conc_measured = run_concurrency()
+    measured += conc_measured
+    return deterministic(table, section), "\n".join(measured) + "\n"
 
 
 def _machine() -> str:
@@ -266,6 +313,30 @@ def split(doc: str) -> str:
     return doc.split(MARKER, 1)[0].rstrip() + "\n"
 
 
+CONC_PREFIXES = ("Concurrency:", "Concurrency (", "Permission cases:")
+
+
+def write_keeping_matrix() -> int:
+    """``--write --keep-matrix``: rerun the concurrency section only."""
+    matrix, _ = _imports()
+    section, conc_measured = run_concurrency()
+    want = deterministic(matrix.render_table(missing_commands()), section)
+    old = DOC.read_text().split(MARKER, 1)[1] if DOC.exists() and MARKER in DOC.read_text() else "\n"
+    kept = [line for line in old.rstrip("\n").split("\n") if not line.startswith(CONC_PREFIXES)]
+    while kept and kept[-1] == "":
+        kept.pop()
+    date = f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M UTC}"
+    conc_measured = [line.replace("Concurrency:", f"Concurrency ({date}, {_machine()}):", 1)
+                     for line in conc_measured if line]
+    DOC.write_text(want.rstrip() + "\n\n" + MARKER + "\n".join(kept) + "\n\n"
+                   + "\n".join(conc_measured) + "\n")
+    print(f"wrote {DOC.relative_to(ROOT)} (fault matrix figures kept)")
+    if want.rstrip() != render_expected().rstrip():
+        print("some cases did not meet their expectation: see UNEXPECTED in the doc", file=sys.stderr)
+        return 1
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m bench.reliability", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -273,9 +344,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--check", action="store_true", help="exit 1 if the doc's tables differ")
     parser.add_argument("--no-run", action="store_true",
                         help="with --check: compare with the expectations, without running the matrix")
+    parser.add_argument("--keep-matrix", action="store_true",
+                        help="with --write: run only the concurrency and permission cases; keep the "
+                        "doc's fault-matrix figures (its table is the expectations, as --no-run)")
     args = parser.parse_args(argv)
     if not (args.write or args.check):
         parser.error("give --write or --check")
+    if args.write and args.keep_matrix:
+        return write_keeping_matrix()
     if args.check and args.no_run:
         want = render_expected()
     else:

@@ -111,6 +111,10 @@ def resolve(data: Any, schema: Schema | None, addr: Address | str) -> YPath:
     if isinstance(addr, str):
         addr = parse_address(addr)
     top = data if isinstance(data, dict) else {}
+    if addr.section is None and addr.index is None and top.get("kind") == "flash-image":
+        field_path = _image_field(top, schema, addr.key)
+        if field_path is not None:
+            return field_path
     if addr.section is None and addr.index is None:
         # top-level scalars such as kind and name
         scalars = [k for k, v in top.items() if not isinstance(v, dict) and v is not None] + ["kind", "name"]
@@ -176,6 +180,16 @@ def resolve(data: Any, schema: Schema | None, addr: Address | str) -> YPath:
                 raise SettingError(f"{dotted_path(path)} has no field {addr.field!r}{_suggest(addr.field, fields)}")
             path = path + (fname,)
     return path
+
+
+def _image_field(top: dict[str, Any], schema: Schema | None, key: str) -> YPath | None:
+    """In a FLASH image a bare key is a CONFIG field first (``Name`` is ``flash.Name``,
+    not the top-level ``name`` of parameter files)."""
+    body = top.get("flash")
+    found = _ci_find(key, list(body) if isinstance(body, dict) else [])
+    if found is None and schema is not None:
+        found = _ci_find(key, schema.known_keys(("flash",)))
+    return ("flash", found) if found is not None else None
 
 
 def display_path(data: Any, path: YPath) -> str:

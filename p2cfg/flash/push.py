@@ -89,10 +89,16 @@ def wanted_from_params(data: dict[str, Any], where: str) -> Wanted:
 
 
 def read_wanted(path: str | os.PathLike[str]) -> Wanted:
-    """The wanted values from a FLASH image or a params file (robot-type / robot-name)."""
+    """The wanted values from a FLASH image or a params file (robot-type / robot-name).
+
+    A file ``p2cfg validate`` rejects is refused here too (push and show --diff
+    judge a file as validate does).
+    """
     where = str(path)
     doc = _read_doc(path)
     data = doc.data
+    if isinstance(data, dict) and data.get("kind") in ("robot-type", "robot-name", IMAGE_KIND):
+        refuse_invalid(doc, where)
     kind = data.get("kind") if isinstance(data, dict) else None
     if kind in ("robot-type", "robot-name"):
         return wanted_from_params(data, where)
@@ -104,6 +110,21 @@ def read_wanted(path: str | os.PathLike[str]) -> Wanted:
         )
     image = image_from_data(data, where)
     return Wanted(where, IMAGE_KIND, dict(image.values), image=image)
+
+
+def refuse_invalid(doc: Any, where: str) -> None:
+    """Raise :class:`ParamFileError` with the first error ``p2cfg validate`` reports for ``doc``."""
+    from p2cfg.validation.runner import check_doc
+
+    errors = [p for p in check_doc(doc) if p.severity == "error"]
+    if not errors:
+        return
+    first = errors[0]
+    label = f"{first.dotted}: " if first.path else ""
+    more = f" (and {len(errors) - 1} more)" if len(errors) > 1 else ""
+    raise ParamFileError(f"does not validate: {label}{first.message}{more}; nothing was sent",
+                         path=where, line=first.line, column=first.column,
+                         hint=f"fix the file; p2cfg validate {where} lists every problem")
 
 
 # ---------------------------------------------------------------- differences

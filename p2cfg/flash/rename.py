@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import contextlib
 import os
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -71,22 +70,70 @@ class RenameResult:
 
 
 def _override_text(new: str, old_text: str | None) -> str:
+    """A name file for ``new``: a new one, or ``old_text`` with its ``name:`` value replaced
+    in place (the comment on that line, the other lines and the line endings kept)."""
+    header = f"# p2cfg robot parameters: {_comment(new)} (robot name)"
     if old_text is None:
-        return f"# p2cfg robot parameters: {_comment(new)} (robot name)\nkind: robot-name\nname: {yaml_str(new)}\n"
-    lines = old_text.splitlines(keepends=True)
-    out = []
-    done = False
-    for line in lines:
-        if not done and re.match(r"^name\s*:", line):
-            out.append(f"name: {yaml_str(new)}\n")
-            done = True
-        elif line.startswith("# p2cfg robot parameters:") and not out:
-            out.append(f"# p2cfg robot parameters: {_comment(new)} (robot name)\n")
-        else:
-            out.append(line)
-    if not done:
+        return f"{header}\nkind: robot-name\nname: {yaml_str(new)}\n"
+    from p2cfg.yamlio import load_yaml
+
+    doc = load_yaml(old_text)
+    node = doc.node(("name",))
+    if not isinstance(doc.data, dict) or node is None or isinstance(doc.data.get("name"), (dict, list)):
         raise ParamFileError("has no top-level 'name:' line to change")
-    return "".join(out)
+    text = doc.text[: node.start_mark.index] + yaml_str(new) + doc.text[node.end_mark.index:]
+    if text.startswith("# p2cfg robot parameters:"):
+        eol = len(text.split("\n", 1)[0].rstrip("\r"))
+        text = header + text[eol:]
+    return ("\ufeff" if doc.bom else "") + text
+
+
+def _check_new_name_file(new: str, new_path: Path, image: Image) -> None:
+    """Refuse a name whose file would be a robot-type file, --force or not."""
+    from p2cfg.params.lookup import BUILTIN_SUBTYPES
+    from p2cfg.text import safe
+
+    own = str(image.values.get("SubType") or image.identity.get("subclass") or "").lower()
+    kind = _kind_of(new_path)
+    if new.lower() in BUILTIN_SUBTYPES or new.lower() == own or kind not in (None, "robot-name"):
+        what = f"{safe(new)!r} is the name of a robot type (subclass)"
+        if kind not in (None, "robot-name"):
+            what = f"{new_path} is {'a robot-type file' if kind == 'robot-type' else 'not a name file'}"
+        if new.lower() == own:
+            then = (f"it is this robot's own subclass, so ARIA would load params/{safe(new)}.p as "
+                    "both its type file and its name file, leaving no place for this robot's "
+                    "own values")
+        else:
+            then = (f"ARIA loads params/<subclass>.p and then params/{safe(new)}.p as the robot's "
+                    f"name file, so that whole type file would be applied on top of this "
+                    f"robot's {safe(own) or 'own'} parameters")
+        raise SettingError(
+            f"refusing the name {safe(new)!r}: {what}; {then}. A robot-type file is never "
+            "replaced by a name file, --force or not",
+            hint="choose a robot name that is not a subclass name (e.g. add a suffix: "
+            f"{safe(new)}-1)",
+        )
+
+
+def _read_name_file(path: Path) -> str:
+    """The old name file's text, byte for byte (its line endings kept)."""
+    from p2cfg.yamlio import read_yaml
+
+    doc = read_yaml(path)
+    return ("\ufeff" if doc.bom else "") + doc.text
+
+
+def _kind_of(path: Path) -> str | None:
+    """The ``kind`` of an existing file (``"unreadable"`` if it is not a parameter file)."""
+    if not os.path.lexists(path):
+        return None
+    from p2cfg.yamlio import read_yaml
+
+    try:
+        kind = read_yaml(path).kind
+    except ParamFileError:
+        return "unreadable"
+    return kind if kind is not None else "unreadable"
 
 
 def rename(image_path: str | os.PathLike[str], new: str, params_dir: str | os.PathLike[str],
@@ -151,6 +198,7 @@ def _rename_override(image: Image, new: str, pdir: Path, image_path: str, *,
 
     old = image.name
     new_path = safe_join(pdir, _params_stem(new) + ".yaml")
+    _check_new_name_file(new, new_path, image)
     old_path = None
     if old is not None and old != new:
         try:
@@ -161,7 +209,7 @@ def _rename_override(image: Image, new: str, pdir: Path, image_path: str, *,
             old_path = candidate
     result = RenameResult(old, new, image_path, str(old_path) if old_path else None, str(new_path))
     if old_path is not None:
-        old_text = old_path.read_text(encoding="utf-8")
+        old_text = _read_name_file(old_path)
         if os.path.lexists(new_path) and not force:
             raise ParamFileError(
                 "already exists; not replacing it with the renamed override file",

@@ -16,21 +16,12 @@ from p2cfg import editing, fileio
 from p2cfg.errors import EXIT_USAGE, ParamFileError
 from p2cfg.fileio import FileBusy, WriteRefused, locked, update_text, write_text
 
-#: keys of a robot-name file that all take the value 100
-KEYS = ["RobotRadius", "RobotDiagonal", "RobotWidth", "RobotLength", "RobotLengthFront",
-        "RobotLengthRear", "TransVelMax", "RotVelMax"]
-ENV = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[2])}
-
-
-def _p2cfg(*args: str, cwd: Path) -> subprocess.Popen[str]:
-    return subprocess.Popen([sys.executable, "-m", "p2cfg", *args], cwd=cwd, env=ENV, text=True,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+from . import concurrency
+from .concurrency import ENV, KEYS
 
 
 def _run(*args: str, cwd: Path) -> tuple[int, str, str]:
-    proc = _p2cfg(*args, cwd=cwd)
-    out, err = proc.communicate(timeout=60)
-    return proc.returncode, out, err
+    return concurrency.run(*args, cwd=cwd)
 
 
 # -- concurrency -------------------------------------------------------------------------
@@ -38,15 +29,16 @@ def _run(*args: str, cwd: Path) -> tuple[int, str, str]:
 
 def test_concurrent_params_set_processes_lose_nothing(tmp_path: Path) -> None:
     """8 `params set` runs started at once on one file: all exit 0 and every key is there."""
-    target = tmp_path / "conc.yaml"
-    target.write_text("kind: robot-name\nname: conc\n")
-    procs = [_p2cfg("-q", "params", "set", "conc.yaml", f"{key}=100", cwd=tmp_path) for key in KEYS]
-    results = [(p.wait(timeout=120), p.communicate()) for p in procs]
-    assert [code for code, _ in results] == [0] * len(KEYS), results
-    data = editing.read_checked(target).data
-    got = {**data.get("General settings", {}), **data.get("Movement control parameters", {})}
-    assert sorted(k for k in got if got[k] == 100) == sorted(KEYS)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["conc.yaml"]  # no temp or lock files
+    for i in range(concurrency.TEST_ROUNDS):
+        result = concurrency.concurrent_round(tmp_path / str(i))
+        assert result.exits == [0] * concurrency.WRITERS, result.errors
+        assert (result.keys_written, result.lost, result.leftovers) == (concurrency.WRITERS, 0, [])
+
+
+@pytest.mark.parametrize("case", concurrency.CASES, ids=lambda c: c.name)
+def test_permission_cases(case: concurrency.Case, tmp_path: Path) -> None:
+    result = concurrency.run_case(case, tmp_path)
+    assert result.ok, (result.code, result.problem, result.err)
 
 
 def test_concurrent_set_values_threads_lose_nothing(tmp_path: Path) -> None:

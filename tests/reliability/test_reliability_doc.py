@@ -28,3 +28,35 @@ def test_check_no_run_agrees() -> None:
     if reliability.missing_commands():
         pytest.skip("commands missing")
     assert reliability.main(["--check", "--no-run"]) == 0
+
+
+def test_concurrency_section_is_measured() -> None:
+    """The section's figures come from a run (--write), and say lost updates: 0."""
+    doc = reliability.DOC.read_text()
+    assert "## Concurrency and permissions" in reliability.split(doc)
+    measured = doc.split(reliability.MARKER, 1)[1]
+    line = next(x for x in measured.splitlines() if x.startswith("Concurrency ("))
+    from tests.fileio import concurrency
+
+    runs = concurrency.BENCH_ROUNDS * concurrency.WRITERS
+    assert f": {concurrency.BENCH_ROUNDS} rounds of {concurrency.WRITERS} concurrent" in line
+    assert f"{runs} runs, {runs} exited 0, {runs} keys in the files, lost updates: 0;" in line
+
+
+def test_a_lost_update_or_failed_case_is_written_as_unexpected(monkeypatch) -> None:
+    from tests.fileio import concurrency
+
+    def lossy(directory):
+        return concurrency.Round([0] * concurrency.WRITERS, concurrency.WRITERS - 2, [], 0.1)
+
+    def failed(case, directory):
+        return concurrency.CaseResult(case, 0, "", "file changed", 0.1)
+
+    monkeypatch.setattr(concurrency, "concurrent_round", lossy)
+    monkeypatch.setattr(concurrency, "run_case", failed)
+    section, measured = reliability.run_concurrency()
+    assert "**lost updates: 0**" not in section
+    assert f"UNEXPECTED: 0 of {concurrency.BENCH_ROUNDS * concurrency.WRITERS} runs failed, lost updates: " \
+           f"{2 * concurrency.BENCH_ROUNDS}" in section
+    assert section.count("UNEXPECTED: exit 0, file changed") == len(concurrency.CASES)
+    assert f"lost updates: {2 * concurrency.BENCH_ROUNDS};" in measured[1]
