@@ -233,7 +233,7 @@ def test_refuses_read_only_unless_forced(tmp_path):
     out.write_text("keep me")
     out.chmod(0o444)
     r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(out))
-    assert r.exit_code == 1 and "is read-only; not overwritten" in r.stderr
+    assert r.exit_code == 2 and "is read-only: you may not write it" in r.stderr
     assert out.read_text() == "keep me"
     r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(out), "--force")
     assert r.exit_code == 0 and out.read_text().startswith("<?xml")
@@ -244,10 +244,10 @@ def test_refuses_a_fifo_and_fails_in_json(tmp_path):
     fifo = tmp_path / "pipe.svg"
     os.mkfifo(fifo)
     r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(fifo), "-o", "json")
-    assert r.exit_code == 1
+    assert r.exit_code == 2
     doc = json.loads(r.stdout)
-    assert doc["ok"] is False and "is not a regular file; not overwritten" in doc["error"]["message"]
-    assert doc["error"]["exit"] == 1
+    assert doc["ok"] is False and "is a FIFO (named pipe), not a regular file" in doc["error"]["message"]
+    assert doc["error"]["exit"] == 2
     assert stat.S_ISFIFO(fifo.stat().st_mode)
 
 
