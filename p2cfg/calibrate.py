@@ -613,6 +613,11 @@ def image_values(path: str) -> dict[str, int]:
     from p2cfg.fileio import check_writable
     from p2cfg.flash import read_image
 
+    if path.lower().endswith(".rop"):
+        raise ParamFileError("vendor .rop files are not read or written by calibrate yet; nothing "
+                             "was driven", path=path,
+                             hint="use a YAML image (p2cfg robot pull Rover.flash.yaml) and enter "
+                             "the new values in the vendor tool")
     if not os.path.lexists(path):
         raise ParamFileError("no such calibration image; nothing was driven", path=path,
                              hint="pull one first: p2cfg robot pull FILE")

@@ -35,8 +35,9 @@ def _ask(prompt: str) -> str:
 @click.option("--max-turn-speed", type=int, default=40, show_default=True, metavar="DEG/S",
               help="Cap the rotational speed (RotVelMax) during turns.")
 @click.option("--image", "image", default=None, metavar="FILE", type=click.Path(dir_okay=False),
-              help="FLASH image (YAML) holding the values calibrated so far: they are pushed "
-                   "before the first run, and each new value is written there (one-line diff).")
+              help="FLASH image (YAML; not yet a vendor .rop file) holding the values calibrated "
+                   "so far: they are pushed before the first run, and each new value is written "
+                   "there (one-line diff).")
 @click.option("--track", type=float, default=None, metavar="MM",
               help="Wheel track for the drift formula; default 2 / DiffConvFactor of the "
                    "robot's parameter file.")

@@ -209,6 +209,10 @@ def test_a_read_only_image_is_refused_before_anything_moves(tmp_path: Path) -> N
         bench.run(["ticks"], image=str(tmp_path))
     with pytest.raises(P2cfgError, match="no such calibration image"):
         bench.run(["ticks"], image=str(tmp_path / "missing.yaml"))
+    rop = tmp_path / "Rover.rop"
+    rop.write_text("[General]\nTicksMM=128\n")
+    with pytest.raises(P2cfgError, match=r"\.rop files are not read or written by calibrate yet"):
+        bench.run(["ticks"], image=str(rop))
 
 
 # ---------------------------------------------------------------- the CLI
