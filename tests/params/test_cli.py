@@ -105,7 +105,7 @@ def test_lookup_live_robot(params_dir, monkeypatch):
     calls = []
 
     @contextlib.contextmanager
-    def fake(url, timeout=5.0, baud=None, allow_motion=False, *, trace=None):
+    def fake(url, timeout=5.0, baud=None, allow_motion=False, *, trace=None, log=None):
         calls.append((url, baud, timeout))
         yield types.SimpleNamespace(identity=types.SimpleNamespace(
             name="Rover", robot_class="Pioneer", subclass="P3AT-SH"))
