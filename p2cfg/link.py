@@ -630,8 +630,9 @@ def _close_port(port: Any) -> None:
     port.close()
 
 
-class _ResetBeforeReply(ConnectionLost):
-    """The TCP server closed the connection before sending a byte (retried by connect)."""
+class _ResetBeforeReply(Exception):
+    """The TCP server closed the connection before sending a byte (caught by connect, which
+    connects again; never leaves the module)."""
 
 
 def _check_address(url: str) -> None:

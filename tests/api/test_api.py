@@ -128,9 +128,9 @@ def test_silent_robot_raises_the_exit_3_class() -> None:
 
 
 def test_bad_port_and_bad_baud() -> None:
-    with pytest.raises(p2cfg.PortOpenError) as exc:
+    with pytest.raises(p2cfg.PortURLError) as exc:  # a malformed URL is a usage error
         p2cfg.connect("nosuch://x")
-    assert exc.value.exit_code == 3
+    assert exc.value.exit_code == 2
     with pytest.raises(p2cfg.SettingError, match="baud"):
         p2cfg.connect(SIM, baud=0)
 
