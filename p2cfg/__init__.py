@@ -31,6 +31,8 @@ _LAZY = {
     "Identity": _API,
     "Handshake": _API,
     "PushResult": _API,
+    "PullResult": _API,
+    "fleet": "p2cfg.fleet",
     "FieldResult": _API,
     "Sent": _API,
     "Problem": _API,
@@ -72,6 +74,8 @@ __all__ = [
     "Identity",
     "Handshake",
     "PushResult",
+    "PullResult",
+    "fleet",
     "FieldResult",
     "Sent",
     "Problem",
@@ -103,6 +107,7 @@ __all__ = [
 ]
 
 if TYPE_CHECKING:
+    from p2cfg import fleet as fleet
     from p2cfg.api import (
         FieldResult,
         Handshake,
@@ -110,6 +115,7 @@ if TYPE_CHECKING:
         Params,
         Problem,
         Problems,
+        PullResult,
         PushResult,
         Robot,
         Sent,
@@ -150,7 +156,7 @@ def __getattr__(name: str) -> Any:
         raise AttributeError(f"module 'p2cfg' has no attribute {name!r}")
     from importlib import import_module
 
-    value = getattr(import_module(module), name)
+    value = import_module(module) if module == f"p2cfg.{name}" else getattr(import_module(module), name)
     globals()[name] = value
     return value
 

@@ -34,6 +34,7 @@ __all__ = [
     "Params",
     "Problem",
     "Problems",
+    "PullResult",
     "PushResult",
     "Robot",
     "Sent",
@@ -141,6 +142,24 @@ class Sent:
 CommandPayload = int | bytes | str | tuple[int, int] | None
 
 
+@dataclass(frozen=True)
+class PullResult:
+    """A FLASH image written by :meth:`Robot.pull`."""
+
+    #: the file written
+    path: str
+    #: how many CONFIG fields it holds
+    fields: int
+    #: fields this firmware does not send (left out of the image)
+    absent: tuple[str, ...]
+    #: what does not validate in the robot's values (the image is written anyway)
+    problems: tuple[str, ...]
+
+    @property
+    def ok(self) -> bool:
+        return not self.problems
+
+
 class Robot:
     """A connected robot.  Made by :func:`connect`; a context manager that closes it.
 
@@ -225,6 +244,34 @@ class Robot:
         report = run_push(self._link, plan, readback_timeout=min(self._link.timeout, CONFIG_WAIT),
                           dry_run=dry_run)
         return _push_result(report)
+
+    def pull(self, path: PathLike | None = None, *, force: bool = False) -> PullResult:
+        """Save the robot's CONFIG values and identity to a FLASH image, as ``p2cfg robot pull``.
+
+        ``path`` defaults to ``<name>.flash.yaml`` in the current directory (the name
+        made safe for a file name).  The write is atomic (p2cfg's shared writer) and
+        refuses to replace an existing file unless ``force``, and a directory or other
+        non-regular file at ``path`` always (:class:`~p2cfg.errors.ParamFileError`).
+        Values that do not validate are reported in ``problems``, not raised.
+        """
+        import datetime
+
+        from p2cfg import __version__
+        from p2cfg.flash import (
+            _parse_text,
+            default_image_name,
+            image_problems,
+            pull_text,
+            write_new,
+        )
+
+        target = os.fspath(path) if path is not None else default_image_name(self.identity.name)
+        config = self._read_config()
+        date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+        text, image = pull_text(self._info, config, date=date, tool=f"p2cfg {__version__} API pull")
+        problems = image_problems(_parse_text(text))
+        write_new(target, text, force=force)
+        return PullResult(target, len(image.values), tuple(image.absent), tuple(problems))
 
     def command(self, name: str | int, payload: CommandPayload = None, *,
                 raw: bool = False) -> Sent:

@@ -224,3 +224,19 @@ def test_load_params_refuses_what_validate_refuses(tmp_path: Path) -> None:
 def test_all_lists_exactly_the_lazy_names() -> None:
     assert set(p2cfg.__all__) == set(p2cfg._LAZY) | {"__version__"}
     assert len(p2cfg.__all__) == len(set(p2cfg.__all__))
+
+
+def test_pull_writes_an_image_and_never_replaces_one_unasked(tmp_path: Path) -> None:
+    target = tmp_path / "Rover.flash.yaml"
+    with p2cfg.connect(SIM) as robot:
+        saved = robot.pull(target)
+        assert (saved.path, saved.fields, saved.ok) == (str(target), 67, True)
+        first = target.read_text()
+        with pytest.raises(p2cfg.ParamFileError, match="already exists"):
+            robot.pull(target)
+        assert target.read_text() == first
+        robot.pull(target, force=True)
+        (tmp_path / "dir.flash.yaml").mkdir()
+        with pytest.raises(p2cfg.P2cfgError):
+            robot.pull(tmp_path / "dir.flash.yaml", force=True)
+    assert p2cfg.validate(target).ok

@@ -61,7 +61,7 @@ def test_the_page_has_examples_with_output() -> None:
     found = examples()
     assert len(found) >= 10
     assert sum(1 for _code, out in found if out is not None) == len(found)
-    assert set(files()) == {"my-robots/Rover.yaml", "my-robots/Scout.yaml"}
+    assert set(files()) == {"my-robots/Rover.yaml", "my-robots/Scout.yaml", "lab/fleet.yaml"}
 
 
 @pytest.mark.parametrize("index", range(len(examples())))
@@ -75,17 +75,25 @@ def test_example_runs_as_documented(index: int, workdir: Path) -> None:
     assert os.getcwd() == str(workdir)
 
 
-def test_readme_from_python_example_runs(monkeypatch: pytest.MonkeyPatch) -> None:
+def p2cfg_validate(path: Path) -> bool:
+    import p2cfg
+
+    return p2cfg.validate(path).ok and path.is_file()
+
+
+def test_readme_from_python_example_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     text = (ROOT / "README.md").read_text(encoding="utf-8")
     section = text[text.index("## From Python"):text.index("## In CI")]
     codes = [m.group(2) for m in FENCE.finditer(section) if m.group(1) == "python"]
     assert len(codes) == 1
-    monkeypatch.chdir(ROOT)
+    (tmp_path / "params").symlink_to(ROOT / "params", target_is_directory=True)
+    monkeypatch.chdir(tmp_path)
     monkeypatch.delenv("P2CFG_PARAMS", raising=False)
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         exec(compile(codes[0], "README.md:From Python", "exec"), {"__name__": "__docs__"})
     assert out.getvalue() == "Rover p3dx-sh True\n('TransVelMax',) () ()\n"
+    assert p2cfg_validate(tmp_path / "Rover.flash.yaml")
 
 
 def test_the_error_table_names_every_exception_with_its_exit_code() -> None:

@@ -24,6 +24,7 @@ SCRIPT = textwrap.dedent('''\
             changed: tuple[str, ...] = report.changed
             ok: bool = report.ok
             frame: bytes = robot.command("SAY", b"\\x01\\x06\\x02\\x45").frame
+            saved: p2cfg.PullResult = robot.pull("Rover.flash.yaml", force=True)
         found: p2cfg.LookupResult = p2cfg.lookup(subclass="p3dx-sh", name="Rover")
         paths: list[str] = [f.path for f in found.files]
         problems: list[p2cfg.Problem] = p2cfg.validate(["params/"])
@@ -33,7 +34,10 @@ SCRIPT = textwrap.dedent('''\
             p2cfg.connect("sim://p3dx-sh?fault=silent", timeout=0.5)
         except p2cfg.LinkError as exc:
             code: int = exc.exit_code
-        print(name, serial, cfg, changed, ok, frame, paths, lines, params, code)
+        audit = p2cfg.fleet.audit(p2cfg.fleet.load_fleet("fleet.yaml"))
+        states: list[str] = [r.state for r in audit.robots]
+        exit_code: int = audit.exit_code()
+        print(saved.path, name, serial, cfg, changed, ok, frame, paths, lines, params, code, states, exit_code)
         return 0
     ''')
 
