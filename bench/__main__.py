@@ -14,7 +14,8 @@ import traceback
 
 from bench._util import ROOT, machine
 
-MODULES = ["bench.core_bench", "bench.params_bench", "bench.validate_bench", "bench.sim_bench"]
+MODULES = ["bench.core_bench", "bench.params_bench", "bench.validate_bench", "bench.sim_bench",
+           "bench.plot_bench"]
 
 
 def _fmt(value: object, unit: str = "") -> str:

@@ -196,10 +196,17 @@ def where_entry(docs: Sequence[YamlDoc], section: str, key: str, index: int) -> 
 # -- extraction ------------------------------------------------------------------------
 
 
+#: the largest coordinate or size (mm) drawn: 100 m; anything beyond is a broken file
+MAX_MM = 100_000.0
+
+
 def _number(value: Any) -> float | None:
+    """A finite number within :data:`MAX_MM`, else None."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         return None
-    return float(value) if math.isfinite(value) else None
+    if isinstance(value, int) and abs(value) > MAX_MM:
+        return None
+    return float(value) if math.isfinite(value) and abs(value) <= MAX_MM else None
 
 
 class _Reader:
@@ -225,7 +232,7 @@ class _Reader:
         if got is None:
             if value is not None:
                 self.notes.append(f"{where_key(self.docs, section, key)}: {section}.{key}: "
-                                  f"{safe(repr(value))} is not a number; drawn as {default:g}")
+                                  f"{safe(repr(value))} is not a number within {MAX_MM:g} mm; drawn as {default:g}")
             return default
         return got
 
@@ -280,7 +287,7 @@ def _units(r: _Reader, section: str, key: str, fields: tuple[str, ...]) -> list[
         if any(v is None for v in values):
             where = where_entry(r.docs, section, key, unit["index"])
             r.notes.append(f"{where}: {section}.{key}[{unit['index']}]: not drawn: "
-                           f"{'/'.join(fields)} must be numbers")
+                           f"{'/'.join(fields)} must be numbers within {MAX_MM:g}")
             continue
         out.append((unit["index"], *values))
     return out
@@ -314,7 +321,7 @@ def _degrees(r: _Reader, section: str, key: str) -> float | None:
         value = float(text)
     except ValueError:
         value = math.nan
-    if not math.isfinite(value):
+    if not math.isfinite(value) or abs(value) > 360.0:
         r.notes.append(f"{where_key(r.docs, section, key)}: {section}.{key}: {safe(text)!r} "
                        "is not a number of degrees; the driver's default is drawn")
         return None

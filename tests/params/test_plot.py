@@ -11,11 +11,13 @@ from pathlib import Path
 import pytest
 import yaml
 from click.testing import CliRunner
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from p2cfg.cli import cli
 from p2cfg.params.plot import LASER_FOV, default_fov, plot
 from p2cfg.params.plotsvg import nice_length
-from p2cfg.yamlio import read_yaml
+from p2cfg.yamlio import YamlDoc, read_yaml
 
 REPO = Path(__file__).resolve().parents[2]
 SHIPPED = REPO / "params"
@@ -138,14 +140,42 @@ def test_values_that_are_not_numbers_are_noted_not_fatal(tmp_path):
                    "Laser parameters:\n  LaserType: lms2xx\n  LaserStartDegrees: left\n")
     result = plot([read_yaml(bad)])
     assert result.notes == [
-        f"{bad}:3: General settings.RobotWidth: 'wide' is not a number; drawn as 400",
-        f"{bad}:4: General settings.RobotRadius: inf is not a number; drawn as 250",
-        f"{bad}:8: Sonar parameters.SonarUnit[0]: not drawn: x/y/th must be numbers",
+        f"{bad}:3: General settings.RobotWidth: 'wide' is not a number within 100000 mm; drawn as 400",
+        f"{bad}:4: General settings.RobotRadius: inf is not a number within 100000 mm; drawn as 250",
+        f"{bad}:8: Sonar parameters.SonarUnit[0]: not drawn: x/y/th must be numbers within 100000",
         f"{bad}:11: Laser parameters.LaserStartDegrees: 'left' is not a number of degrees; "
         "the driver's default is drawn",
     ]
     root = ET.fromstring(result.svg.encode())
     assert classed(root, "sonar") == []
+
+
+_VALUES = st.one_of(st.integers(-10**12, 10**12), st.floats(allow_nan=True, allow_infinity=True),
+                    st.text(max_size=12), st.booleans(), st.none())
+_UNIT = st.fixed_dictionaries({"index": st.integers(-3, 40), "x": _VALUES, "y": _VALUES, "th": _VALUES})
+_FILES = st.fixed_dictionaries({
+    "kind": st.just("robot-type"),
+    "General settings": st.dictionaries(
+        st.sampled_from(["Class", "Subclass", "RobotWidth", "RobotLength", "RobotLengthFront",
+                         "RobotLengthRear", "RobotRadius"]), _VALUES),
+    "Sonar parameters": st.fixed_dictionaries({"SonarNum": _VALUES, "SonarUnit": st.lists(_UNIT, max_size=6)}),
+    "Accessories the robot has": st.dictionaries(
+        st.sampled_from(["FrontBumpers", "NumFrontBumpers", "RearBumpers", "NumRearBumpers"]), _VALUES),
+    "Laser 2 parameters": st.dictionaries(
+        st.sampled_from(["LaserAutoConnect", "LaserType", "LaserX", "LaserY", "LaserTh", "LaserFlipped",
+                         "LaserStartDegrees", "LaserEndDegrees", "LaserDegreesChoice"]), _VALUES),
+})
+
+
+@settings(max_examples=150, deadline=None)
+@given(_FILES)
+def test_any_file_content_draws_and_checks_without_crashing(data):
+    docs = [YamlDoc(source="<generated>", text="", data=data)]
+    root = ET.fromstring(plot(docs).svg.encode())
+    assert root.tag == f"{SVG}svg"
+    assert all(isinstance(f.message, str) for f in plot(docs, with_checks=True).findings)
+    box = [float(v) for v in root.get("viewBox", "").split()]
+    assert len(box) == 4 and box[2] > 0 and box[3] > 0
 
 
 def test_nice_scale_lengths():
