@@ -524,24 +524,8 @@ def plot(files: Sequence[YamlDoc], compare: Sequence[YamlDoc] = (), *, svg_path:
 
 
 def write_output(path: str, text: str, *, force: bool) -> None:
-    """Write ``text`` atomically; refuse a non-regular file, and a read-only one unless ``force``."""
-    import os
-    import stat
+    """Write ``text`` atomically (see :mod:`p2cfg.fileio`: non-regular files and links are
+    refused, read-only files unless ``force``)."""
+    from p2cfg.fileio import write_text
 
-    from p2cfg.errors import ParamFileError
-    from p2cfg.yamlio import atomic_write
-
-    try:
-        st = os.lstat(path)
-    except FileNotFoundError:
-        st = None
-    except OSError as exc:
-        raise ParamFileError(f"cannot write: {exc.strerror or exc}", path=path) from exc
-    if st is not None and not stat.S_ISREG(st.st_mode) and not stat.S_ISLNK(st.st_mode):
-        raise ParamFileError("is not a regular file; not overwritten", path=path,
-                             hint="give the path of a .svg file to write")
-    if st is not None and stat.S_ISREG(st.st_mode) and not force and (
-            not os.access(path, os.W_OK) or not st.st_mode & 0o222):
-        raise ParamFileError("is read-only; not overwritten", path=path,
-                             hint="use --force to replace it, or write somewhere else")
-    atomic_write(path, text)
+    write_text(path, text, force=force)

@@ -263,7 +263,7 @@ def test_refuses_read_only_unless_forced(tmp_path):
     out.write_text("keep me")
     out.chmod(0o444)
     r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(out))
-    assert r.exit_code == 1 and "is read-only; not overwritten" in r.stderr
+    assert r.exit_code == 2 and "is read-only" in r.stderr and "--force" in r.stderr
     assert out.read_text() == "keep me"
     r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(out), "--force")
     assert r.exit_code == 0 and out.read_text().startswith("<?xml")
@@ -274,11 +274,20 @@ def test_refuses_a_fifo_and_fails_in_json(tmp_path):
     fifo = tmp_path / "pipe.svg"
     os.mkfifo(fifo)
     r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(fifo), "-o", "json")
-    assert r.exit_code == 1
+    assert r.exit_code == 2
     doc = json.loads(r.stdout)
-    assert doc["ok"] is False and "is not a regular file; not overwritten" in doc["error"]["message"]
-    assert doc["error"]["exit"] == 1
+    assert doc["ok"] is False and "is a FIFO (named pipe), not a regular file" in doc["error"]["message"]
+    assert doc["error"]["exit"] == 2
     assert stat.S_ISFIFO(fifo.stat().st_mode)
+
+
+def test_refuses_a_symbolic_link(tmp_path):
+    real = tmp_path / "real.svg"
+    real.write_text("keep me")
+    (tmp_path / "link.svg").symlink_to(real)
+    r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(tmp_path / "link.svg"))
+    assert r.exit_code == 2 and "is a symbolic link" in r.stderr
+    assert real.read_text() == "keep me"
 
 
 def test_two_type_files_are_two_robots_not_one_drawing():
