@@ -503,12 +503,14 @@ def plot(files: Sequence[YamlDoc], compare: Sequence[YamlDoc] = (), *, svg_path:
     from p2cfg.errors import SettingError
     from p2cfg.params.plotsvg import render_svg
 
-    robots = robots_of(files) + ([list(compare)] if compare else [])
+    first, second = robots_of(files), robots_of(compare)
     drawing = svg_path is not None or not with_checks
-    if drawing and len(robots) - bool(compare) > 1:
-        raise SettingError(f"{len(robots) - bool(compare)} robot-type files given: a drawing shows one robot "
-                           "(a type file, then name files)",
-                           hint="use --compare FILE to overlay a second robot; --check takes many")
+    if len(second) > 1 or (drawing and len(first) > 1):
+        many, what = (second, "--compare FILE...") if len(second) > 1 else (first, "FILE...")
+        raise SettingError(f"{what} describe {len(many)} robots (each robot-type file starts one); "
+                           "a drawing shows one robot in each: a type file, then name files",
+                           hint="use --compare FILE to overlay a second robot; --check takes many FILEs")
+    robots = first + second
     geos, notes = [], []
     for docs in robots:
         data, more = effective(docs)

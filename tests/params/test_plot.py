@@ -293,8 +293,12 @@ def test_refuses_a_symbolic_link(tmp_path):
 def test_two_type_files_are_two_robots_not_one_drawing():
     r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), str(SHIPPED / "p3at-sh.yaml"))
     assert r.exit_code == 1
-    assert "2 robot-type files given: a drawing shows one robot" in r.stderr
+    assert ("FILE... describe 2 robots (each robot-type file starts one); a drawing shows one robot in "
+            "each: a type file, then name files") in r.stderr
     assert "--compare" in r.stderr
+    r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--check", "--compare", str(SHIPPED / "p3dx.yaml"),
+            "--compare", str(SHIPPED / "p3at.yaml"))
+    assert r.exit_code == 1 and "--compare FILE... describe 2 robots" in r.stderr
 
 
 def test_unreadable_file_is_a_clear_error(tmp_path):
