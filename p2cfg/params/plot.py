@@ -471,8 +471,8 @@ class PlotResult:
 
 def effective(docs: Sequence[YamlDoc]) -> tuple[dict[str, Any], list[str]]:
     """The parameters ARIA ends up with: built-in defaults, then each file in order."""
-    from p2cfg.params.lookup import generic_defaults
     from p2cfg.params.model import merge
+    from p2cfg.params.subtypes import generic_defaults
 
     data = generic_defaults()
     notes: list[str] = []
@@ -526,8 +526,8 @@ def plot(files: Sequence[YamlDoc], compare: Sequence[YamlDoc] = (), *, svg_path:
 
 
 def write_output(path: str, text: str, *, force: bool) -> None:
-    """Write ``text`` atomically (see :mod:`p2cfg.fileio`: non-regular files and links are
-    refused, read-only files unless ``force``)."""
+    """Write ``text`` with :func:`p2cfg.fileio.write_text`: atomic, locked; a non-regular
+    file or a link is refused, a read-only one unless ``force``."""
     from p2cfg.fileio import write_text
 
     write_text(path, text, force=force)

@@ -263,7 +263,7 @@ def test_refuses_read_only_unless_forced(tmp_path):
     out.write_text("keep me")
     out.chmod(0o444)
     r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(out))
-    assert r.exit_code == 2 and "is read-only" in r.stderr and "--force" in r.stderr
+    assert r.exit_code == 2 and "is read-only: you may not write it" in r.stderr and "--force" in r.stderr
     assert out.read_text() == "keep me"
     r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(out), "--force")
     assert r.exit_code == 0 and out.read_text().startswith("<?xml")
