@@ -11,11 +11,13 @@ from pathlib import Path
 import pytest
 import yaml
 from click.testing import CliRunner
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from p2cfg.cli import cli
 from p2cfg.params.plot import LASER_FOV, default_fov, plot
 from p2cfg.params.plotsvg import nice_length
-from p2cfg.yamlio import read_yaml
+from p2cfg.yamlio import YamlDoc, read_yaml
 
 REPO = Path(__file__).resolve().parents[2]
 SHIPPED = REPO / "params"
@@ -138,14 +140,42 @@ def test_values_that_are_not_numbers_are_noted_not_fatal(tmp_path):
                    "Laser parameters:\n  LaserType: lms2xx\n  LaserStartDegrees: left\n")
     result = plot([read_yaml(bad)])
     assert result.notes == [
-        f"{bad}:3: General settings.RobotWidth: 'wide' is not a number; drawn as 400",
-        f"{bad}:4: General settings.RobotRadius: inf is not a number; drawn as 250",
-        f"{bad}:8: Sonar parameters.SonarUnit[0]: not drawn: x/y/th must be numbers",
+        f"{bad}:3: General settings.RobotWidth: 'wide' is not a number within 100000 mm; drawn as 400",
+        f"{bad}:4: General settings.RobotRadius: inf is not a number within 100000 mm; drawn as 250",
+        f"{bad}:8: Sonar parameters.SonarUnit[0]: not drawn: x/y/th must be numbers within 100000",
         f"{bad}:11: Laser parameters.LaserStartDegrees: 'left' is not a number of degrees; "
         "the driver's default is drawn",
     ]
     root = ET.fromstring(result.svg.encode())
     assert classed(root, "sonar") == []
+
+
+_VALUES = st.one_of(st.integers(-10**12, 10**12), st.floats(allow_nan=True, allow_infinity=True),
+                    st.text(max_size=12), st.booleans(), st.none())
+_UNIT = st.fixed_dictionaries({"index": st.integers(-3, 40), "x": _VALUES, "y": _VALUES, "th": _VALUES})
+_FILES = st.fixed_dictionaries({
+    "kind": st.just("robot-type"),
+    "General settings": st.dictionaries(
+        st.sampled_from(["Class", "Subclass", "RobotWidth", "RobotLength", "RobotLengthFront",
+                         "RobotLengthRear", "RobotRadius"]), _VALUES),
+    "Sonar parameters": st.fixed_dictionaries({"SonarNum": _VALUES, "SonarUnit": st.lists(_UNIT, max_size=6)}),
+    "Accessories the robot has": st.dictionaries(
+        st.sampled_from(["FrontBumpers", "NumFrontBumpers", "RearBumpers", "NumRearBumpers"]), _VALUES),
+    "Laser 2 parameters": st.dictionaries(
+        st.sampled_from(["LaserAutoConnect", "LaserType", "LaserX", "LaserY", "LaserTh", "LaserFlipped",
+                         "LaserStartDegrees", "LaserEndDegrees", "LaserDegreesChoice"]), _VALUES),
+})
+
+
+@settings(max_examples=150, deadline=None)
+@given(_FILES)
+def test_any_file_content_draws_and_checks_without_crashing(data):
+    docs = [YamlDoc(source="<generated>", text="", data=data)]
+    root = ET.fromstring(plot(docs).svg.encode())
+    assert root.tag == f"{SVG}svg"
+    assert all(isinstance(f.message, str) for f in plot(docs, with_checks=True).findings)
+    box = [float(v) for v in root.get("viewBox", "").split()]
+    assert len(box) == 4 and box[2] > 0 and box[3] > 0
 
 
 def test_nice_scale_lengths():
@@ -233,7 +263,7 @@ def test_refuses_read_only_unless_forced(tmp_path):
     out.write_text("keep me")
     out.chmod(0o444)
     r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(out))
-    assert r.exit_code == 2 and "is read-only: you may not write it" in r.stderr
+    assert r.exit_code == 2 and "is read-only: you may not write it" in r.stderr and "--force" in r.stderr
     assert out.read_text() == "keep me"
     r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(out), "--force")
     assert r.exit_code == 0 and out.read_text().startswith("<?xml")
@@ -251,11 +281,24 @@ def test_refuses_a_fifo_and_fails_in_json(tmp_path):
     assert stat.S_ISFIFO(fifo.stat().st_mode)
 
 
+def test_refuses_a_symbolic_link(tmp_path):
+    real = tmp_path / "real.svg"
+    real.write_text("keep me")
+    (tmp_path / "link.svg").symlink_to(real)
+    r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(tmp_path / "link.svg"))
+    assert r.exit_code == 2 and "is a symbolic link" in r.stderr
+    assert real.read_text() == "keep me"
+
+
 def test_two_type_files_are_two_robots_not_one_drawing():
     r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), str(SHIPPED / "p3at-sh.yaml"))
     assert r.exit_code == 1
-    assert "2 robot-type files given: a drawing shows one robot" in r.stderr
+    assert ("FILE... describe 2 robots (each robot-type file starts one); a drawing shows one robot in "
+            "each: a type file, then name files") in r.stderr
     assert "--compare" in r.stderr
+    r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--check", "--compare", str(SHIPPED / "p3dx.yaml"),
+            "--compare", str(SHIPPED / "p3at.yaml"))
+    assert r.exit_code == 1 and "--compare FILE... describe 2 robots" in r.stderr
 
 
 def test_unreadable_file_is_a_clear_error(tmp_path):
