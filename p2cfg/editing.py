@@ -488,15 +488,26 @@ def _new_name_file(path: Path) -> str:
     return f"# p2cfg robot parameters: {stem} (robot name)\nkind: robot-name\nname: {render_scalar(stem)}\n"
 
 
+def split_assignment(item: str, example: str) -> tuple[str, str]:
+    """``KEY=VALUE`` -> ``(KEY, VALUE)``; anything else raises SettingError."""
+    if "=" not in item:
+        raise SettingError(f"{item!r}: write KEY=VALUE (e.g. {example})")
+    key_text, _, value_text = item.partition("=")
+    return key_text, value_text
+
+
 def plan_set(path: str | Path, assignments: list[str], *, create: bool = True) -> EditResult:
     """Work out the new text of ``path`` with ``KEY=VALUE`` assignments applied.
 
     Nothing is written.  Raises :class:`SettingError` for an unknown or
     ambiguous key, a bad value, or a result that would not validate.
     """
+    from p2cfg.flash.rop import is_rop
     from p2cfg.validation.runner import check_doc
 
     p = Path(path)
+    if is_rop(p):
+        return _plan_set_rop(p, assignments)
     if p.exists():
         doc = read_yaml(p)
         old_text: str | None = doc.text
@@ -513,9 +524,7 @@ def plan_set(path: str | Path, assignments: list[str], *, create: bool = True) -
     schema = schema_of(doc)
     changes: list[tuple[str, Any, Any]] = []
     for item in assignments:
-        if "=" not in item:
-            raise SettingError(f"{item!r}: write KEY=VALUE (e.g. RobotRadius=260)")
-        key_text, _, value_text = item.partition("=")
+        key_text, value_text = split_assignment(item, "RobotRadius=260")
         addr = parse_address(key_text)
         ypath = resolve(doc.data, schema, addr)
         where = display_path(doc.data, ypath)
@@ -544,6 +553,29 @@ def plan_set(path: str | Path, assignments: list[str], *, create: bool = True) -
     return EditResult(str(p), old_text, doc.text, changes, bom=bom)
 
 
+def _plan_set_rop(p: Path, assignments: list[str]) -> EditResult:
+    """:func:`plan_set` for a vendor ``.rop`` file: only the values' bytes change."""
+    from p2cfg.flash.keys import lookup
+    from p2cfg.flash.rop import apply, parse, read_valid
+
+    rop = read_valid(p)
+    values: dict[str, Any] = {}
+    changes: list[tuple[str, Any, Any]] = []
+    for item in assignments:
+        key_text, value_text = split_assignment(item, "Ticks/mm=164")
+        spec = lookup(key_text)
+        value, bad = spec.parse(value_text.strip())
+        if bad is not None:
+            raise SettingError(f"refused: {spec.key}: {bad}; nothing written")
+        values[spec.key] = value
+        changes.append((spec.key, rop.values.get(spec.key), value))
+    new_text = apply(rop, values)
+    errors = parse(new_text, str(p)).errors
+    if errors:  # pragma: no cover - defensive: every value was checked above
+        raise SettingError(f"refused: {p} would not be valid ({errors[0].message}); nothing written")
+    return EditResult(str(p), rop.text, new_text, changes)
+
+
 def set_values(path: str | Path, assignments: list[str], *, dry_run: bool = False) -> EditResult:
     result = plan_set(path, assignments)
     if not dry_run and result.changed:
@@ -562,6 +594,30 @@ def read_checked(path: str | Path) -> YamlDoc:
         why = f"{first.line}:{first.column}: {first.message}" if first else "not a mapping"
         raise ParamFileError(f"cannot read: {why}", path=str(path))
     return doc
+
+
+def read_values(path: str | Path, keys: list[str]) -> list[tuple[str, Any]]:
+    """``(key as shown, value)`` for ``keys`` of a parameter file, FLASH image or ``.rop`` file."""
+    from p2cfg.flash.rop import is_rop
+
+    if is_rop(path):
+        return _rop_values(path, keys)
+    doc = read_checked(path)
+    return get_values(doc.data, schema_of(doc), keys)
+
+
+def _rop_values(path: str | Path, keys: list[str]) -> list[tuple[str, Any]]:
+    from p2cfg.flash.keys import lookup
+    from p2cfg.flash.rop import read_valid
+
+    values = read_valid(path).values
+    out = []
+    for key in keys:
+        spec = lookup(key)
+        if spec.key not in values:
+            raise SettingError(f"{spec.key}: not in {path} (a partial .rop file)")
+        out.append((spec.key, values[spec.key]))
+    return out
 
 
 def get_values(data: Any, schema: Schema | None, keys: list[str]) -> list[tuple[str, Any]]:

@@ -41,6 +41,7 @@ def name(new: str | None, image: str | None, params_dir: str | None, force: bool
       p2cfg --port /dev/ttyUSB0 name
       p2cfg --port /dev/ttyUSB0 name -o json
       p2cfg name Rover2 --image Rover.flash.yaml --params-dir ./params
+      p2cfg name Rover2 --image rover.rop --params-dir ./params
       p2cfg --port 'sim://p3dx-sh?flash=Rover.flash.yaml' name
 
     Exit codes: 0 done, 1 invalid name or file, 2 usage error, 3 no robot answered.
@@ -114,3 +115,9 @@ def name(new: str | None, image: str | None, params_dir: str | None, force: bool
         click.echo("The robot itself is unchanged: p2cfg cannot write a controller's FLASH.")
         click.echo(f"To rename it, enter this value with {tool}:")
     click.echo(f"  Name  {safe(result.new)}")
+    from p2cfg.flash.rop import is_rop
+
+    if is_rop(image) and not sim:
+        from p2cfg.flash import vendor_step
+
+        click.echo(vendor_step(result.image))

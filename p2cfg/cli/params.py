@@ -168,12 +168,15 @@ def get(file: str, keys: tuple[str, ...], output: str) -> None:
       p2cfg params get params/p3dx-sh.yaml RobotRadius
       p2cfg params get params/p3dx-sh.yaml 'Laser 2 parameters.LaserX' SonarUnit[0].th
       p2cfg params get params/p3dx-sh.yaml robotradius -o json
+      p2cfg params get rover.rop Ticks/mm transVelMax
     """
     from p2cfg import editing
     from p2cfg.text import safe
 
-    doc = _read(file)
-    values = editing.get_values(doc.data, editing.schema_of(doc), list(keys))
+    values = editing.read_values(file, list(keys)) if file.lower().endswith(".rop") else None
+    if values is None:
+        doc = _read(file)
+        values = editing.get_values(doc.data, editing.schema_of(doc), list(keys))
     if output == "json":
         echo_json(_jsonable({k: v for k, v in values}))
     elif len(values) == 1:

@@ -92,7 +92,9 @@ from .rename import (
     rename,
 )
 from .vendor import (
+    PARTIAL_CAVEAT,
     cf_tool,
+    vendor_step,
 )
 
 __all__ = [
@@ -128,7 +130,9 @@ __all__ = [
     "WORKING_NOTE",
     "Wanted",
     "atomic_write",
+    "PARTIAL_CAVEAT",
     "cf_tool",
+    "vendor_step",
     "check_robot_name",
     "default_image_name",
     "differences",

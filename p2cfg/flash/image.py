@@ -27,6 +27,8 @@ class Image:
     source: dict[str, Any] = field(default_factory=dict)
     path: str = ""
     comment: str | None = None
+    #: what a ``.rop`` holds beyond CONFIG: ``values`` (by .rop key), ``comments``
+    rop: dict[str, Any] = field(default_factory=dict)
 
     @property
     def name(self) -> str | None:
@@ -66,13 +68,28 @@ def image_from_data(data: Any, where: str = "<image>") -> Image:
         source=dict(data.get("source", {})),
         path=where,
         comment=data.get("comment"),
+        rop=dict(data.get("rop", {})),
     )
 
 
 def read_image(path: str | os.PathLike[str]) -> Image:
-    """Read and validate a FLASH image file."""
+    """Read and validate a FLASH image file (YAML, or a vendor ``.rop`` file)."""
+    from .rop import is_rop
+
+    if is_rop(path):
+        return _image_from_rop(path)
     doc = _read_doc(path)
     return image_from_data(doc.data, str(path))
+
+
+def _image_from_rop(path: str | os.PathLike[str]) -> Image:
+    from .convert import rop_to_image_parts
+    from .rop import read_valid
+
+    flash, section = rop_to_image_parts(read_valid(path))
+    identity = {k: str(flash[f]) for k, f in (("name", "Name"), ("class", "Type"),
+                                              ("subclass", "SubType")) if f in flash}
+    return Image(values=flash, identity=identity, path=str(path), rop=section)
 
 
 # ---------------------------------------------------------------- writing images
@@ -121,6 +138,7 @@ def render_image(
     identity: dict[str, str] | None = None,
     source: dict[str, Any] | None = None,
     comment: str | None = None,
+    rop: dict[str, Any] | None = None,
 ) -> str:
     """The text of a FLASH image file: deterministic, grouped, units as comments."""
     specs = field_specs()
@@ -162,7 +180,21 @@ def render_image(
     unknown = [n for n in values if n not in specs]
     for name in unknown:  # never produced by p2cfg; kept so nothing is lost silently
         lines.append(f"  {yaml_str(name)}: {_scalar(values[name])}")
+    if rop:
+        lines.extend(_rop_section(rop))
     return "\n".join(lines) + "\n"
+
+
+def _rop_section(rop: dict[str, Any]) -> list[str]:
+    """The ``rop:`` section: .rop keys CONFIG does not carry, and the file's own comments."""
+    lines = ["# .rop keys the CONFIG packet does not carry, and comments that differ from p2cfg's",
+             "rop:"]
+    for part in ("values", "comments"):
+        if rop.get(part):
+            lines.append(f"  {part}:")
+            for key, value in rop[part].items():
+                lines.append(f"    {yaml_str(key)}: {_scalar(value)}")
+    return lines
 
 
 def atomic_write(path: str | os.PathLike[str], text: str) -> None:

@@ -11,6 +11,8 @@ from p2cfg.errors import LinkError, ParamFileError, RefusedCommand, SchemaError,
 from .fields import IMAGE_KIND, FieldSpec, Value, field_specs
 from .image import Image, _read_doc, image_from_data
 
+ROP_KIND = "rop"
+
 WORKING_NOTE = (
     "These are working values, not FLASH: a reset brings back the FLASH values. Whether a real "
     "controller keeps them after the client disconnects is not documented for most of them, so "
@@ -89,8 +91,13 @@ def wanted_from_params(data: dict[str, Any], where: str) -> Wanted:
 
 
 def read_wanted(path: str | os.PathLike[str]) -> Wanted:
-    """The wanted values from a FLASH image or a params file (robot-type / robot-name)."""
+    """The wanted values from a FLASH image, a ``.rop`` file or a params file (robot-type /
+    robot-name)."""
     where = str(path)
+    from .rop import is_rop
+
+    if is_rop(path):
+        return _wanted_from_rop(path)
     doc = _read_doc(path)
     data = doc.data
     kind = data.get("kind") if isinstance(data, dict) else None
@@ -387,3 +394,14 @@ def run_push(link: Any, plan: Plan, *, readback_timeout: float = 2.0,
     except LinkError as exc:
         report.error = f"the link was lost during the push: {exc}"
     return report
+
+
+def _wanted_from_rop(path: str | os.PathLike[str]) -> Wanted:
+    from .convert import wanted_from_rop
+    from .rop import read_valid
+
+    rop = read_valid(path)
+    values, notes = wanted_from_rop(rop)
+    if rop.partial:
+        notes.append(f"partial .rop: {len(rop.missing)} keys missing")
+    return Wanted(str(path), ROP_KIND, values, notes)

@@ -87,6 +87,29 @@ def _override_text(new: str, old_text: str | None) -> str:
     return "".join(out)
 
 
+def _renamed(image_path: str | os.PathLike[str], new: str) -> tuple[str | None, str]:
+    """The robot's old name and the image's text with the new name (nothing written).
+
+    A ``.rop`` file changes in its ``Name`` line only; a YAML image is re-rendered.
+    """
+    from .rop import apply, is_rop, read_valid
+
+    if is_rop(image_path):
+        rop = read_valid(image_path)
+        return rop.name, apply(rop, {"Name": new})
+    image = read_image(image_path)
+    values = dict(image.values)
+    values["Name"] = new
+    identity = dict(image.identity)
+    identity["name"] = new
+    text = render_image(values, identity=identity, source=image.source or None,
+                        comment=image.comment, rop=image.rop or None)
+    problems = image_problems(_parse_text(text))
+    if problems:  # pragma: no cover - defensive: the name was checked
+        raise SettingError(f"the renamed image would not validate: {problems[0]}")
+    return image.name, text
+
+
 def rename(image_path: str | os.PathLike[str], new: str, params_dir: str | os.PathLike[str],
            *, force: bool = False) -> RenameResult:
     """Set the name in a FLASH image and rename (or create) the robot's override file.
@@ -97,17 +120,7 @@ def rename(image_path: str | os.PathLike[str], new: str, params_dir: str | os.Pa
     """
     check_robot_name(new)
     _params_stem(new)
-    image = read_image(image_path)
-    old = image.name
-    values = dict(image.values)
-    values["Name"] = new
-    identity = dict(image.identity)
-    identity["name"] = new
-    text = render_image(values, identity=identity, source=image.source or None,
-                        comment=image.comment)
-    problems = image_problems(_parse_text(text))
-    if problems:  # pragma: no cover - defensive: the name was checked
-        raise SettingError(f"the renamed image would not validate: {problems[0]}")
+    old, text = _renamed(image_path, new)
     pdir = Path(params_dir)
     from p2cfg.params.names import safe_join
 

@@ -23,3 +23,48 @@ def cf_tool(subclass: str | None, firmware: str | None = None, *, simulator: boo
     return ("AROScf for AROS firmware (the name of the P2OS-era tool is not confirmed by any "
             "public source), ARCOScf if the controller runs ARCOS")
 
+
+
+#: what p2cfg cannot confirm about a file that lacks keys
+PARTIAL_CAVEAT = (
+    "This file has {have} of {total} keys. How the vendor tool treats a partial file (whether it "
+    "keeps the FLASH values of the keys the file leaves out) is not documented; p2cfg cannot "
+    "confirm it."
+)
+
+
+def _serial_port(port: str | None) -> str | None:
+    """``port`` when it names a serial device the vendor tool can open, else None."""
+    if not port:
+        return None
+    if port.startswith("/dev/") or port.upper().startswith("COM"):
+        return port
+    return None
+
+
+def vendor_step(path: str, *, port: str | None = None, have: int | None = None,
+                total: int = 109) -> str:
+    """The documented way to apply a ``.rop`` file with ARCOScf, and how to verify it took.
+
+    ``port`` fills in the serial port where it is one (``-rp``); ``have`` < ``total``
+    adds the partial-file caveat.
+    """
+    from p2cfg.text import safe
+
+    dev = _serial_port(port) or "PORT"
+    name = safe(path)
+    lines = [
+        f"Vendor step (p2cfg never writes FLASH): apply {name} with ARCOScf:",
+        f"  ARCOScf -rp {safe(dev)}    then, in its menu:  r {name}  and  save",
+        f"  or in batch mode:  ARCOScf -rp {safe(dev)} -r {name} -b",
+    ]
+    if dev == "PORT":
+        lines.append("  (PORT: the robot's serial port, e.g. /dev/ttyUSB0 or COM1; ARCOScf needs a "
+                     "serial line)")
+    lines.append("Whether AROScf, uARCScf or the P2OS-era tool read .rop files is not documented.")
+    verify = f"--port {safe(port)}" if port else "--port URL"
+    lines.append(f"Then verify: p2cfg {verify} robot show --diff {name}  (0 differences in the "
+                 "keys CONFIG carries)")
+    if have is not None and have < total:
+        lines.append(PARTIAL_CAVEAT.format(have=have, total=total))
+    return "\n".join(lines)

@@ -341,9 +341,12 @@ def load_flash_image(path: str | os.PathLike[str]) -> FlashImage:
         flash:
           TransVelMax: 900
     """
+    from p2cfg.flash.rop import is_rop
     from p2cfg.yamlio import read_yaml
 
     where = str(path)
+    if is_rop(path):
+        return _flash_from_rop(path)
     doc = read_yaml(path)
     if not doc.ok or not isinstance(doc.data, dict):
         first = next((p for p in doc.problems if p.severity == "error"), None)
@@ -381,6 +384,19 @@ def load_flash_image(path: str | os.PathLike[str]) -> FlashImage:
     except SettingError as exc:
         raise ParamFileError(str(exc), path=where, hint=exc.hint) from exc
     return image
+
+
+def _flash_from_rop(path: str | os.PathLike[str]) -> FlashImage:
+    """A vendor ``.rop`` file as the simulator's FLASH: the keys CONFIG carries."""
+    from p2cfg.flash.convert import wanted_from_rop
+    from p2cfg.flash.rop import read_valid
+
+    values, _notes = wanted_from_rop(read_valid(path))
+    try:
+        image_values = apply_overrides({}, values)
+    except SettingError as exc:
+        raise ParamFileError(str(exc), path=str(path), hint=exc.hint) from exc
+    return FlashImage(values=image_values, path=str(path))
 
 
 def _opt_str(value: Any, what: str, where: str) -> str | None:

@@ -18,6 +18,9 @@ from p2cfg.yamlio import Problem, YamlDoc, label_problems, read_yaml
 
 KINDS_WITH_NAMES = ("robot-name", "flash-image")
 YAML_SUFFIXES = (".yaml", ".yml")
+ROP_SUFFIX = ".rop"
+#: what a directory walk checks
+WALK_SUFFIXES = (*YAML_SUFFIXES, ROP_SUFFIX)
 #: below this many files, one process is faster than a pool
 PARALLEL_THRESHOLD = 64
 
@@ -133,6 +136,8 @@ def check_doc(doc: YamlDoc, schema: Schema | None = None, schema_dir: Path | Non
 def check_file(path: str, schema: Schema | None = None, schema_dir: Path | None = None) -> FileResult:
     from p2cfg.errors import ParamFileError
 
+    if path.lower().endswith(ROP_SUFFIX):
+        return _check_rop(path)
     try:
         doc = read_yaml(path)
     except ParamFileError as exc:
@@ -145,9 +150,23 @@ def check_file(path: str, schema: Schema | None = None, schema_dir: Path | None 
     return FileResult(path, problems, kind, name, pos)
 
 
+def _check_rop(path: str) -> FileResult:
+    """A vendor ``.rop`` file: its grammar, keys and ranges (p2cfg.flash.rop)."""
+    from p2cfg.errors import ParamFileError
+    from p2cfg.flash.rop import read_rop
+
+    try:
+        rop = read_rop(path)
+    except ParamFileError as exc:
+        return FileResult(path, [Problem(1, 1, (), "unreadable", exc.bare_message)])
+    # two .rop files for one robot (a factory backup and a tuned file) are normal:
+    # no robot name, so no duplicate-name check
+    return FileResult(path, sorted(rop.problems, key=lambda p: (p.line, p.column)), "rop")
+
+
 def iter_targets(paths: Iterable[str]) -> Iterator[tuple[str, Problem | None]]:
-    """Files to check: given files as they are, directories recursed for *.yaml / *.yml
-    (hidden entries skipped), in sorted order.
+    """Files to check: given files as they are, directories recursed for *.yaml / *.yml /
+    *.rop (hidden entries skipped), in sorted order.
 
     Links to directories are not followed (so a link loop cannot trap the walk); in
     a directory, a FIFO, socket or device named *.yaml is skipped with a warning, as
@@ -161,7 +180,7 @@ def iter_targets(paths: Iterable[str]) -> Iterator[tuple[str, Problem | None]]:
             for root, dirs, files in os.walk(given):
                 dirs[:] = sorted(d for d in dirs if not d.startswith("."))
                 for name in sorted(files):
-                    if name.endswith(YAML_SUFFIXES) and not name.startswith("."):
+                    if name.lower().endswith(WALK_SUFFIXES) and not name.startswith("."):
                         found = True
                         full = os.path.join(root, name)
                         try:
@@ -175,7 +194,7 @@ def iter_targets(paths: Iterable[str]) -> Iterator[tuple[str, Problem | None]]:
                             continue
                         yield full, None
             if not found:
-                yield given, Problem(1, 1, (), "no-files", "no *.yaml or *.yml files in this directory")
+                yield given, Problem(1, 1, (), "no-files", "no *.yaml, *.yml or *.rop files in this directory")
         elif os.path.exists(given):
             yield given, None
         else:

@@ -1,0 +1,151 @@
+"""Between ``.rop`` files, CONFIG values and FLASH images (YAML).
+
+The key table (:mod:`p2cfg.flash.keys`) says which CONFIG field carries each
+``.rop`` key.  A ``.rop`` converted to an image keeps everything: the keys
+CONFIG carries go to ``flash:``, the others and any comment that differs from
+p2cfg's own go to ``rop:``, so converting the image back gives the same bytes
+(for a file in the vendor layout).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from p2cfg.errors import ParamFileError
+
+from .fields import field_specs
+from .image import Image, render_image
+from .keys import by_config, rop_keys
+from .rop import RopEntry, RopFile, default_comment, render
+
+ROBOT, BASE = "robot", "base"
+
+
+@dataclass
+class RopPull:
+    """A ``.rop`` built from a robot's CONFIG values (and a base file)."""
+
+    text: str
+    sources: dict[str, str] = field(default_factory=dict)  # key -> robot | base
+    missing: dict[str, str] = field(default_factory=dict)  # key -> why it is not in the file
+
+    @property
+    def partial(self) -> bool:
+        return bool(self.missing)
+
+
+def _config_fits(name: str, value: Any) -> bool:
+    spec = field_specs().get(name)
+    if spec is None or isinstance(value, bool):
+        return False
+    if spec.is_string:
+        return isinstance(value, str)
+    return isinstance(value, int) and (spec.minimum is None or value >= spec.minimum) and (
+        spec.maximum is None or value <= spec.maximum)
+
+
+def rop_from_config(config: dict[str, Any], *, base: RopFile | None = None) -> RopPull:
+    """The ``.rop`` for CONFIG values: the keys CONFIG carries from the robot, the rest from
+    ``base`` (kept as it is written there), none invented."""
+    old = {e.canonical: e for e in base.entries} if base is not None else {}
+    entries: list[RopEntry] = []
+    pull = RopPull("")
+    for key, spec in rop_keys().items():
+        prev = old.get(key)
+        got = config.get(spec.config) if spec.config else None
+        bad = spec.check(got) if got is not None else None
+        if got is not None and bad is None:
+            entries.append(RopEntry(prev.key if prev else key, str(got),
+                                    prev.comment if prev else default_comment(key)))
+            pull.sources[key] = ROBOT
+        elif prev is not None:
+            entries.append(RopEntry(prev.key, prev.value, prev.comment))
+            pull.sources[key] = BASE
+        elif spec.config is None:
+            pull.missing[key] = "CONFIG does not carry it (give --base with a backup .rop)"
+        elif got is None:
+            pull.missing[key] = f"the robot did not report {spec.config}"
+        else:
+            pull.missing[key] = f"the robot reported {spec.config} {got!r}: {bad}"
+    pull.text = render(entries)
+    return pull
+
+
+def rop_to_image_parts(rop: RopFile) -> tuple[dict[str, Any], dict[str, Any]]:
+    """``(flash values by CONFIG name, rop section)`` for an image; everything kept."""
+    if rop.errors:
+        first = rop.errors[0]
+        raise ParamFileError(f"{first.message}", path=rop.source, line=first.line, column=first.column)
+    table = rop_keys()
+    values = rop.values
+    flash: dict[str, Any] = {}
+    extra: dict[str, Any] = {}
+    comments: dict[str, str] = {}
+    for e in rop.entries:
+        key = e.canonical
+        assert key is not None  # a file without errors has only known keys
+        spec = table[key]
+        if e.key != key:
+            raise ParamFileError(f"{e.key}: spelled differently from the vendor's {key!r}; "
+                                 "p2cfg set or the vendor tool rewrites it", path=rop.source, line=e.line)
+        value = values[key]
+        if spec.config is not None and _config_fits(spec.config, value):
+            flash[spec.config] = value
+        else:
+            extra[key] = value
+        if e.comment != default_comment(key):
+            comments[key] = "\n".join(e.comment)
+    section: dict[str, Any] = {}
+    if extra:
+        section["values"] = extra
+    if comments:
+        section["comments"] = comments
+    return flash, section
+
+
+def image_text_from_rop(rop: RopFile) -> str:
+    """A FLASH image (YAML) holding everything in ``rop``."""
+    flash, section = rop_to_image_parts(rop)
+    identity = {k: flash[f] for k, f in (("name", "Name"), ("class", "Type"), ("subclass", "SubType"))
+                if f in flash}
+    return render_image(flash, identity=identity, rop=section or None)
+
+
+def rop_text_from_image(image: Image) -> str:
+    """The ``.rop`` for an image: its CONFIG values with a ``.rop`` key, and its ``rop:`` section."""
+    section = image.rop or {}
+    extra = section.get("values", {})
+    comments = section.get("comments", {})
+    mapped = by_config()
+    entries = []
+    for key, spec in rop_keys().items():
+        if key in extra:
+            value = extra[key]
+        elif spec.config is not None and spec.config in image.values and spec.config in mapped:
+            value = image.values[spec.config]
+        else:
+            continue
+        bad = spec.check(value)
+        if bad is not None:
+            raise ParamFileError(f"{spec.config or key}: {bad}; it cannot be written to a .rop as {key}",
+                                 path=image.path)
+        comment = tuple(comments[key].split("\n")) if key in comments else default_comment(key)
+        entries.append(RopEntry(key, str(value), comment))
+    if not entries:
+        raise ParamFileError("no value that a .rop file holds", path=image.path)
+    return render(entries)
+
+
+def wanted_from_rop(rop: RopFile) -> tuple[dict[str, Any], list[str]]:
+    """CONFIG values a ``.rop`` asks for, and notes on keys a push cannot set."""
+    values: dict[str, Any] = {}
+    notes: list[str] = []
+    table = rop_keys()
+    for key, value in rop.values.items():
+        spec = table[key]
+        if spec.config is not None:
+            values[spec.config] = value
+        else:
+            notes.append(f"{key}: FLASH only: apply the file with the vendor tool")
+    return values, notes
