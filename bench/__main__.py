@@ -14,7 +14,7 @@ import traceback
 
 from bench._util import ROOT, machine
 
-MODULES = ["bench.core_bench", "bench.params_bench", "bench.validate_bench", "bench.sim_bench"]
+MODULES = ["bench.core_bench", "bench.params_bench", "bench.rop_bench", "bench.validate_bench", "bench.sim_bench"]
 
 
 def _fmt(value: object, unit: str = "") -> str:

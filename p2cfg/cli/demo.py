@@ -16,19 +16,20 @@ import click
 from p2cfg.cli._context import get_app, handle_errors
 from p2cfg.errors import P2cfgError
 
-STEPS_TOTAL = 9
+STEPS_TOTAL = 10
 
 
 def _run(step: int, title: str, args: list[str], *, env: dict[str, str], ok: tuple[int, ...] = (0,),
-         grep: str | None = None) -> int:
+         grep: str | tuple[str, ...] | None = None) -> int:
     if title:
         click.secho(f"\n[{step}/{STEPS_TOTAL}] {title}", bold=True)
     shown = " ".join(shlex.quote(a) for a in ["p2cfg", *args])
-    click.echo(f"$ {shown}" + (f"   # lines with {grep}" if grep else ""))
+    words = (grep,) if isinstance(grep, str) else grep
+    click.echo(f"$ {shown}" + (f"   # lines with {' / '.join(words)}" if words else ""))
     proc = subprocess.run([sys.executable, "-m", "p2cfg", *args], env=env, text=True,
                           capture_output=True, timeout=120)
     for line in (proc.stdout + proc.stderr).rstrip("\n").splitlines():
-        if grep is None or grep in line:
+        if words is None or any(w in line for w in words):
             click.echo(f"  {line.strip() if grep else line}")
     if proc.returncode not in ok:
         raise P2cfgError(f"demo step {step} ({title}) exited with {proc.returncode}")
@@ -63,7 +64,8 @@ def demo(keep: bool, no_pty: bool) -> None:
     platform has no ptys), then runs the commands a user would, printing each
     one so you can repeat it on your own robot: identify the robot, find its
     parameter files, show and validate a setting, change it in a scratch copy,
-    write it back and read it back, then read the robot's FLASH values.
+    write it back and read it back, then read the robot's FLASH values and
+    write them as the vendor tool's .rop file, with the vendor step.
 
     \b
     Examples:
@@ -107,6 +109,11 @@ def demo(keep: bool, no_pty: bool) -> None:
              ["params", "set", image, "TransVelMax=900"], env=env)
         _run(8, "", ["robot", "push", image], env=env)
         _run(9, "Validate the image, as CI would", ["validate", image, name_file], env=env)
+        rop = str(scratch / "DemoBot.rop")
+        _run(10, "Write the vendor tool's .rop file, to make the values permanent with ARCOScf",
+             ["robot", "pull", rop], env=env,
+             grep=("wrote", "missing (", "ARCOScf", "verify", "This file"))
+        _run(10, "", ["validate", rop], env=env)
     finally:
         if sim is not None:
             sim.terminate()

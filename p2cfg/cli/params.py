@@ -77,6 +77,7 @@ def show(files: tuple[str, ...], from_robot: bool, params_dir: str | None, effec
       p2cfg params show params/p3dx-sh.yaml -o json
       p2cfg params show --effective params/p3dx-sh.yaml my/Rover.yaml
       p2cfg --port /dev/ttyUSB0 params show --robot
+      p2cfg params show rover.rop            # grouped, with units and meanings
     """
     from p2cfg import editing
     from p2cfg.errors import SettingError
@@ -91,6 +92,11 @@ def show(files: tuple[str, ...], from_robot: bool, params_dir: str | None, effec
 
     if len(files) > 1 and not effective:
         raise SettingError("give one FILE, or several with --effective to merge them")
+    if files[0].lower().endswith(".rop"):
+        if len(files) > 1:
+            raise SettingError(".rop files are not layered: give one")
+        _show_rop(files[0], output)
+        return
     data = _read(files[0]).data
     notes: list[str] = []
     for other in files[1:]:
@@ -107,6 +113,43 @@ def show(files: tuple[str, ...], from_robot: bool, params_dir: str | None, effec
         from p2cfg.text import safe
 
         click.echo(safe(editing.show_text(data), keep_newlines=True), nl=False)
+
+
+def _read_rop(path: str) -> dict[str, Any]:
+    """A .rop file's values for show/diff, warning (stderr) about its errors."""
+    from p2cfg.flash.rop import read_rop
+    from p2cfg.text import safe
+
+    rop = read_rop(path)
+    app = get_app()
+    for problem in rop.errors[:5]:
+        where = f"{problem.dotted}: " if problem.path else ""
+        app.info(f"warning: {safe(path)}:{problem.line}:{problem.column}: {where}{safe(problem.message)}")
+    if rop.errors:
+        app.info("warning: the file does not validate; run p2cfg validate for the full report")
+    return rop.values
+
+
+def _show_rop(path: str, output: str) -> None:
+    """A .rop file grouped, with units and meanings."""
+    from p2cfg.flash.keys import grouped
+    from p2cfg.text import safe
+
+    groups = grouped(_read_rop(path))
+    if output == "json":
+        echo_json([{"group": title, "keys": [
+            {"key": s.key, "value": v, "unit": s.unit, "meaning": s.description, "config": s.config}
+            for s, v in rows]} for title, rows in groups])
+        return
+    for title, rows in groups:
+        click.echo(title)
+        for s, v in rows:
+            click.echo(f"  {s.key:<17} {safe(_value_text(v)):<10} {s.unit or '':<9} {s.description}".rstrip())
+
+
+def _data(path: str) -> Any:
+    """What show and diff compare: a parameter file's mapping, or a .rop file's values."""
+    return _read_rop(path) if path.lower().endswith(".rop") else _read(path).data
 
 
 def _read(path: str) -> Any:
@@ -197,13 +240,16 @@ def set_(file: str, assignments: tuple[str, ...], dry_run: bool) -> None:
     Values are checked against the schema (type and range) and the whole
     result is validated before anything is written; the write is atomic.  In
     a name (override) file a missing section or key is added; a missing
-    FILE is created as a robot-name file named after it.
+    FILE is created as a robot-name file named after it.  In a vendor .rop
+    file only the value's bytes change (the ';' keeps its column); keys
+    match in any case, and CONFIG names (TicksMM) are accepted.
 
     \b
     Examples:
       p2cfg params set my/Rover.yaml RobotRadius=260
       p2cfg params set my/Rover.yaml 'Laser parameters.LaserX=20' SonarUnit[3].x=170
       p2cfg params set my/Rover.yaml LaserPort=/dev/ttyUSB1 --dry-run
+      p2cfg params set rover.rop Ticks/mm=150 gyroCW=935   # a vendor .rop file
     """
     from p2cfg import editing
     from p2cfg.text import safe
@@ -237,12 +283,13 @@ def diff(a: str, b: str, exit_code: bool, output: str) -> None:
     Examples:
       p2cfg params diff params/p3dx-sh.yaml params/p3at-sh.yaml
       p2cfg params diff old/Rover.yaml new/Rover.yaml -o json
+      p2cfg params diff factory.rop tuned.rop
     """
     from p2cfg import editing
     from p2cfg.text import safe
 
-    da = _read(a).data
-    db = _read(b).data
+    da = _data(a)
+    db = _data(b)
     changes = editing.semantic_diff(da, db)
     if output == "json":
         echo_json(_jsonable([{"op": {"-": "removed", "+": "added", "~": "changed"}[op], "key": k, "a": x, "b": y}

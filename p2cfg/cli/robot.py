@@ -59,7 +59,7 @@ def _val(value: Any) -> str:
 
 @click.group()
 def robot() -> None:
-    """Show, pull and push the robot's FLASH and working values.
+    """Show, pull, push and convert the robot's FLASH and working values.
 
     The controller reports its FLASH parameters -- or the working values a
     client changed in this session -- in its CONFIG packet.  p2cfg reads them,
@@ -74,6 +74,8 @@ def robot() -> None:
     Examples:
       p2cfg --port /dev/ttyUSB0 robot show
       p2cfg --port /dev/ttyUSB0 robot pull            # writes <name>.flash.yaml
+      p2cfg --port /dev/ttyUSB0 robot pull rover.rop --base factory.rop
+      p2cfg robot convert rover.rop rover.flash.yaml
       p2cfg --port /dev/ttyUSB0 robot push Rover.flash.yaml --dry-run
       p2cfg --port 'sim://p3dx-sh?name=Rover' robot show --diff params/Rover.yaml
     """
@@ -97,14 +99,18 @@ def show(diff_file: str | None, output: str) -> None:
     listed as absent.
 
     With --diff FILE, print only what differs between the robot and FILE: a
-    FLASH image, or a params file (robot-type / robot-name YAML), whose
-    "Movement control parameters" ARIA sends at connect when |value| > 1.
+    FLASH image, a vendor .rop file (the keys CONFIG carries; the others are
+    listed as FLASH only), or a params file (robot-type / robot-name YAML),
+    whose "Movement control parameters" ARIA sends at connect when |value| > 1.
+    After applying a .rop with the vendor tool, 0 differences is the proof
+    that it took.
 
     \b
     Examples:
       p2cfg --port /dev/ttyUSB0 robot show
       p2cfg --port /dev/ttyUSB0 robot show -o json
       p2cfg --port /dev/ttyUSB0 robot show --diff Rover.flash.yaml
+      p2cfg --port /dev/ttyUSB0 robot show --diff rover.rop
 
     Exit codes: 0 shown, 1 unreadable FILE, 3 no robot answered.
     """
@@ -121,12 +127,11 @@ def show(diff_file: str | None, output: str) -> None:
         diffs = differences(values, wanted.values)
         if output == "json":
             echo_json({"robot": info.as_dict(), "file": wanted.path, "kind": wanted.kind,
-                       "differences": [d.as_dict() for d in diffs], "notes": wanted.notes})
+                       "differences": [d.as_dict() for d in diffs], "notes": wanted.notes,
+                       "flash_only": wanted.flash_only})
             return
         click.echo(f"robot: {_robot_line(info)}")
-        click.echo(f"file:  {safe(wanted.path)} ({wanted.kind}, {len(wanted.values)} values)")
-        for note in wanted.notes:
-            click.echo(f"note: {safe(note)}")
+        _file_lines(wanted)
         if not diffs:
             click.echo("no differences: the robot has every value the file asks for")
             return
@@ -179,38 +184,60 @@ def show(diff_file: str | None, output: str) -> None:
 
 @robot.command()
 @click.argument("file", required=False, metavar="[FILE]")
+@click.option("--base", "base", default=None, metavar="BASE.rop", type=click.Path(dir_okay=False),
+              help="With FILE.rop: take the keys CONFIG does not carry from this .rop (a backup "
+              "saved with ARCOScf -s).")
 @click.option("--force", is_flag=True, help="Replace FILE if it exists.")
 @output_option
 @handle_errors
-def pull(file: str | None, force: bool, output: str) -> None:
-    """Read the robot's CONFIG and identity into a FLASH image (YAML).
+def pull(file: str | None, base: str | None, force: bool, output: str) -> None:
+    """Read the robot's CONFIG and identity into a FLASH image (YAML) or a .rop file.
 
     FILE defaults to <name>.flash.yaml in the current directory, the name
     taken from the robot and made safe for a file name.  An existing file is
     not replaced without --force; '-' writes the image to stdout.  Fields the
     robot did not send are left out and listed under source.absent.
 
+    FILE.rop writes the vendor tool's file (ARCOScf's layout).  CONFIG carries
+    only some of its keys: with --base, the others are kept from BASE.rop;
+    without it, only what the robot reported is written and the missing keys
+    are listed with the reason (p2cfg never invents a value).  The report
+    says, key by key, where each value came from, and ends with the vendor
+    step that applies the file.
+
     \b
     Examples:
       p2cfg --port /dev/ttyUSB0 robot pull
       p2cfg --port /dev/ttyUSB0 robot pull rover-2024.flash.yaml --force
+      p2cfg --port /dev/ttyUSB0 robot pull rover.rop --base factory.rop
       p2cfg --port socket://127.0.0.1:8101 robot pull - > amrisim.flash.yaml
 
     Exit codes: 0 written, 1 file exists or the values do not validate
-    (the file is written anyway), 3 no robot answered.
+    (the file is written anyway), 2 bad --base file, 3 no robot answered.
     """
-    import datetime
     import os
 
-    from p2cfg import __version__
     from p2cfg.errors import ParamFileError
-    from p2cfg.flash import _parse_text, default_image_name, image_problems, pull_text, write_new
-    from p2cfg.text import safe
+    from p2cfg.flash.rop import is_rop
 
-    app = get_app()
     if file not in (None, "-") and os.path.lexists(file) and not force:
         raise ParamFileError("already exists; not overwriting it", path=file,
                              hint="give --force to replace it, or another file name")
+    if file is not None and is_rop(file):
+        _pull_rop(get_app(), file, base, force, output)
+        return
+    if base is not None:
+        raise click.UsageError("--base goes with a .rop FILE (robot pull FILE.rop --base BASE.rop)")
+    _pull_image(get_app(), file, force, output)
+
+
+def _pull_image(app: AppContext, file: str | None, force: bool, output: str) -> None:
+    import datetime
+
+    from p2cfg import __version__
+    from p2cfg.flash import _parse_text, default_image_name, image_problems, pull_text, write_new
+    from p2cfg.text import safe
+
     with robot_session(app) as (_link, info, config):
         pass
     date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
@@ -235,6 +262,83 @@ def pull(file: str | None, force: bool, output: str) -> None:
         sys.exit(1)
 
 
+def _pull_rop(app: AppContext, file: str, base: str | None, force: bool, output: str) -> None:
+    """``robot pull FILE.rop [--base BASE.rop]``: the keys CONFIG carries, the rest from BASE."""
+    import textwrap
+
+    from p2cfg.flash import vendor_step, write_new
+    from p2cfg.flash.convert import rop_from_config
+    from p2cfg.flash.rop import parse, read_valid
+    from p2cfg.text import safe
+
+    base_rop = read_valid(base) if base else None  # a bad base is refused before connecting
+    with robot_session(app) as (_link, info, config):
+        pass
+    pull = rop_from_config(dict(config.values), base=base_rop)
+    write_new(file, pull.text, force=force)
+    values = parse(pull.text).values
+    step = vendor_step(file, port=info.port, have=len(pull.sources))
+    if output == "json":
+        echo_json({"file": file, "robot": info.as_dict(), "base": base, "keys": len(pull.sources),
+                   "partial": pull.partial, "sources": pull.sources, "values": values,
+                   "missing": pull.missing, "vendor_step": step})
+        return
+    counts = {src: sum(1 for s in pull.sources.values() if s == src) for src in ("robot", "base")}
+    text = f"wrote {safe(file)}: {counts['robot']} keys from {_robot_line(info)}"
+    if base:
+        text += f", {counts['base']} from {safe(base)}"
+    click.echo(text)
+    for key, src in pull.sources.items():
+        click.echo(f"  {key:<17} {_val(values[key]):<12} {src}")
+    if pull.missing:
+        click.echo(f"missing ({len(pull.missing)} keys, not written; p2cfg never invents a value):")
+        by_reason: dict[str, list[str]] = {}
+        for key, why in pull.missing.items():
+            by_reason.setdefault(why, []).append(key)
+        for why, keys in by_reason.items():
+            click.echo(textwrap.fill(f"{', '.join(keys)}: {safe(why)}", width=100,
+                                     initial_indent="  ", subsequent_indent="    "))
+    click.echo(step)
+
+
+@robot.command()
+@click.argument("source", metavar="IN", type=click.Path(dir_okay=False))
+@click.argument("target", metavar="OUT", type=click.Path(dir_okay=False))
+@click.option("--force", is_flag=True, help="Replace OUT if it exists.")
+@output_option
+@handle_errors
+def convert(source: str, target: str, force: bool, output: str) -> None:
+    """Convert a vendor .rop file to a FLASH image (YAML), or an image to a .rop file.
+
+    The direction follows the extensions (IN.rop -> OUT.flash.yaml, or
+    IN.flash.yaml -> OUT.rop).  Nothing is lost: the keys CONFIG does not
+    carry and the file's own comments go to the image's rop: section, so a
+    .rop in the vendor layout converted to YAML and back is byte-identical.
+    No robot is needed.
+
+    \b
+    Examples:
+      p2cfg robot convert factory.rop factory.flash.yaml
+      p2cfg robot convert tuned.flash.yaml tuned.rop
+
+    Exit codes: 0 written, 1 OUT exists, 2 IN is not valid or the extensions
+    do not say a direction.
+    """
+    from p2cfg.flash import vendor_step
+    from p2cfg.flash.convert import convert_file
+    from p2cfg.flash.rop import is_rop
+    from p2cfg.text import safe
+
+    keys = convert_file(source, target, force=force)
+    step = vendor_step(target, port=get_app().port, have=keys) if is_rop(target) else None
+    if output == "json":
+        echo_json({"in": source, "out": target, "keys": keys, "vendor_step": step})
+        return
+    click.echo(f"wrote {safe(target)} ({keys} {'keys' if is_rop(target) else 'values'} from {safe(source)})")
+    if step:
+        click.echo(step)
+
+
 # ---------------------------------------------------------------- push
 
 
@@ -254,21 +358,151 @@ def _push_line(step: Any) -> str:
     return text
 
 
+def _check_subtype(wanted: Any, live: dict[str, Any], force: bool) -> None:
+    """Refuse a FLASH image or .rop file made for another subclass (unless --force)."""
+    from p2cfg.errors import RefusedCommand
+    from p2cfg.text import safe
+
+    sub = wanted.values.get("SubType")
+    if (wanted.kind in ("flash-image", "rop") and sub is not None and "SubType" in live
+            and str(sub).lower() != str(live["SubType"]).lower() and not force):
+        what = "image" if wanted.kind == "flash-image" else ".rop file"
+        raise RefusedCommand(
+            f"the {what} is for a {safe(str(sub))!r} robot, this one is "
+            f"{safe(str(live['SubType']))!r}; nothing was sent",
+            hint="give --force to push it anyway",
+        )
+
+
+def _run_push(app: AppContext, wanted: Any, *, dry_run: bool, force: bool) -> tuple[Any, Any]:
+    """Connect, check, plan, send and verify: the robot's info and the push report."""
+    from p2cfg.errors import LinkError
+    from p2cfg.flash import PushReport, plan_push, run_push
+
+    session = robot_session(app)
+    link, info, config = session.__enter__()
+    try:
+        live = dict(config.values)
+        _check_subtype(wanted, live, force)
+        plan = plan_push(wanted.values, live)
+        try:
+            report = run_push(link, plan, readback_timeout=min(app.timeout, 2.0), dry_run=dry_run)
+        except LinkError as exc:  # pragma: no cover - run_push reports link errors itself
+            report = PushReport(plan.steps, error=str(exc))
+    finally:
+        try:
+            session.__exit__(None, None, None)
+        except LinkError:
+            pass
+    return info, report
+
+
+def _push_json(info: Any, wanted: Any, report: Any, tool: str, dry_run: bool) -> None:
+    from p2cfg.flash import WORKING_NOTE
+
+    echo_json({
+        "robot": info.as_dict(), "file": wanted.path, "kind": wanted.kind, "dry_run": dry_run,
+        "ok": report.ok, "error": report.error or None,
+        "fields": [s.as_dict() for s in report.steps],
+        "sent": report.sent, "counts": report.counts(), "notes": wanted.notes,
+        "flash_only": wanted.flash_only,
+        "warnings": report.warnings, "working_values_note": WORKING_NOTE,
+        "flash_tool": tool,
+        "flash_values": {s.name: s.wanted for s in report.cf_values()},
+    })
+
+
+def _file_lines(wanted: Any) -> None:
+    """The file line, its notes and the keys only the vendor tool can set."""
+    import textwrap
+
+    from p2cfg.text import safe
+
+    click.echo(f"file:  {safe(wanted.path)} ({wanted.kind}, {len(wanted.values)} values)")
+    for note in wanted.notes:
+        click.echo(f"note: {safe(note)}")
+    if wanted.flash_only:
+        click.echo(textwrap.fill(f"FLASH only: apply the file with the vendor tool ({len(wanted.flash_only)} "
+                                 f"keys without a client command): {', '.join(wanted.flash_only)}",
+                                 width=100, subsequent_indent="  "))
+
+
+def _dry_run_lines(report: Any) -> None:
+    sends = [s for s in report.steps if s.command is not None]
+    click.echo("dry run: nothing sent." + (" Would send:" if sends else " Nothing to send."))
+    for s in sends:
+        cmd = f"{s.command_name} ({s.command})"
+        click.echo(f"  {s.name:<24} {cmd:<17} arg {s.arg:<7} frame {s.frame.hex(' ').upper()}")
+
+
+def _flash_hint(app: AppContext, info: Any, wanted: Any, report: Any, tool: str) -> None:
+    """How the values become FLASH values: the vendor tool (or, on a simulator, an image)."""
+    import textwrap
+
+    from p2cfg.flash import vendor_step
+
+    cf = report.cf_values()
+    if not cf and not wanted.flash_only:
+        return
+    sim, _why = info.simulator
+    if sim:
+        click.echo(textwrap.fill(
+            "This is a simulator: to make these its FLASH values, boot it from a file "
+            "that holds them (sim://MODEL?flash=FILE). The values:", width=100))
+    elif wanted.kind == "rop":
+        click.echo(vendor_step(wanted.path, port=info.port, have=wanted.rop_keys))
+        return
+    else:
+        click.echo(f"To keep these values after a reset, enter them in FLASH with {tool}:")
+    for s in cf:
+        click.echo(f"  {s.name:<24} {_val(s.wanted)}")
+
+
+def _push_text(app: AppContext, info: Any, wanted: Any, report: Any, tool: str, dry_run: bool) -> None:
+    import textwrap
+
+    from p2cfg.flash import STATUS_ORDER, WORKING_NOTE
+    from p2cfg.text import safe
+
+    click.echo(f"robot: {_robot_line(info)}")
+    _file_lines(wanted)
+    for warning in report.warnings:
+        click.echo(f"warning: {safe(warning)}")
+    if dry_run:
+        _dry_run_lines(report)
+    shown = [s for s in report.steps if s.status not in ("unchanged", "would-send")]
+    if app.verbosity >= 1:
+        shown = list(report.steps)
+    for s in shown:
+        click.echo(_push_line(s))
+    counts = report.counts()
+    click.echo(", ".join(f"{counts[k]} {k}" for k in STATUS_ORDER if k in counts) + ".")
+    if report.error:
+        sent = ", ".join(report.sent) or "nothing"
+        click.echo(f"link lost: sent {sent}; none of the sent values could be verified.")
+    if not dry_run and report.sent:
+        click.echo(textwrap.fill(WORKING_NOTE, width=100))
+    if not dry_run:
+        _flash_hint(app, info, wanted, report, tool)
+
+
 @robot.command()
 @click.argument("file", metavar="FILE", type=click.Path(dir_okay=False))
 @click.option("--dry-run", is_flag=True,
               help="Connect and show the commands a push would send (name, number, argument, "
               "frame), without sending them.")
 @click.option("--force", is_flag=True,
-              help="Push even if the image is from a robot of another subclass.")
+              help="Push even if the file is for a robot of another subclass.")
 @output_option
 @handle_errors
 def push(file: str, dry_run: bool, force: bool, output: str) -> None:
     """Set the robot's working values to those in FILE, then verify them.
 
-    FILE is a FLASH image, or a params file (robot-type / robot-name YAML):
-    then its "Movement control parameters" are pushed as ARIA applies them at
-    connect (values with |value| <= 1 mean "use FLASH" and are left out).
+    FILE is a FLASH image, a vendor .rop file, or a params file (robot-type /
+    robot-name YAML): then its "Movement control parameters" are pushed as
+    ARIA applies them at connect (values with |value| <= 1 mean "use FLASH"
+    and are left out).  Of a .rop file, the keys CONFIG carries are pushed;
+    the others are listed as FLASH only (apply the file with the vendor tool).
 
     Only fields that differ are sent, with the documented change-working-value
     commands (SETV, SETRV, SETA/SETRA with + for accel and - for decel, the
@@ -281,104 +515,31 @@ def push(file: str, dry_run: bool, force: bool, output: str) -> None:
     Working values last until the controller is reset; whether they survive a
     disconnect is not documented (p2cfg's simulator restores FLASH on CLOSE
     unless run with --keep-working-values).  FLASH is written
-    only by the vendor's cf tool; the values to enter there are printed.
-    FILE is never modified.
+    only by the vendor's cf tool; the values to enter there (or, for a .rop
+    file, the vendor step) are printed.  FILE is never modified.
 
     \b
     Examples:
       p2cfg --port /dev/ttyUSB0 robot push Rover.flash.yaml --dry-run
       p2cfg --port /dev/ttyUSB0 robot push Rover.flash.yaml -o json
+      p2cfg --port /dev/ttyUSB0 robot push rover.rop
       p2cfg --port /dev/ttyUSB0 robot push params/Rover.yaml
 
     Exit codes: 0 every value verified, 1 refused before sending, not
     verified, not settable or link lost mid-push, 3 no robot answered.
     """
-    import textwrap
-
-    from p2cfg.errors import LinkError, RefusedCommand
-    from p2cfg.flash import (
-        STATUS_ORDER,
-        WORKING_NOTE,
-        PushReport,
-        cf_tool,
-        plan_push,
-        read_wanted,
-        run_push,
-    )
+    from p2cfg.flash import cf_tool, read_wanted
     from p2cfg.text import safe
 
     app = get_app()
     wanted = read_wanted(file)
-    report: PushReport | None = None
-    session = robot_session(app)
-    link, info, config = session.__enter__()
-    try:
-        live = dict(config.values)
-        img_sub = wanted.values.get("SubType")
-        if (wanted.kind == "flash-image" and img_sub is not None and "SubType" in live
-                and str(img_sub).lower() != str(live["SubType"]).lower() and not force):
-            raise RefusedCommand(
-                f"the image is for a {safe(str(img_sub))!r} robot, this one is "
-                f"{safe(str(live['SubType']))!r}; nothing was sent",
-                hint="give --force to push it anyway",
-            )
-        plan = plan_push(wanted.values, live)
-        try:
-            report = run_push(link, plan, readback_timeout=min(app.timeout, 2.0), dry_run=dry_run)
-        except LinkError as exc:  # pragma: no cover - run_push reports link errors itself
-            report = PushReport(plan.steps, error=str(exc))
-    finally:
-        try:
-            session.__exit__(None, None, None)
-        except LinkError:
-            pass
+    info, report = _run_push(app, wanted, dry_run=dry_run, force=force)
     sim, _why = info.simulator
     tool = cf_tool(info.identity.subclass, info.firmware, simulator=sim)
-    cf = report.cf_values()
     if output == "json":
-        echo_json({
-            "robot": info.as_dict(), "file": wanted.path, "kind": wanted.kind, "dry_run": dry_run,
-            "ok": report.ok, "error": report.error or None,
-            "fields": [s.as_dict() for s in report.steps],
-            "sent": report.sent, "counts": report.counts(), "notes": wanted.notes,
-            "warnings": report.warnings, "working_values_note": WORKING_NOTE,
-            "flash_tool": tool,
-            "flash_values": {s.name: s.wanted for s in cf},
-        })
+        _push_json(info, wanted, report, tool, dry_run)
     else:
-        click.echo(f"robot: {_robot_line(info)}")
-        click.echo(f"file:  {safe(wanted.path)} ({wanted.kind}, {len(wanted.values)} values)")
-        for note in wanted.notes:
-            click.echo(f"note: {safe(note)}")
-        for warning in report.warnings:
-            click.echo(f"warning: {safe(warning)}")
-        if dry_run:
-            sends = [s for s in report.steps if s.command is not None]
-            click.echo("dry run: nothing sent." + (" Would send:" if sends else " Nothing to send."))
-            for s in sends:
-                cmd = f"{s.command_name} ({s.command})"
-                click.echo(f"  {s.name:<24} {cmd:<17} arg {s.arg:<7} frame {s.frame.hex(' ').upper()}")
-        shown = [s for s in report.steps if s.status not in ("unchanged", "would-send")]
-        if app.verbosity >= 1:
-            shown = list(report.steps)
-        for s in shown:
-            click.echo(_push_line(s))
-        counts = report.counts()
-        click.echo(", ".join(f"{counts[k]} {k}" for k in STATUS_ORDER if k in counts) + ".")
-        if report.error:
-            sent = ", ".join(report.sent) or "nothing"
-            click.echo(f"link lost: sent {sent}; none of the sent values could be verified.")
-        if not dry_run and report.sent:
-            click.echo(textwrap.fill(WORKING_NOTE, width=100))
-        if cf and not dry_run:
-            if sim:
-                click.echo(textwrap.fill(
-                    "This is a simulator: to make these its FLASH values, boot it from an image "
-                    "that holds them (sim://MODEL?flash=FILE). The values:", width=100))
-            else:
-                click.echo(f"To keep these values after a reset, enter them in FLASH with {tool}:")
-            for s in cf:
-                click.echo(f"  {s.name:<24} {_val(s.wanted)}")
+        _push_text(app, info, wanted, report, tool, dry_run)
     if not report.ok:
         bad = [s.name for s in report.steps if s.status not in ("changed", "unchanged", "would-send")]
         why = report.error or f"not verified: {', '.join(bad)}"

@@ -36,7 +36,8 @@ def _parse_listen(value: str) -> tuple[str, int]:
 @click.option("--name", default=None, metavar="NAME", help="Robot name (default p2cfg-sim).")
 @click.option("--flash", "flash", default=None, metavar="FILE",
               type=click.Path(dir_okay=False),
-              help="FLASH image (YAML of CONFIG field names and values) to start from.")
+              help="FLASH to start from: an image (YAML of CONFIG field names and values) or a "
+                   "vendor .rop file (the keys CONFIG carries).")
 @click.option("--fault", "faults", multiple=True, metavar="SPEC",
               help="Fault(s) to simulate, e.g. garbage:0.2,badchecksum:3,delay:0.45 (repeatable).")
 @click.option("--count", default=1, show_default=True, type=click.IntRange(1, 1000),

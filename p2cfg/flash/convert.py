@@ -138,14 +138,43 @@ def rop_text_from_image(image: Image) -> str:
 
 
 def wanted_from_rop(rop: RopFile) -> tuple[dict[str, Any], list[str]]:
-    """CONFIG values a ``.rop`` asks for, and notes on keys a push cannot set."""
+    """CONFIG values a ``.rop`` asks for, and the keys CONFIG does not carry (FLASH only:
+    applied with the vendor tool)."""
     values: dict[str, Any] = {}
-    notes: list[str] = []
+    flash_only: list[str] = []
     table = rop_keys()
     for key, value in rop.values.items():
         spec = table[key]
         if spec.config is not None:
             values[spec.config] = value
         else:
-            notes.append(f"{key}: FLASH only: apply the file with the vendor tool")
-    return values, notes
+            flash_only.append(key)
+    return values, flash_only
+
+
+_YAML = (".yaml", ".yml")
+
+
+def convert_file(source: str, target: str, *, force: bool = False) -> int:
+    """Convert ``source`` (.rop or FLASH image) to ``target`` (the other); the number of
+    keys (to a .rop) or values (to an image) written.  Refuses an existing target unless
+    ``force``."""
+    from p2cfg.errors import SettingError
+
+    from .image import read_image, write_new
+    from .rop import is_rop, parse, read_valid
+
+    if is_rop(source) and target.lower().endswith(_YAML):
+        rop = read_valid(source)
+        text, count = image_text_from_rop(rop), len(rop.entries)
+    elif is_rop(target) and source.lower().endswith(_YAML):
+        text = rop_text_from_image(read_image(source))
+        count = len(parse(text).entries)
+    else:
+        raise SettingError(
+            "robot convert goes between a .rop file and a FLASH image (.flash.yaml): "
+            f"cannot tell a direction from {source!r} -> {target!r}",
+            hint="p2cfg robot convert IN.rop OUT.flash.yaml, or IN.flash.yaml OUT.rop",
+        )
+    write_new(target, text, force=force)
+    return count

@@ -161,3 +161,14 @@ def lookup(name: str) -> RopKey:
 def by_config() -> dict[str, RopKey]:
     """CONFIG field name -> the ``.rop`` key that carries the same value."""
     return {s.config: s for s in _table().values() if s.config is not None}
+
+
+def grouped(values: dict[str, Any]) -> list[tuple[str, list[tuple[RopKey, Any]]]]:
+    """``values`` (by .rop key) in display groups: ``[(title, [(key spec, value), ...]), ...]``."""
+    table = _table()
+    out = []
+    for gid, title in rop_groups():
+        rows = [(spec, values[k]) for k, spec in table.items() if spec.group == gid and k in values]
+        if rows:
+            out.append((title, rows))
+    return out

@@ -36,11 +36,15 @@ class Wanted:
     """The values a file asks the robot to have."""
 
     path: str
-    kind: str  # flash-image | robot-type | robot-name
+    kind: str  # flash-image | rop | robot-type | robot-name
     values: dict[str, Value]
     #: notes on keys that were left out (ARIA would not send them)
     notes: list[str] = field(default_factory=list)
     image: Image | None = None
+    #: .rop keys without a client command: FLASH only, applied with the vendor tool
+    flash_only: list[str] = field(default_factory=list)
+    #: how many keys the .rop file has (None for other files)
+    rop_keys: int | None = None
 
 
 def wanted_from_params(data: dict[str, Any], where: str) -> Wanted:
@@ -401,7 +405,8 @@ def _wanted_from_rop(path: str | os.PathLike[str]) -> Wanted:
     from .rop import read_valid
 
     rop = read_valid(path)
-    values, notes = wanted_from_rop(rop)
-    if rop.partial:
-        notes.append(f"partial .rop: {len(rop.missing)} keys missing")
-    return Wanted(str(path), ROP_KIND, values, notes)
+    values, flash_only = wanted_from_rop(rop)
+    notes = [f"partial .rop: {len(rop.missing)} of {len(rop.missing) + len(rop.entries)} keys "
+             "missing"] if rop.partial else []
+    return Wanted(str(path), ROP_KIND, values, notes, flash_only=flash_only,
+                  rop_keys=len(rop.entries))

@@ -49,20 +49,22 @@ def vendor_step(path: str, *, port: str | None = None, have: int | None = None,
     ``port`` fills in the serial port where it is one (``-rp``); ``have`` < ``total``
     adds the partial-file caveat.
     """
+    import shlex
+
     from p2cfg.text import safe
 
-    dev = _serial_port(port) or "PORT"
-    name = safe(path)
+    dev = shlex.quote(safe(_serial_port(port) or "PORT"))
+    name = shlex.quote(safe(path))
     lines = [
         f"Vendor step (p2cfg never writes FLASH): apply {name} with ARCOScf:",
-        f"  ARCOScf -rp {safe(dev)}    then, in its menu:  r {name}  and  save",
-        f"  or in batch mode:  ARCOScf -rp {safe(dev)} -r {name} -b",
+        f"  ARCOScf -rp {dev}    then, in its menu:  r {name}  and  save",
+        f"  or in batch mode:  ARCOScf -rp {dev} -r {name} -b",
     ]
     if dev == "PORT":
         lines.append("  (PORT: the robot's serial port, e.g. /dev/ttyUSB0 or COM1; ARCOScf needs a "
                      "serial line)")
     lines.append("Whether AROScf, uARCScf or the P2OS-era tool read .rop files is not documented.")
-    verify = f"--port {safe(port)}" if port else "--port URL"
+    verify = f"--port {shlex.quote(safe(port))}" if port else "--port URL"
     lines.append(f"Then verify: p2cfg {verify} robot show --diff {name}  (0 differences in the "
                  "keys CONFIG carries)")
     if have is not None and have < total:

@@ -327,7 +327,7 @@ class FlashImage:
 
 
 def load_flash_image(path: str | os.PathLike[str]) -> FlashImage:
-    """Read a FLASH image file (YAML).  Problems raise ParamFileError.
+    """Read a FLASH image file (YAML, or a vendor ``.rop`` file).  Problems raise ParamFileError.
 
     Accepted forms (the final format is defined elsewhere; both are read here)::
 

@@ -6,7 +6,8 @@ URL grammar::
 
     MODEL         robot subclass (p3dx-sh when empty), case-insensitive
     name=NAME     robot name (SYNC2 reply and CONFIG Name)
-    flash=PATH    FLASH image file (YAML; see p2cfg.sim.models.load_flash_image)
+    flash=PATH    FLASH image file (YAML, or a vendor .rop file; see
+                  p2cfg.sim.models.load_flash_image)
     baud=RATE     the robot's FLASH HostBaud rate (default 9600)
     pace=1|0      byte pacing at the line rate, 10 bits per byte (default 1)
     fault=SPEC    faults (p2cfg.sim.faults; repeatable, comma-separated)

@@ -147,12 +147,14 @@ def test_demo_runs_the_main_job(extra: list[str]) -> None:
     result = run_cli("demo", *extra)
     assert result.returncode == 0, result.stdout + result.stderr
     out = result.stdout
-    for step in range(1, 10):
-        assert f"[{step}/9]" in out
+    for step in range(1, 11):
+        assert f"[{step}/10]" in out
     assert "name:      DemoBot" in out
     assert '"RobotRadius": 260.0' in out
     assert "TransVelMax              750 -> 900             changed (SETV 6 900)" in out
     assert "ok: 2 files valid" in out
+    assert "keys from DemoBot (Pioneer p3dx-sh)" in out and "ARCOScf -rp" in out
+    assert "partial .rop: 65 of 109 keys missing" in out
     assert "Traceback" not in result.stderr
 
 

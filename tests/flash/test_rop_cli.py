@@ -84,15 +84,18 @@ def test_the_simulator_boots_from_a_rop(tmp_path):
     assert (cfg["TicksMM"], cfg["RevCount"], cfg["TransVelMax"], cfg["SubType"]) == (164, 29500, 600, "p3atiw-sh")
     diff = json.loads(run("robot", "show", "--diff", str(rop), "-o", "json", port=port).output)
     assert diff["differences"] == []
-    assert "FreeSpace: FLASH only: apply the file with the vendor tool" in diff["notes"]
+    assert "FreeSpace" in diff["flash_only"] and "Ticks/mm" not in diff["flash_only"]
 
 
 def test_push_of_a_rop_is_verified_by_read_back(tmp_path):
     rop = copy(tmp_path, "p3at-tuned.rop")
-    port = "sim://p3at-sh?pace=0"
+    refused = run("robot", "push", str(rop), port="sim://p3at-sh?pace=0")
+    assert refused.exit_code == 1 and "the .rop file is for a 'p3atiw-sh' robot" in refused.output
+    port = "sim://p3atiw-sh?pace=0"
     result = run("robot", "push", str(rop), "-o", "json", port=port)
     data = json.loads(result.stdout)
     statuses = {s["name"]: s["status"] for s in data["fields"]}
     assert statuses["RevCount"] == "changed" and statuses["TransVelMax"] == "changed"
-    assert statuses["SubType"] == "not-settable"  # FLASH only: the vendor step sets it
-    assert result.exit_code == 1 and "not verified: SubType" in result.stderr
+    assert statuses["SerialNumber"] == "not-settable"  # FLASH only: the vendor step sets it
+    assert result.exit_code == 1 and "not verified: SerialNumber" in result.stderr
+    assert "FreeSpace" in data["flash_only"]

@@ -105,7 +105,7 @@ def test_missing_path_and_empty_dir(tmp_path):
     assert result.exit_code == 1
     assert result.output.splitlines()[:2] == [
         f"{tmp_path / 'nope.yaml'}:1:1: no such file or directory",
-        f"{tmp_path}:1:1: no *.yaml or *.yml files in this directory",
+        f"{tmp_path}:1:1: no *.yaml, *.yml or *.rop files in this directory",
     ]
 
 
