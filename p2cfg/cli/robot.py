@@ -9,7 +9,7 @@ from typing import Any
 
 import click
 
-from p2cfg.cli._context import AppContext, echo_json, get_app, handle_errors, output_option
+from p2cfg.cli._context import AppContext, echo_json, get_app, handle_errors, outcome, output_option
 
 
 @contextmanager
@@ -220,6 +220,9 @@ def pull(file: str | None, base: str | None, force: bool, output: str) -> None:
     from p2cfg.errors import ParamFileError
     from p2cfg.flash.rop import is_rop
 
+    if file == "-" and output == "json":
+        raise click.UsageError("FILE '-' and -o json both write to stdout; give a FILE name "
+                               "or leave out -o json")
     if file not in (None, "-") and os.path.lexists(file) and not force:
         raise ParamFileError("already exists; not overwriting it", path=file,
                              hint="give --force to replace it, or another file name")
@@ -251,7 +254,10 @@ def _pull_image(app: AppContext, file: str | None, force: bool, output: str) -> 
         write_new(target, text, force=force)
     if output == "json":
         echo_json({"file": target, "robot": info.as_dict(), "fields": len(image.values),
-                   "absent": image.absent, "problems": problems})
+                   "absent": image.absent, "problems": problems,
+                   **outcome(not problems, "invalid",
+                             f"the robot's values do not validate ({len(problems)} problems); "
+                             "the file is written anyway")})
     elif target != "-":
         click.echo(f"wrote {safe(target)}: {len(image.values)} CONFIG fields from {_robot_line(info)}")
         if image.absent:
@@ -279,7 +285,8 @@ def _pull_rop(app: AppContext, file: str, base: str | None, force: bool, output:
     values = parse(pull.text).values
     step = vendor_step(file, port=info.port, have=len(pull.sources))
     if output == "json":
-        echo_json({"file": file, "robot": info.as_dict(), "base": base, "keys": len(pull.sources),
+        echo_json({**outcome(True), "file": file, "robot": info.as_dict(), "base": base,
+                   "keys": len(pull.sources),
                    "partial": pull.partial, "sources": pull.sources, "values": values,
                    "missing": pull.missing, "vendor_step": step})
         return
@@ -332,7 +339,7 @@ def convert(source: str, target: str, force: bool, output: str) -> None:
     keys = convert_file(source, target, force=force)
     step = vendor_step(target, port=get_app().port, have=keys) if is_rop(target) else None
     if output == "json":
-        echo_json({"in": source, "out": target, "keys": keys, "vendor_step": step})
+        echo_json({**outcome(True), "in": source, "out": target, "keys": keys, "vendor_step": step})
         return
     click.echo(f"wrote {safe(target)} ({keys} {'keys' if is_rop(target) else 'values'} from {safe(source)})")
     if step:
@@ -397,12 +404,13 @@ def _run_push(app: AppContext, wanted: Any, *, dry_run: bool, force: bool) -> tu
     return info, report
 
 
-def _push_json(info: Any, wanted: Any, report: Any, tool: str, dry_run: bool) -> None:
+def _push_json(info: Any, wanted: Any, report: Any, tool: str, dry_run: bool, why: str) -> None:
     from p2cfg.flash import WORKING_NOTE
 
     echo_json({
         "robot": info.as_dict(), "file": wanted.path, "kind": wanted.kind, "dry_run": dry_run,
-        "ok": report.ok, "error": report.error or None,
+        **outcome(report.ok, "link-lost" if report.error else "not-verified",
+                  f"push incomplete; {why}"),
         "fields": [s.as_dict() for s in report.steps],
         "sent": report.sent, "counts": report.counts(), "notes": wanted.notes,
         "flash_only": wanted.flash_only,
@@ -536,12 +544,12 @@ def push(file: str, dry_run: bool, force: bool, output: str) -> None:
     info, report = _run_push(app, wanted, dry_run=dry_run, force=force)
     sim, _why = info.simulator
     tool = cf_tool(info.identity.subclass, info.firmware, simulator=sim)
+    bad = [s.name for s in report.steps if s.status not in ("changed", "unchanged", "would-send")]
+    why = report.error or f"not verified: {', '.join(bad)}"
     if output == "json":
-        _push_json(info, wanted, report, tool, dry_run)
+        _push_json(info, wanted, report, tool, dry_run, why)
     else:
         _push_text(app, info, wanted, report, tool, dry_run)
     if not report.ok:
-        bad = [s.name for s in report.steps if s.status not in ("changed", "unchanged", "would-send")]
-        why = report.error or f"not verified: {', '.join(bad)}"
         click.echo(f"p2cfg: error: push incomplete; {safe(why)}", err=True)
         sys.exit(1)
