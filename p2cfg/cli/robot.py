@@ -139,6 +139,7 @@ def show(diff_file: str | None, output: str) -> None:
         for d in diffs:
             spec = specs[d.name]
             how = (f"push ({spec.command_name} {spec.command})" if spec.settable
+                   else "FLASH only: apply the file with the vendor tool" if wanted.kind == "rop"
                    else "read-only" if spec.read_only else "FLASH only (vendor cf tool)")
             live = "(absent)" if d.absent else _val(d.live)
             click.echo(f"  {d.name:<24} {live:<12} {_val(d.wanted):<12} {d.unit or '':<9} {how}")

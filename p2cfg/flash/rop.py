@@ -303,8 +303,12 @@ def decode(raw: bytes) -> str:
 
 def read_rop(path: str | os.PathLike[str]) -> RopFile:
     """Read and parse a ``.rop`` file (OS errors raise :class:`ParamFileError`)."""
+    import stat
+
     name = str(path)
     try:
+        if not stat.S_ISREG(os.stat(path).st_mode):  # a FIFO or device could block for ever
+            raise ParamFileError("not a regular file", path=name)
         with open(path, "rb") as fh:
             raw = fh.read(MAX_BYTES + 1)
     except OSError as exc:

@@ -88,7 +88,8 @@ def test_show_diff_lists_differences_and_flash_only_keys(tmp_path):
     assert result.exit_code == 0, result.output
     out = result.output
     assert "  RevCount                 16570        29500        ticks     push (REVCOUNT 88)" in out
-    assert "  SubType                  p3at-sh      p3atiw-sh" in out
+    assert ("  SubType                  p3at-sh      p3atiw-sh              FLASH only: apply the file "
+            "with the vendor tool") in out
     assert "FLASH only: apply the file with the vendor tool (63 keys without a client command): FreeSpace," in out
     assert "17 differences; 13 can be set as working values" in out
 

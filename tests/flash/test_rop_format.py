@@ -319,3 +319,24 @@ def test_the_vendor_step_for_a_network_port_and_a_partial_file():
     text = vendor_step("x.rop", port="socket://127.0.0.1:8101", have=13)
     assert "ARCOScf -rp PORT -r x.rop -b" in text and "(PORT: the robot's serial port" in text
     assert "This file has 13 of 109 keys." in text and "not documented" in text
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.text(alphabet=st.characters(max_codepoint=300), max_size=400))
+def test_any_text_parses_to_problems_never_an_exception(text):
+    rop = parse(text, "fuzz.rop")
+    for p in rop.problems:
+        assert p.line >= 1 and p.column >= 1 and p.message
+    if not rop.errors:
+        assert parse(render(rop.entries)).values == rop.values
+
+
+def test_a_fifo_or_directory_is_refused_without_blocking(tmp_path):
+    import os
+
+    fifo = tmp_path / "pipe.rop"
+    os.mkfifo(fifo)
+    with pytest.raises(ParamFileError, match="not a regular file"):
+        read_rop(fifo)
+    with pytest.raises(ParamFileError, match="not a regular file"):
+        read_rop(tmp_path)
