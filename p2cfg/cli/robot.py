@@ -188,7 +188,7 @@ def show(diff_file: str | None, output: str) -> None:
 @click.option("--base", "base", default=None, metavar="BASE.rop", type=click.Path(dir_okay=False),
               help="With FILE.rop: take the keys CONFIG does not carry from this .rop (a backup "
               "saved with ARCOScf -s).")
-@click.option("--force", is_flag=True, help="Replace FILE if it exists.")
+@click.option("--force", is_flag=True, help="Replace FILE if it exists, even a read-only one.")
 @output_option
 @handle_errors
 def pull(file: str | None, base: str | None, force: bool, output: str) -> None:

@@ -6,7 +6,6 @@ import json
 import os
 import re
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 from p2cfg.errors import ParamFileError
@@ -43,13 +42,23 @@ class Image:
 def _read_doc(path: str | os.PathLike[str]) -> Any:
     from p2cfg.yamlio import read_yaml
 
-    where = str(path)
-    doc = read_yaml(path)
+    return _first_error(read_yaml(path), str(path))
+
+
+def _first_error(doc: Any, where: str) -> Any:
+    """``doc``, unless it has an error: then the first one, as a ParamFileError."""
     errors = [p for p in doc.problems if p.severity == "error"]
     if errors:
         first = errors[0]
         raise ParamFileError(first.message, path=where, line=first.line, column=first.column)
     return doc
+
+
+def _parse_image_text(text: str, where: str) -> Any:
+    """The data of an image's text (as update_text hands it over); errors as in read_image."""
+    from p2cfg.yamlio import load_yaml
+
+    return _first_error(load_yaml(text.encode("utf-8", "surrogateescape"), where), where).data
 
 
 def image_from_data(data: Any, where: str = "<image>") -> Image:
@@ -198,24 +207,17 @@ def _rop_section(rop: dict[str, Any]) -> list[str]:
 
 
 def atomic_write(path: str | os.PathLike[str], text: str) -> None:
-    """Write ``text`` atomically (temporary file in the same directory, fsync, rename)."""
-    from p2cfg.yamlio import atomic_write as _write
+    """Write ``text`` atomically: :func:`p2cfg.fileio.write_text`."""
+    from p2cfg.fileio import write_text
 
-    _write(path, text)
+    write_text(path, text)
 
 
 def write_new(path: str | os.PathLike[str], text: str, *, force: bool = False) -> None:
     """Write a file atomically, refusing to replace an existing one unless ``force``."""
-    target = Path(path)
-    if os.path.lexists(target) and not force:
-        raise ParamFileError(
-            "already exists; not overwriting it",
-            path=str(target),
-            hint="give --force to replace it, or another file name",
-        )
-    if target.is_dir():
-        raise ParamFileError("is a directory", path=str(target))
-    atomic_write(target, text)
+    from p2cfg.fileio import write_text
+
+    write_text(path, text, force=force, new_only=not force)
 
 
 _STEM_BAD = re.compile(r"[^A-Za-z0-9_.+-]+")

@@ -320,7 +320,16 @@ def read_rop(path: str | os.PathLike[str]) -> RopFile:
 
 def read_valid(path: str | os.PathLike[str]) -> RopFile:
     """Read a ``.rop`` file that has no errors (the first error raises ParamFileError)."""
-    rop = read_rop(path)
+    return _valid(read_rop(path))
+
+
+def parse_valid(text: str, source: str) -> RopFile:
+    """:func:`parse` text that must have no errors (the first error raises ParamFileError)."""
+    return _valid(parse(text, source))
+
+
+def _valid(rop: RopFile) -> RopFile:
+    path = rop.source
     if rop.errors:
         first = rop.errors[0]
         key = f"{first.path[0]}: " if first.path else ""
