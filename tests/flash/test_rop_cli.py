@@ -99,3 +99,15 @@ def test_push_of_a_rop_is_verified_by_read_back(tmp_path):
     assert statuses["SerialNumber"] == "not-settable"  # FLASH only: the vendor step sets it
     assert result.exit_code == 1 and "not verified: SerialNumber" in result.stderr
     assert "FreeSpace" in data["flash_only"]
+
+
+def test_params_set_refuses_a_read_only_rop_unless_forced(tmp_path):
+    rop = copy(tmp_path, "p3at-partial.rop")
+    rop.chmod(0o444)
+    before = rop.read_bytes()
+    refused = run("params", "set", str(rop), "RevCount=1")
+    assert refused.exit_code != 0 and "is read-only" in refused.output
+    assert rop.read_bytes() == before
+    forced = run("params", "set", str(rop), "RevCount=1", "--force")
+    assert forced.exit_code == 0, forced.output
+    assert b"RevCount 1               ; range [0, 65535]," in rop.read_bytes()
