@@ -111,6 +111,10 @@ def resolve(data: Any, schema: Schema | None, addr: Address | str) -> YPath:
     if isinstance(addr, str):
         addr = parse_address(addr)
     top = data if isinstance(data, dict) else {}
+    if addr.section is None and addr.index is None and top.get("kind") == "flash-image":
+        field_path = _image_field(top, schema, addr.key)
+        if field_path is not None:
+            return field_path
     if addr.section is None and addr.index is None:
         # top-level scalars such as kind and name
         scalars = [k for k, v in top.items() if not isinstance(v, dict) and v is not None] + ["kind", "name"]
@@ -176,6 +180,16 @@ def resolve(data: Any, schema: Schema | None, addr: Address | str) -> YPath:
                 raise SettingError(f"{dotted_path(path)} has no field {addr.field!r}{_suggest(addr.field, fields)}")
             path = path + (fname,)
     return path
+
+
+def _image_field(top: dict[str, Any], schema: Schema | None, key: str) -> YPath | None:
+    """In a FLASH image a bare key is a CONFIG field first (``Name`` is ``flash.Name``,
+    not the top-level ``name`` of parameter files)."""
+    body = top.get("flash")
+    found = _ci_find(key, list(body) if isinstance(body, dict) else [])
+    if found is None and schema is not None:
+        found = _ci_find(key, schema.known_keys(("flash",)))
+    return ("flash", found) if found is not None else None
 
 
 def display_path(data: Any, path: YPath) -> str:
@@ -671,6 +685,28 @@ def merge(base: dict[str, Any], overlay: dict[str, Any]) -> tuple[dict[str, Any]
                 continue
             out.setdefault(s, {}).update(body)
         return out, []
+
+
+def layering_warnings(files: list[tuple[str, Any]]) -> list[str]:
+    """What is unlike ARIA in layering ``files`` (path, kind) in this order.
+
+    ARIA applies at most one robot-type file (``params/<subclass>.p``), first, and
+    then at most one robot-name file (``params/<name>.p``) on top of it.
+    """
+    out: list[str] = []
+    types = [i for i, (_, kind) in enumerate(files) if kind == "robot-type"]
+    names = [i for i, (_, kind) in enumerate(files) if kind == "robot-name"]
+    if len(types) > 1:
+        out.append(f"{files[types[1]][0]} is a second robot-type file (after {files[types[0]][0]}); "
+                   "ARIA loads one type file per robot, so this mix is not what any robot gets")
+    if types and names and names[0] < types[0]:
+        out.append(f"the name file {files[names[0]][0]} comes before the type file "
+                   f"{files[types[0]][0]}; ARIA applies the type file first and the name file "
+                   "on top: give the type file first")
+    if len(names) > 1:
+        out.append(f"{files[names[1]][0]} is a second robot-name file (after {files[names[0]][0]}); "
+                   "ARIA loads one name file per robot")
+    return out
 
 
 def semantic_diff(a: Any, b: Any) -> list[tuple[str, str, Any, Any]]:
