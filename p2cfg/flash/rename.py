@@ -148,6 +148,8 @@ def rename(image_path: str | os.PathLike[str], new: str, params_dir: str | os.Pa
     """
     from p2cfg.fileio import check_writable, update_text
 
+    from .rop import apply, is_rop, parse_valid
+
     check_robot_name(new)
     _params_stem(new)
     pdir = Path(params_dir)
@@ -157,6 +159,11 @@ def rename(image_path: str | os.PathLike[str], new: str, params_dir: str | os.Pa
         if current is None:
             raise ParamFileError("no such file", path=str(image_path))
         check_writable(image_path, force=force)  # before the override file is touched
+        if is_rop(image_path):  # a vendor .rop file: its Name line only
+            rop = parse_valid(current, str(image_path))
+            named = Image(values={"Name": rop.name} if rop.name else {}, path=str(image_path))
+            results.append(_rename_override(named, new, pdir, str(image_path), force=force))
+            return apply(rop, {"Name": new})
         image = image_from_data(_parse_image_text(current, str(image_path)), str(image_path))
         results.append(_rename_override(image, new, pdir, str(image_path), force=force))
         return _renamed_image_text(image, new)
@@ -183,7 +190,7 @@ def _renamed_image_text(image: Image, new: str) -> str:
     identity = dict(image.identity)
     identity["name"] = new
     text = render_image(values, identity=identity, source=image.source or None,
-                        comment=image.comment)
+                        comment=image.comment, rop=image.rop or None)
     problems = image_problems(_parse_text(text))
     if problems:  # pragma: no cover - defensive: the name was checked
         raise SettingError(f"the renamed image would not validate: {problems[0]}")

@@ -74,6 +74,8 @@ def _failing(command: str, tmp: Path, image: Path) -> tuple[list[str], int, str]
         "robot show": ([*refused, "robot", "show"], 3, "port-open-error"),
         "robot pull": (["--port", SIM, "robot", "pull", str(image)], 1, "param-file-error"),
         "robot push": (["--port", SIM, "robot", "push", str(image)], 1, "refused-command"),
+        "robot convert": (["robot", "convert", str(image), str(tmp / "x.flash.yaml")], 1,
+                          "setting-error"),
         "name": (["name", "x" * 25, "--image", str(image), "--params-dir", str(tmp)], 1,
                  "setting-error"),
         "command": (["--port", SIM, "command", "TICKSMM", "0"], 1, "refused-command"),
