@@ -21,7 +21,8 @@ def jobs_option(func: F) -> F:
 
     return click.option("-j", "--jobs", type=click.IntRange(1, 256), default=DEFAULT_JOBS,
                         show_default=True, metavar="N",
-                        help="Robots handled at once (each on its own link).")(func)
+                        help="Robots handled at once, each on its own link (more robots wait "
+                        "for a free slot).")(func)
 
 
 def output_option(func: F) -> F:

@@ -83,3 +83,38 @@ def test_sigint_to_fleet_status_prints_what_was_done(tmp_path: Path, lab_factory
     assert doc["interrupted"] is True and doc["ok"] is False and doc["exit_code"] == 130
     assert {r["name"]: r["state"] for r in doc["robots"]} == {"Rover": "ok", "Mute": "interrupted"}
     assert b"Traceback" not in err
+
+
+class _Terminal:
+    """A stderr that says it is a terminal and keeps what is written."""
+
+    def __init__(self, tty: bool) -> None:
+        self.tty, self.text = tty, ""
+
+    def isatty(self) -> bool:
+        return self.tty
+
+    def write(self, text: str) -> None:
+        self.text += text
+
+    def flush(self) -> None:
+        pass
+
+
+def test_progress_line_only_on_a_terminal(monkeypatch) -> None:
+    from p2cfg.cli._context import AppContext
+    from p2cfg.cli.fleet import Progress
+
+    for tty, want in ((True, "\rp2cfg fleet audit: 1/3 robots done\rp2cfg fleet audit: 3/3 robots done"
+                       "\r" + " " * 34 + "\r"), (False, "")):
+        err = _Terminal(tty)
+        monkeypatch.setattr(sys, "stderr", err)
+        progress = Progress(AppContext(), "audit")
+        progress(1, 3)
+        progress(3, 3)
+        progress.clear()
+        assert err.text == want
+    quiet = _Terminal(True)
+    monkeypatch.setattr(sys, "stderr", quiet)
+    Progress(AppContext(verbosity=-1), "audit")(1, 3)
+    assert quiet.text == ""
