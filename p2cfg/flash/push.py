@@ -11,6 +11,8 @@ from p2cfg.errors import LinkError, ParamFileError, RefusedCommand, SchemaError,
 from .fields import IMAGE_KIND, FieldSpec, Value, _safe_range_problems, field_specs
 from .image import Image, _read_doc, image_from_data
 
+ROP_KIND = "rop"
+
 WORKING_NOTE = (
     "These are working values, not FLASH: a reset brings back the FLASH values. Whether a real "
     "controller keeps them after the client disconnects is not documented for most of them, so "
@@ -34,11 +36,15 @@ class Wanted:
     """The values a file asks the robot to have."""
 
     path: str
-    kind: str  # flash-image | robot-type | robot-name
+    kind: str  # flash-image | rop | robot-type | robot-name
     values: dict[str, Value]
     #: notes on keys that were left out (ARIA would not send them)
     notes: list[str] = field(default_factory=list)
     image: Image | None = None
+    #: .rop keys without a client command: FLASH only, applied with the vendor tool
+    flash_only: list[str] = field(default_factory=list)
+    #: how many keys the .rop file has (None for other files)
+    rop_keys: int | None = None
 
 
 def wanted_from_params(data: dict[str, Any], where: str) -> Wanted:
@@ -89,12 +95,17 @@ def wanted_from_params(data: dict[str, Any], where: str) -> Wanted:
 
 
 def read_wanted(path: str | os.PathLike[str]) -> Wanted:
-    """The wanted values from a FLASH image or a params file (robot-type / robot-name).
+    """The wanted values from a FLASH image, a ``.rop`` file or a params file (robot-type /
+    robot-name).
 
     A file ``p2cfg validate`` rejects is refused here too (push and show --diff
     judge a file as validate does).
     """
     where = str(path)
+    from .rop import is_rop
+
+    if is_rop(path):
+        return _wanted_from_rop(path)
     doc = _read_doc(path)
     data = doc.data
     if isinstance(data, dict) and data.get("kind") in ("robot-type", "robot-name", IMAGE_KIND):
@@ -402,3 +413,15 @@ def run_push(link: Any, plan: Plan, *, readback_timeout: float = 2.0,
     except LinkError as exc:
         report.error = f"the link was lost during the push: {exc}"
     return report
+
+
+def _wanted_from_rop(path: str | os.PathLike[str]) -> Wanted:
+    from .convert import wanted_from_rop
+    from .rop import read_valid
+
+    rop = read_valid(path)
+    values, flash_only = wanted_from_rop(rop)
+    notes = [f"partial .rop: {len(rop.missing)} of {len(rop.missing) + len(rop.entries)} keys "
+             "missing"] if rop.partial else []
+    return Wanted(str(path), ROP_KIND, values, notes, flash_only=flash_only,
+                  rop_keys=len(rop.entries))
