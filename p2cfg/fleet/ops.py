@@ -356,10 +356,44 @@ def _keep_or_replace(res: PullResult, old_text: str | None, image: Any, *, force
 
 
 def _store_pull(res: PullResult, text: str, image: Any, *, force: bool) -> None:
-    """Write a pulled image unless it would lose fields or change nothing.
+    """Write a pulled image unless it would lose fields or change nothing."""
 
-    The decision is taken under the file's lock on its latest content
-    (:func:`p2cfg.fileio.update_text`), so two pulls at once cannot undo each other.
+    def transform(old_text: str | None) -> str:
+        if _keep_or_replace(res, old_text, image, force=force):
+            return text
+        assert old_text is not None
+        return old_text
+
+    _update(res, transform, force=force)
+
+
+def _store_rop_pull(res: PullResult, config: dict[str, Any], *, force: bool) -> None:
+    """Write a pulled ``.rop``: the keys CONFIG carries, the others kept from the file there."""
+    from p2cfg.flash.convert import rop_from_config
+    from p2cfg.flash.rop import parse
+
+    def transform(old_text: str | None) -> str:
+        base = parse(old_text, res.image) if old_text is not None else None
+        if base is not None and base.errors:
+            res.problems.append(f"replaced a .rop file with errors ({base.errors[0].message})")
+            base = None
+        # every key the old file has is kept from it (base): the new file never has fewer
+        made = rop_from_config(config, base=base)
+        res.fields = len(made.sources)
+        if made.partial:
+            res.problems.append(f"{len(made.missing)} keys not written: CONFIG does not carry them "
+                                "and p2cfg never invents a value")
+        if made.text == old_text:
+            res.state = UNCHANGED
+        return made.text
+
+    _update(res, transform, force=force)
+
+
+def _update(res: PullResult, transform: Any, *, force: bool) -> None:
+    """Run ``transform`` on the image's latest content under its lock, write what it returns.
+
+    (:func:`p2cfg.fileio.update_text`: two pulls at once cannot undo each other.)
     """
     from p2cfg.errors import ParamFileError
     from p2cfg.fileio import update_text
@@ -368,16 +402,14 @@ def _store_pull(res: PullResult, text: str, image: Any, *, force: bool) -> None:
     path = res.robot.image
     existed: list[bool] = []
 
-    def transform(old_text: str | None) -> str:
+    def seen(old_text: str | None) -> str:
         existed.append(old_text is not None)
-        if _keep_or_replace(res, old_text, image, force=force):
-            return text
-        assert old_text is not None
-        return old_text
+        result: str = transform(old_text)
+        return result
 
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        update_text(path, transform, force=force)
+        update_text(path, seen, force=force)
     except OSError as exc:
         res.state, res.error = INVALID, safe(str(ParamFileError(
             f"cannot create the directory: {exc.strerror or exc}", path=str(path.parent))))
@@ -393,6 +425,7 @@ def pull(fleet: Fleet, settings: Settings | None = None, *, force: bool = False,
          date: str = "", tool: str = "p2cfg fleet pull") -> FleetResult[PullResult]:
     """Back up every robot's CONFIG values to its image; never a partial or a wrong robot's."""
     from p2cfg.flash import pull_text
+    from p2cfg.flash.rop import is_rop
     from p2cfg.validation.runner import check_doc
     from p2cfg.yamlio import load_yaml
 
@@ -409,6 +442,9 @@ def pull(fleet: Fleet, settings: Settings | None = None, *, force: bool = False,
         res.state, res.problems = identity_state(robot, info)
         if res.state != OK:
             res.problems.append("not written: the image is for another robot")
+            return res
+        if is_rop(robot.image):
+            _store_rop_pull(res, dict(config.values), force=force)
             return res
         text, image = pull_text(info, config, date=date, tool=tool)
         res.fields, res.absent = len(image.values), image.absent
@@ -516,13 +552,47 @@ def _problems_of(path: str, problems: list[Any]) -> list[FileProblem]:
     return [FileProblem(path, p.line, p.column, p.message, p.dotted, p.severity) for p in problems]
 
 
+class _RopPositions:
+    """Where a ``.rop`` file sets a CONFIG field: ``position(("flash", NAME))``, as a YamlDoc says it."""
+
+    def __init__(self, rop: Any) -> None:
+        self.rop = rop
+
+    def position(self, path: tuple[str, ...]) -> tuple[int, int]:
+        from p2cfg.flash.keys import by_config
+
+        name = "Name" if tuple(path) == ("identity", "name") else path[-1] if path else ""
+        spec = by_config().get(name)
+        entry = self.rop.entry(spec.key) if spec is not None else None
+        return (entry.line, entry.column) if entry is not None else (1, 1)
+
+
+def _image_of_rop(rop: Any, where: str) -> tuple[Any, Any, list[FileProblem]]:
+    """A vendor ``.rop`` file as an image of the CONFIG values it sets (its other keys are FLASH only)."""
+    from p2cfg.flash import Image
+    from p2cfg.flash.convert import wanted_from_rop
+
+    problems = _problems_of(where, rop.problems)
+    if rop.errors:
+        return None, None, problems
+    values, _flash_only = wanted_from_rop(rop)
+    return Image(values, path=where), _RopPositions(rop), problems
+
+
 def load_image(path: Path) -> tuple[Any, Any, list[FileProblem]]:
-    """A FLASH image judged as ``p2cfg validate`` does: (Image or None, its document, problems)."""
+    """A FLASH image (or ``.rop`` file) judged as ``p2cfg validate`` does: (Image or None, its
+    document -- anything with ``position(path)`` -- and its problems)."""
+    from p2cfg.flash.rop import is_rop, read_rop
     from p2cfg.yamlio import read_yaml
 
     where = str(path)
     if not path.exists():
         return None, None, [FileProblem(where, 1, 1, "no such image; 'p2cfg fleet pull' writes it")]
+    if is_rop(path):
+        try:
+            return _image_of_rop(read_rop(path), where)
+        except P2cfgError as exc:
+            return None, None, [FileProblem(where, 1, 1, getattr(exc, "bare_message", str(exc)))]
     try:
         doc = read_yaml(path)
     except P2cfgError as exc:
