@@ -94,7 +94,9 @@ from .rename import (
     rename,
 )
 from .vendor import (
+    PARTIAL_CAVEAT,
     cf_tool,
+    vendor_step,
 )
 
 __all__ = [
@@ -130,7 +132,9 @@ __all__ = [
     "WORKING_NOTE",
     "Wanted",
     "atomic_write",
+    "PARTIAL_CAVEAT",
     "cf_tool",
+    "vendor_step",
     "check_robot_name",
     "default_image_name",
     "differences",
