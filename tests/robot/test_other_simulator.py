@@ -51,4 +51,4 @@ def test_push_to_amrisim_does_not_advise_sim_flash(served, tmp_path: Path) -> No
 def test_push_to_p2cfg_sim_over_tcp_advises_booting_from_an_image(served, tmp_path: Path) -> None:
     r = _push(served(name="Rover"), tmp_path)
     assert r.exit_code == 0, r.output
-    assert "boot it from an image that holds them (sim://MODEL?flash=FILE)" in r.stdout.replace("\n", " ")
+    assert "boot it from a file that holds them (sim://MODEL?flash=FILE)" in r.stdout.replace("\n", " ")
