@@ -146,12 +146,15 @@ class Report:
     image: str | None = None
     image_start: list[str] = field(default_factory=list)
     simulator: bool = False
+    #: how to apply a written ``.rop`` image with the vendor tool ("" for a YAML image)
+    image_vendor_step: str = ""
 
     def as_dict(self) -> dict[str, Any]:
         return {"robot": self.robot, "steps": [s.as_dict() for s in self.steps],
                 "flash_values": self.flash_values, "vendor_step": self.vendor_step,
                 "client_factors": self.client_factors, "factor_notes": self.factor_notes,
-                "image": self.image, "image_start": self.image_start, "simulator": self.simulator}
+                "image": self.image, "image_start": self.image_start, "simulator": self.simulator,
+                "image_vendor_step": self.image_vendor_step or None}
 
 
 # ---------------------------------------------------------------- formulas (pure)
@@ -613,17 +616,22 @@ def image_values(path: str) -> dict[str, int]:
     from p2cfg.fileio import check_writable
     from p2cfg.flash import read_image
 
-    if path.lower().endswith(".rop"):
-        raise ParamFileError("vendor .rop files are not read or written by calibrate yet; nothing "
-                             "was driven", path=path,
-                             hint="use a YAML image (p2cfg robot pull Rover.flash.yaml) and enter "
-                             "the new values in the vendor tool")
     if not os.path.lexists(path):
         raise ParamFileError("no such calibration image; nothing was driven", path=path,
                              hint="pull one first: p2cfg robot pull FILE")
     check_writable(path)  # a link, a non-regular or a read-only file: refused before driving
     image = read_image(path)
     return {k: v for k, v in image.values.items() if k in CAL_FIELDS and isinstance(v, int)}
+
+
+def rop_vendor_step(path: str, port: str | None) -> str:
+    """The vendor step for a ``.rop`` image (the one the ``.rop`` commands print); "" otherwise."""
+    from p2cfg.flash import vendor_step
+    from p2cfg.flash.rop import is_rop, read_valid
+
+    if not is_rop(path):
+        return ""
+    return vendor_step(path, port=port, have=len(read_valid(path).values))
 
 
 def client_factors(info: Any) -> dict[str, Any]:
@@ -704,6 +712,8 @@ def calibrate(url: str, steps: list[str], settings: Settings, *, ask: Ask, say: 
         report.simulator = sim
         report.flash_values = {k: n for r in report.steps for k, (_, n) in r.values.items()}
         report.vendor_step = cf_tool(info.identity.subclass, info.firmware, simulator=sim)
+        if report.flash_values and settings.image:
+            report.image_vendor_step = rop_vendor_step(settings.image, info.port)
         report.client_factors = client_factors(info)
         report.factor_notes = factor_notes(report.client_factors, report.steps)
         return report

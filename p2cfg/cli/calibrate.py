@@ -35,9 +35,9 @@ def _ask(prompt: str) -> str:
 @click.option("--max-turn-speed", type=int, default=40, show_default=True, metavar="DEG/S",
               help="Cap the rotational speed (RotVelMax) during turns.")
 @click.option("--image", "image", default=None, metavar="FILE", type=click.Path(dir_okay=False),
-              help="FLASH image (YAML; not yet a vendor .rop file) holding the values calibrated "
+              help="FLASH image (YAML, or a vendor .rop file) holding the values calibrated "
                    "so far: they are pushed before the first run, and each new value is written "
-                   "there (one-line diff).")
+                   "there (one-line diff; a .rop also gets the vendor step).")
 @click.option("--track", type=float, default=None, metavar="MM",
               help="Wheel track for the drift formula; default 2 / DiffConvFactor of the "
                    "robot's parameter file.")
@@ -78,6 +78,7 @@ def calibrate(steps: tuple[str, ...], allow_motion: bool, distance: int | None, 
     Examples:
       p2cfg --port /dev/ttyUSB0 calibrate drift --allow-motion --distance 3000
       p2cfg --port /dev/ttyUSB0 calibrate ticks --allow-motion --image Rover.flash.yaml
+      p2cfg --port /dev/ttyUSB0 calibrate gyro --allow-motion --image rover.rop
       p2cfg --port /dev/ttyUSB0 calibrate revcount --allow-motion --turns 2 --runs 3
       p2cfg --port /dev/ttyUSB0 calibrate check --allow-motion --turns 1
       echo 2043 | p2cfg --port /dev/ttyUSB0 calibrate ticks --allow-motion -o json
@@ -140,6 +141,8 @@ def _render(report: Any) -> None:
             click.echo(f"to make them permanent: enter them in FLASH with {safe(report.vendor_step)}")
         click.echo("until then they are working values: a reset (and on most firmware a "
                    "disconnect) brings back the FLASH values")
+    if report.image_vendor_step:
+        click.echo(report.image_vendor_step)
     if report.client_factors:
         factors = ", ".join(f"{k} {v:g}" for k, v in report.client_factors.items())
         click.echo(f"client side (parameter file): {factors}")

@@ -210,9 +210,62 @@ def test_a_read_only_image_is_refused_before_anything_moves(tmp_path: Path) -> N
     with pytest.raises(P2cfgError, match="no such calibration image"):
         bench.run(["ticks"], image=str(tmp_path / "missing.yaml"))
     rop = tmp_path / "Rover.rop"
-    rop.write_text("[General]\nTicksMM=128\n")
-    with pytest.raises(P2cfgError, match=r"\.rop files are not read or written by calibrate yet"):
+    rop.write_text("[General]\nTicksMM=128\n")  # not the vendor's layout: refused, nothing moves
+    with pytest.raises(P2cfgError, match="Rover.rop"):
         bench.run(["ticks"], image=str(rop))
+    assert len(bench.robot.received) == before
+
+
+ROP_DATA = Path(__file__).parent.parent / "data" / "rop"
+
+
+def _rop_image(tmp_path: Path) -> tuple[Path, bytes]:
+    golden = (ROP_DATA / "p3at-tuned.rop").read_bytes()
+    path = tmp_path / "rover.rop"
+    path.write_bytes(golden)
+    return path, golden
+
+
+def test_a_rop_image_is_pushed_first_and_only_the_value_bytes_change(tmp_path: Path) -> None:
+    image, golden = _rop_image(tmp_path)
+    url = f"sim://p3atiw-sh?{VIRTUAL}&wheel_scale=1.02"
+    result = CliRunner().invoke(cli, ["--port", url, "calibrate", "ticks", "--allow-motion",
+                                      "--distance", "2000", "--image", str(image)], input="2040\n")
+    assert result.exit_code == 0, result.output
+    lines = result.stdout.splitlines()
+    assert lines[:5] == [
+        f"pushed first from {image}: TicksMM 128 -> 164, RevCount 16570 -> 29500, GyroCW 0 -> 940, "
+        "GyroCCW 0 -> 950",
+        "ticks: run 1: reported 2000.0, lateral 0.0 mm, measured 2040",
+        "ticks: TicksMM 164 -> 161 (working value, verified; TicksMM x reported / measured distance)",
+        f"  {image}: Ticks/mm 164 -> 161",
+        "new FLASH values: TicksMM 161",
+    ]
+    assert f"  ARCOScf -rp PORT    then, in its menu:  r {image}  and  save" in lines
+    assert f"  or in batch mode:  ARCOScf -rp PORT -r {image} -b" in lines
+    after = image.read_bytes()
+    old_line = b"Ticks/mm 164             ; range [0, 200],  Ticks/mm (max 200)\n"
+    assert after == golden.replace(old_line, old_line.replace(b"164", b"161"))
+
+
+def test_a_rop_image_json(tmp_path: Path) -> None:
+    image, golden = _rop_image(tmp_path)
+    url = f"sim://p3atiw-sh?{VIRTUAL}&flash={ROP_DATA / 'p3at-tuned.rop'}"  # its gyro on
+    result = CliRunner().invoke(cli, ["--port", url, "calibrate", "gyro", "--allow-motion",
+                                      "--image", str(image), "-o", "json"], input="372\n352\n")
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["ok"] and data["image"] == str(image)
+    assert data["flash_values"] == {"GyroCCW": 919, "GyroCW": 961}
+    assert data["steps"][0]["image_diff"] == [f"{image}: GyroCCW 950 -> 919",
+                                              f"{image}: gyroCW 940 -> 961"]
+    assert f"ARCOScf -rp PORT -r {image} -b" in data["image_vendor_step"]
+    expected = golden.replace(b"gyroCW 940 ", b"gyroCW 961 ").replace(b"GyroCCW 950 ", b"GyroCCW 919 ")
+    assert image.read_bytes() == expected
+    plain = CliRunner().invoke(cli, ["--port", url, "calibrate", "check", "--allow-motion",
+                                     "--image", str(image), "-o", "json"])
+    assert plain.exit_code == 0 and json.loads(plain.stdout)["image_vendor_step"] is None
+    assert image.read_bytes() == expected  # nothing calibrated: the file is left alone
 
 
 # ---------------------------------------------------------------- the CLI
