@@ -354,19 +354,20 @@ def connect(
     allow_motion: bool = False,
     *,
     trace: TraceFn | None = None,
+    log: TraceFn | None = None,
 ) -> Robot:
     """Open ``url`` (any port URL the CLI's ``--port`` takes) and do the handshake.
 
     ``baud``: the rate, several rates to try in order, or ``None`` to scan
     9600, 38400, 19200, 57600, 115200 on serial lines (a TCP port has none).
     ``timeout`` bounds the handshake.  ``trace`` gets one line per packet both
-    ways.  Raises :class:`~p2cfg.errors.PortOpenError` or
+    ways; ``log`` gets notes such as a refused TCP connection being retried.  Raises :class:`~p2cfg.errors.PortOpenError` or
     :class:`~p2cfg.errors.HandshakeError` (both :class:`~p2cfg.errors.LinkError`,
     exit code 3 on the CLI); the port is closed again when it does.
     """
     from p2cfg.link import Link
 
-    link = Link(url, baud_rates=_baud_rates(baud), timeout=timeout, trace=trace)
+    link = Link(url, baud_rates=_baud_rates(baud), timeout=timeout, trace=trace, log=log)
     try:
         info = link.connect()
     except BaseException:

@@ -4,7 +4,14 @@ from __future__ import annotations
 
 import click
 
-from p2cfg.cli._context import echo_json, get_app, handle_errors, outcome, output_option
+from p2cfg.cli._context import (
+    echo_json,
+    error_document,
+    get_app,
+    handle_errors,
+    outcome,
+    output_option,
+)
 
 
 @click.group()
@@ -35,6 +42,7 @@ def _run(convert, files: tuple[str, ...], to: str, output: str, suffix: str, **k
 
 def _render_json(batch) -> None:
     from p2cfg.params.aria import Converted
+    from p2cfg.text import safe
 
     files = []
     for source, item in batch.items:
@@ -49,7 +57,8 @@ def _render_json(batch) -> None:
                 }
             )
         else:
-            files.append({"source": source, "error": str(item)})
+            files.append({"source": source, "error": error_document(
+                item.code, safe(str(item)), item.exit_code, safe(item.hint))["error"]})
     failed = batch.failed
     last = failed[-1][1] if failed else None
     echo_json({"files": files, "failed": len(failed), "summary": batch.summary(),

@@ -36,7 +36,7 @@ def identify(output: str) -> None:
 
     app = get_app()
     with connect(app.port_url, timeout=app.timeout, baud=app.baud_rates(),
-                 trace=app.trace_writer()) as robot:
+                 trace=app.trace_writer(), log=app.debug) as robot:
         ident, hs = robot.identity, robot.handshake
     if output == "json":
         echo_json(identity_dict(ident, hs))

@@ -62,7 +62,7 @@ def lookup(
     app = get_app()
     if not subclass:
         with connect(app.port_url, timeout=app.timeout, baud=app.baud_rates(),
-                     trace=app.trace_writer()) as live:
+                     trace=app.trace_writer(), log=app.debug) as live:
             ident = live.identity
         subclass = ident.subclass
         robot_class = robot_class or ident.robot_class

@@ -19,8 +19,7 @@ def robot_session(app: AppContext) -> Iterator[tuple[Any, Any, Any]]:
     from p2cfg.flash import read_config
     from p2cfg.link import Link
 
-    with Link(app.port_url, baud_rates=app.baud_rates(), timeout=app.timeout,
-              trace=app.trace_writer()) as link:
+    with Link(app.port_url, **app.link_options()) as link:
         info = link.connect()
         config = info.config
         if config is None:
@@ -67,7 +66,8 @@ def robot() -> None:
     documented client commands.  Working values last until the controller is
     reset (whether they survive a disconnect is not documented); FLASH itself
     is written only by the vendor's configuration tool (ARCOScf for ARCOS,
-    uARCScf for uARCS; AROScf or p2oscf for older firmware).  p2cfg prints
+    uARCScf for uARCS; AROScf for AROS; no public source confirms the name
+    of the P2OS-era tool).  p2cfg prints
     the values to enter there.
 
     \b
@@ -454,10 +454,15 @@ def _flash_hint(app: AppContext, info: Any, wanted: Any, report: Any, tool: str)
     if not cf and not wanted.flash_only:
         return
     sim, _why = info.simulator
-    if sim:
+    if sim and info.p2cfg_simulator:
         click.echo(textwrap.fill(
             "This is a simulator: to make these its FLASH values, boot it from a file "
             "that holds them (sim://MODEL?flash=FILE). The values:", width=100))
+    elif sim:
+        click.echo(textwrap.fill(
+            "This is a simulator, not p2cfg's: it has no FLASH that p2cfg or a vendor cf "
+            "tool writes; to keep these values, change its robot's defaults the way its "
+            "own documentation says. The values:", width=100))
     elif wanted.kind == "rop":
         click.echo(vendor_step(wanted.path, port=info.port, have=wanted.rop_keys))
         return
@@ -485,7 +490,9 @@ def _push_text(app: AppContext, info: Any, wanted: Any, report: Any, tool: str, 
     for s in shown:
         click.echo(_push_line(s))
     counts = report.counts()
-    click.echo(", ".join(f"{counts[k]} {k}" for k in STATUS_ORDER if k in counts) + ".")
+    summary = ", ".join(f"{counts[k]} {k}" for k in STATUS_ORDER if k in counts)
+    click.echo(summary + "." if summary else
+               "nothing to push: the file sets none of the CONFIG values this robot reports.")
     if report.error:
         sent = ", ".join(report.sent) or "nothing"
         click.echo(f"link lost: sent {sent}; none of the sent values could be verified.")
@@ -544,7 +551,8 @@ def push(file: str, dry_run: bool, force: bool, output: str) -> None:
     wanted = read_wanted(file)
     info, report = _run_push(app, wanted, dry_run=dry_run, force=force)
     sim, _why = info.simulator
-    tool = cf_tool(info.identity.subclass, info.firmware, simulator=sim)
+    own_sim = sim and info.p2cfg_simulator
+    tool = cf_tool(info.identity.subclass, info.firmware, simulator=sim, p2cfg_sim=own_sim)
     bad = [s.name for s in report.steps if s.status not in ("changed", "unchanged", "would-send")]
     why = report.error or f"not verified: {', '.join(bad)}"
     if output == "json":
