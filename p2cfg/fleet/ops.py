@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import threading
 from collections.abc import Iterator
+from concurrent.futures import Future
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -530,22 +531,31 @@ def _push_session(res: PushResult, link: Any, live: dict[str, Any], wanted: Any,
 
 
 class _FileCache:
-    """Validation results of parameter files, shared by the robots of one audit."""
+    """Validation results of parameter files, shared by the robots of one audit.
+
+    Each file is checked once: the first robot to ask checks it while the others
+    wait for that result (the robots of a fleet mostly share one type file, and
+    sixteen threads checking it at once would each parse it).
+    """
 
     def __init__(self) -> None:
         self.lock = threading.Lock()
-        self.results: dict[str, Any] = {}
+        self.results: dict[str, Future[Any]] = {}
 
     def check(self, path: str) -> Any:
         from p2cfg.validation.runner import check_file
 
         with self.lock:
             found = self.results.get(path)
-        if found is None:
-            found = check_file(path)
-            with self.lock:
-                self.results[path] = found
-        return found
+            first = found is None
+            if found is None:
+                found = self.results[path] = Future()
+        if first:
+            try:
+                found.set_result(check_file(path))
+            except BaseException as exc:
+                found.set_exception(exc)
+        return found.result()
 
 
 def _problems_of(path: str, problems: list[Any]) -> list[FileProblem]:

@@ -11,11 +11,11 @@ build on it without importing each other.
 
 from __future__ import annotations
 
-import functools
 import os
 from pathlib import Path
 from typing import Any
 
+from p2cfg.memo import once
 from p2cfg.params.model import KIND_TYPE, load_catalog, load_schema
 
 #: every subtype ARIA has built-in defaults for -> stem of the shipped type file
@@ -152,7 +152,7 @@ def _copy(value: Any) -> Any:
     return value
 
 
-@functools.lru_cache(maxsize=64)
+@once(maxsize=64)
 def _load_type_file(path: str, mtime_ns: int, size: int) -> dict[str, Any]:
     from p2cfg.params.io import load_param_file
 

@@ -13,11 +13,11 @@ from __future__ import annotations
 
 import json
 import re
-from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
 from p2cfg.errors import SchemaError
+from p2cfg.memo import once
 from p2cfg.validation import fast
 
 KIND_RE = re.compile(r"[a-z][a-z0-9-]{0,63}\Z")
@@ -230,7 +230,7 @@ def schemas_dir() -> Path:
     return _sd()
 
 
-@lru_cache(maxsize=32)
+@once(maxsize=32)
 def _schema_for_path(path: str, check: bool) -> Schema:
     return Schema(Path(path), check_metaschema=check)
 
