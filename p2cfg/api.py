@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -154,6 +154,10 @@ class PullResult:
     absent: tuple[str, ...]
     #: what does not validate in the robot's values (the image is written anyway)
     problems: tuple[str, ...]
+    #: for a ``.rop``: where each written key came from (``"robot"`` or ``"base"``)
+    sources: dict[str, str] = field(default_factory=dict)
+    #: for a ``.rop``: how to apply it with the vendor tool (empty for a YAML image)
+    vendor_step: str = ""
 
     @property
     def ok(self) -> bool:
@@ -245,15 +249,30 @@ class Robot:
                           dry_run=dry_run)
         return _push_result(report)
 
-    def pull(self, path: PathLike | None = None, *, force: bool = False) -> PullResult:
+    def pull(self, path: PathLike | None = None, *, base: PathLike | None = None,
+             force: bool = False) -> PullResult:
         """Save the robot's CONFIG values and identity to a FLASH image, as ``p2cfg robot pull``.
 
         ``path`` defaults to ``<name>.flash.yaml`` in the current directory (the name
-        made safe for a file name).  The write is atomic (p2cfg's shared writer) and
-        refuses to replace an existing file unless ``force``, and a directory or other
-        non-regular file at ``path`` always (:class:`~p2cfg.errors.ParamFileError`).
-        Values that do not validate are reported in ``problems``, not raised.
+        made safe for a file name).  A ``path`` ending in ``.rop`` writes the vendor
+        tool's file instead, as ``p2cfg robot pull FILE.rop [--base BASE.rop]`` does: the
+        keys CONFIG carries from the robot, the others from ``base`` (a backup ``.rop``,
+        refused before anything is read if it does not validate) and, without it, left
+        out (listed in ``absent``; no value is ever invented); ``vendor_step`` says how to
+        apply it.  The write is atomic (p2cfg's shared writer) and refuses to replace an
+        existing file unless ``force``, and a directory or other non-regular file at
+        ``path`` always (:class:`~p2cfg.errors.ParamFileError`).  Values that do not
+        validate are reported in ``problems``, not raised.
         """
+        from p2cfg.flash.rop import is_rop
+
+        if path is not None and is_rop(path):
+            return self._pull_rop(os.fspath(path), base, force)
+        if base is not None:
+            raise SettingError("base= goes with a .rop path (robot.pull('FILE.rop', base='BASE.rop'))")
+        return self._pull_image(path, force)
+
+    def _pull_image(self, path: PathLike | None, force: bool) -> PullResult:
         import datetime
 
         from p2cfg import __version__
@@ -272,6 +291,19 @@ class Robot:
         problems = image_problems(_parse_text(text))
         write_new(target, text, force=force)
         return PullResult(target, len(image.values), tuple(image.absent), tuple(problems))
+
+    def _pull_rop(self, target: str, base: PathLike | None, force: bool) -> PullResult:
+        from p2cfg.flash import vendor_step, write_new
+        from p2cfg.flash.convert import rop_from_config
+        from p2cfg.flash.rop import read_valid
+
+        base_rop = read_valid(base) if base is not None else None
+        config = self._read_config()
+        pull = rop_from_config(dict(config.values), base=base_rop)
+        write_new(target, pull.text, force=force)
+        step = vendor_step(target, port=self.identity.port, have=len(pull.sources))
+        return PullResult(target, len(pull.sources), tuple(pull.missing), (),
+                          dict(pull.sources), step)
 
     def command(self, name: str | int, payload: CommandPayload = None, *,
                 raw: bool = False) -> Sent:

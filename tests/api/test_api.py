@@ -240,3 +240,23 @@ def test_pull_writes_an_image_and_never_replaces_one_unasked(tmp_path: Path) -> 
         with pytest.raises(p2cfg.P2cfgError):
             robot.pull(tmp_path / "dir.flash.yaml", force=True)
     assert p2cfg.validate(target).ok
+
+
+def test_pull_to_a_rop_writes_the_vendor_file_never_yaml(tmp_path: Path) -> None:
+    from p2cfg.flash.rop import parse
+
+    target = tmp_path / "Rover.rop"
+    base = Path(__file__).resolve().parents[1] / "data" / "rop" / "p3at-factory.rop"
+    with p2cfg.connect(SIM) as robot:
+        partial = robot.pull(target)
+        assert set(partial.sources.values()) == {"robot"}
+        assert partial.absent and "FreeSpace" in partial.absent
+        assert "ARCOScf" in partial.vendor_step
+        assert parse(target.read_text()).values["Name"] == "Rover"
+        full = robot.pull(target, base=base, force=True)
+    rop = parse(target.read_text())
+    assert full.absent == () and full.fields == len(rop.entries) == 109
+    assert full.sources["Name"] == "robot" and full.sources["FreeSpace"] == "base"
+    assert p2cfg.validate(target).ok
+    with p2cfg.connect(SIM) as robot, pytest.raises(p2cfg.SettingError, match="base= goes with"):
+        robot.pull(tmp_path / "x.flash.yaml", base=base)
