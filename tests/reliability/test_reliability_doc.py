@@ -46,7 +46,8 @@ def test_concurrency_section_is_measured() -> None:
     doc = reliability.DOC.read_text()
     assert "## Concurrency and permissions" in reliability.split(doc)
     measured = doc.split(reliability.MARKER, 1)[1]
-    line = next(x for x in measured.splitlines() if x.startswith("Concurrency ("))
+    # a whole --write dates the section once, --keep-matrix dates its own line
+    line = next(x for x in measured.splitlines() if x.startswith(("Concurrency:", "Concurrency (")))
     from tests.fileio import concurrency
 
     runs = concurrency.BENCH_ROUNDS * concurrency.WRITERS
