@@ -54,6 +54,8 @@ TraceFn = Callable[[str], None]
 PULSE_INTERVAL = 0.5
 #: the port's read timeout: how long one silent read waits before the deadline is checked
 READ_SLICE = 0.02
+#: the most one read takes from a ``socket://`` port once a byte has arrived
+READ_CHUNK = 4096
 #: a refused TCP connection is retried for up to this long (or --timeout, if shorter):
 #: AMRISim, MobileSim and some serial-to-TCP bridges stop listening for ~80 ms between clients
 REFUSED_RETRY_SECONDS = 1.0
@@ -221,6 +223,8 @@ class Link:
         self.clock = clock
         self.config_on_connect = request_config
         self.serial_like = has_baud(url)
+        #: pyserial's socket handler reports at most 1 byte waiting, whatever has arrived
+        self._socket_port = scheme_of(url) == "socket"
         if not self.serial_like:
             self.bauds: tuple[int, ...] = ()
         elif baud_rates:
@@ -409,9 +413,7 @@ class Link:
             while True:
                 data = port.read(1)
                 if data:
-                    waiting = port.in_waiting
-                    if waiting:
-                        data += port.read(waiting)
+                    data += self._drain(port)
                     break
                 if self.clock() >= until:
                     break
@@ -419,6 +421,24 @@ class Link:
             raise ConnectionLost(f"the link to {self.url} failed while reading: {exc}") from exc
         self.bytes_in += len(data)
         return bytes(data)
+
+    def _drain(self, port: Any) -> bytes:
+        """What has arrived after a first byte, without waiting for more.
+
+        ``in_waiting`` is exact for serial devices, ``rfc2217://`` and ``sim://``,
+        but pyserial's ``socket://`` handler answers 1 for any readable socket,
+        so there a whole frame took a read per byte pair.  A socket port reads
+        what is there with a zero timeout instead (setting a socket port's
+        timeout reconfigures nothing).
+        """
+        if self._socket_port:
+            port.timeout = 0
+            try:
+                return port.read(READ_CHUNK)
+            finally:
+                port.timeout = READ_SLICE
+        waiting = port.in_waiting
+        return port.read(waiting) if waiting else b""
 
     def _events(self, data: bytes) -> list[Event]:
         self.conn.receive_data(data)

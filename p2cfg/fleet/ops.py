@@ -669,8 +669,13 @@ def _ident_for_params(res: AuditResult, image: Any) -> tuple[str | None, str | N
 
 
 def _audit_params(res: AuditResult, image: Any, doc: Any, cache: _FileCache) -> None:
-    """The robot's parameter files, found as ARIA would, each valid; the name file agrees."""
-    from p2cfg.params.lookup import lookup
+    """The robot's parameter files, found as ARIA would, each valid; the name file agrees.
+
+    The files are found from the directory listing and each is judged once per
+    run as ``p2cfg validate`` judges it; only ARIA ``.p`` files are read as ARIA
+    reads them, since validate does not check those.
+    """
+    from p2cfg.params.lookup import locate, lookup
     from p2cfg.resources import params_dir
     from p2cfg.text import safe
 
@@ -684,7 +689,10 @@ def _audit_params(res: AuditResult, image: Any, doc: Any, cache: _FileCache) -> 
                             "files were not checked")
         return
     try:
-        found = lookup(robot_class, subclass, res.robot.name, pdir)
+        found = locate(robot_class, subclass, res.robot.name, pdir)
+        if any(e.exists and e.format == "aria" for e in found.files):
+            # validate does not check ARIA's .p files; reading them as ARIA would does
+            lookup(robot_class, subclass, res.robot.name, pdir)
     except P2cfgError as exc:
         res.files.append(FileProblem(str(pdir), 1, 1, str(exc)))
         return

@@ -11,6 +11,7 @@ import os
 from typing import Any
 
 from p2cfg.errors import ParamFileError
+from p2cfg.memo import once
 
 #: files larger than this are refused before they are parsed
 MAX_FILE_BYTES = 4 * 1024 * 1024
@@ -86,6 +87,36 @@ def load_param_file(path: str | os.PathLike[str]) -> dict[str, Any]:
         line = text[: text.index("\x00")].count("\n") + 1
         raise ParamFileError("binary data (NUL byte), not a YAML file", path=p, line=line)
     return parse_param_text(text, p)
+
+
+def load_param_file_shared(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """:func:`load_param_file`, parsed once per version of the file in this process.
+
+    A fleet audit looks up the same type file for every robot, and a directory
+    import reads the same few type files again and again.  A version is the
+    file's inode, mtime and size (p2cfg's writers replace a file by rename, so
+    each write is a new inode).  Each caller gets its own copy.
+    """
+    p = str(path)
+    try:
+        st = os.stat(p)
+    except OSError:
+        return load_param_file(p)  # says why it cannot
+    return copy_params(_load_version(p, st.st_ino, st.st_mtime_ns, st.st_size))
+
+
+@once(maxsize=64)
+def _load_version(path: str, ino: int, mtime_ns: int, size: int) -> dict[str, Any]:
+    return load_param_file(path)
+
+
+def copy_params(value: Any) -> Any:
+    """A copy of a parameter set (dicts and lists copied; the scalars are immutable)."""
+    if isinstance(value, dict):
+        return {k: copy_params(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [copy_params(v) for v in value]
+    return value
 
 
 def atomic_write(path: str | os.PathLike[str], data: bytes) -> None:

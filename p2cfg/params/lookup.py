@@ -140,10 +140,9 @@ def _read(
 ) -> tuple[dict[str, Any], list[str], list[int]]:
     """A file's parameter set, its warnings and (for .p) keys above the first section."""
     if fmt == "yaml":
-        from p2cfg.params.io import load_param_file
+        from p2cfg.params.io import load_param_file_shared
 
-        data = load_param_file(path)
-        return data, [], []
+        return load_param_file_shared(path), [], []
     from p2cfg.params.aria import read_p
 
     res = read_p(path, name=name, defaults_dir=defaults_dir)
@@ -179,19 +178,27 @@ def _scan(directory: Path) -> _Listing:
     return _Listing(directory, set(entries), lower)
 
 
-def lookup(
+@dataclass
+class Located:
+    """The files ARIA would load for a robot, before any is read (see :func:`locate`)."""
+
+    robot: RobotId
+    params_dir: Path
+    #: the subtype lower-cased and cut as ARIA does, and the file stem it looks for
+    subtype: str
+    file_stem: str
+    files: list[FileEntry]
+    warnings: list[str]
+
+
+def locate(
     robot_class: str | None,
     subclass: str,
     name: str | None = None,
     params_dir: str | os.PathLike[str] | None = None,
-    *,
-    defaults_dir: str | os.PathLike[str] | None = None,
-) -> LookupResult:
-    """Resolve the files and effective parameters for a robot (see the module docstring).
-
-    ``params_dir``: explicit directory, else ``$P2CFG_PARAMS``, else the shipped one.
-    ``defaults_dir``: where the built-in defaults (type files) are read from; the
-    shipped params directory unless given (tests).
+) -> Located:
+    """Which files ARIA would load for a robot, and what it finds odd about them, read from
+    the directory listing alone (no file is opened).  Raises LookupFailed as :func:`lookup`.
     """
     from p2cfg.params.names import check_name
     from p2cfg.resources import params_dir as resolve_dir
@@ -211,17 +218,36 @@ def lookup(
         entry = _name_entry(listing, name, stem, warnings)
         if entry is not None:
             files.append(entry)
-    defaults, defaults_src = _defaults(sub, stem, defaults_dir, warnings)
-    effective = _apply_files(defaults, files, name, warnings, defaults_dir)
+    return Located(RobotId(robot_class, subclass, name), pdir, sub, stem, files, warnings)
+
+
+def lookup(
+    robot_class: str | None,
+    subclass: str,
+    name: str | None = None,
+    params_dir: str | os.PathLike[str] | None = None,
+    *,
+    defaults_dir: str | os.PathLike[str] | None = None,
+) -> LookupResult:
+    """Resolve the files and effective parameters for a robot (see the module docstring).
+
+    ``params_dir``: explicit directory, else ``$P2CFG_PARAMS``, else the shipped one.
+    ``defaults_dir``: where the built-in defaults (type files) are read from; the
+    shipped params directory unless given (tests).
+    """
+    found = locate(robot_class, subclass, name, params_dir)
+    warnings = found.warnings
+    defaults, defaults_src = _defaults(found.subtype, found.file_stem, defaults_dir, warnings)
+    effective = _apply_files(defaults, found.files, name, warnings, defaults_dir)
     _class_warning(robot_class, effective, warnings)
     effective["kind"] = KIND_TYPE
     return LookupResult(
-        robot=RobotId(robot_class, subclass, name),
-        params_dir=str(pdir),
-        file_stem=stem,
-        known_subclass=sub in BUILTIN_SUBTYPES,
+        robot=found.robot,
+        params_dir=str(found.params_dir),
+        file_stem=found.file_stem,
+        known_subclass=found.subtype in BUILTIN_SUBTYPES,
         defaults=defaults_src,
-        files=files,
+        files=found.files,
         warnings=warnings,
         effective=effective,
     )

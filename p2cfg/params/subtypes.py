@@ -15,7 +15,6 @@ import os
 from pathlib import Path
 from typing import Any
 
-from p2cfg.memo import once
 from p2cfg.params.model import KIND_TYPE, load_catalog, load_schema
 
 #: every subtype ARIA has built-in defaults for -> stem of the shipped type file
@@ -125,7 +124,7 @@ def builtin_defaults(
     subclass gives :func:`generic_defaults` and ``"generic"``.  A shipped file
     that cannot be read raises :class:`p2cfg.errors.ParamFileError`.
     """
-    from p2cfg.params.io import load_param_file
+    from p2cfg.params.io import load_param_file_shared
     from p2cfg.params.names import safe_join
     from p2cfg.resources import default_params_dir
 
@@ -134,26 +133,6 @@ def builtin_defaults(
         return generic_defaults(), "generic"
     ddir = Path(defaults_dir) if defaults_dir is not None else default_params_dir()
     path = safe_join(ddir, f"{dstem}.yaml")
-    try:
-        st = os.stat(path)
-    except OSError:
-        return load_param_file(path), str(ddir / f"{dstem}.yaml")  # says why it cannot
-    # a directory import reads the same few type files again and again
-    data = _load_type_file(str(path), st.st_mtime_ns, st.st_size)
-    return _copy(data), str(ddir / f"{dstem}.yaml")
+    return load_param_file_shared(path), str(ddir / f"{dstem}.yaml")
 
 
-def _copy(value: Any) -> Any:
-    """A copy of a parameter set (dicts and lists copied; the scalars are immutable)."""
-    if isinstance(value, dict):
-        return {k: _copy(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_copy(v) for v in value]
-    return value
-
-
-@once(maxsize=64)
-def _load_type_file(path: str, mtime_ns: int, size: int) -> dict[str, Any]:
-    from p2cfg.params.io import load_param_file
-
-    return load_param_file(path)

@@ -115,9 +115,10 @@ def test_next_free_serves_on_the_next_port(busy: socket.socket) -> None:
 
 
 def _refused(address: tuple[str, int]) -> bool:
+    """Nothing listens: refused, or reset (the listener closed with this probe in its backlog)."""
     try:
         socket.create_connection(address, timeout=1).close()
-    except ConnectionRefusedError:
+    except (ConnectionRefusedError, ConnectionResetError):
         return True
     return False
 
