@@ -3,6 +3,8 @@
 * :func:`write_text` replaces (or creates) a file atomically: a temporary file
   in the same directory is written, fsynced and renamed over the target, and
   the directory is fsynced, so readers see the old file or the new one, whole.
+* :func:`locked_all` holds the locks of several directories, in one order for
+  every run, for a change that writes in more than one.
 * :func:`update_text` is the read-modify-write: under the lock it re-reads the
   file's latest content, calls ``transform`` on it and writes the result before
   letting go, so concurrent updaters serialize and none of their changes is lost.
@@ -270,6 +272,33 @@ def locked(path: str | os.PathLike[str], *, timeout: float | None = None) -> Ite
                 entry[2] = None
     finally:
         entry[0].release()
+
+
+@contextlib.contextmanager
+def locked_all(*paths: str | os.PathLike[str], timeout: float | None = None) -> Iterator[None]:
+    """Hold the write locks of several paths, taken in one fixed order.
+
+    A run that writes in two directories (``p2cfg name`` writes the image and
+    the params directory's name file) takes both locks before it starts: taken
+    one inside the other, two runs that met the directories in opposite orders
+    would each hold one lock and wait for the other until :data:`LOCK_TIMEOUT`.
+    The order is by directory identity (device, inode), the same for every run;
+    paths in one directory take its lock once.  The writes inside re-enter the
+    locks already held.
+    """
+    keyed: dict[tuple[int, int], Path] = {}
+    for path in paths:
+        target = Path(path)
+        directory = target.parent if str(target.parent) else Path(".")
+        try:
+            st = os.stat(directory)
+        except OSError:
+            continue  # the write itself reports a missing or unreadable directory
+        keyed.setdefault((st.st_dev, st.st_ino), target)
+    with contextlib.ExitStack() as stack:
+        for key in sorted(keyed):
+            stack.enter_context(locked(keyed[key], timeout=timeout))
+        yield
 
 
 def _os_lock(directory: Path, target: Path, deadline: float, wait: float) -> int | Path:

@@ -146,7 +146,7 @@ def rename(image_path: str | os.PathLike[str], new: str, params_dir: str | os.Pa
     changed and written under its write lock (:func:`p2cfg.fileio.update_text`);
     ``force`` replaces an existing override file for ``new`` and a read-only image.
     """
-    from p2cfg.fileio import check_writable, update_text
+    from p2cfg.fileio import check_writable, locked_all, update_text
 
     from .rop import apply, is_rop, parse_valid
 
@@ -169,7 +169,9 @@ def rename(image_path: str | os.PathLike[str], new: str, params_dir: str | os.Pa
         return _renamed_image_text(image, new)
 
     try:
-        update_text(image_path, transform, force=force)
+        # both directories' locks first, in the one fixed order (see locked_all)
+        with locked_all(image_path, pdir / f"{_params_stem(new)}.yaml"):
+            update_text(image_path, transform, force=force)
     except ParamFileError:
         if results and results[-1].params_action in ("created", "renamed"):
             with contextlib.suppress(OSError):

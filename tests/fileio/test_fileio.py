@@ -253,3 +253,78 @@ def test_name_refuses_a_read_only_image(tmp_path: Path) -> None:
     assert code == 2 and "is read-only" in err, err
     assert image.read_text() == text
     assert list(pdir.iterdir()) == []  # no override file created for a rename that did not happen
+
+
+def test_locked_all_takes_each_directory_once_in_one_order(tmp_path):
+    from p2cfg.fileio import _held, locked_all
+
+    a, b = tmp_path / "a", tmp_path / "b"
+    a.mkdir()
+    b.mkdir()
+    with locked_all(b / "x", a / "y", b / "z"):
+        held = [k for k, entry in _held.items() if entry[1]]
+        assert sorted(held) == sorted({(os.stat(d).st_dev, os.stat(d).st_ino) for d in (a, b)})
+        assert all(_held[k][1] == 1 for k in held)
+        write_text(b / "x", "inside\n")  # a write inside re-enters the lock it holds
+    assert (b / "x").read_text() == "inside\n"
+    assert not any(entry[1] for entry in _held.values())
+
+
+def test_two_renames_across_two_directories_in_opposite_orders_both_finish(tmp_path, monkeypatch):
+    """Run 1: image in A, name files in B.  Run 2: image in B, name files in A.  Each waits,
+    holding its image's lock, until the other holds its own: taken one inside the other the
+    two locks deadlocked until LOCK_TIMEOUT and one run failed as busy."""
+    import importlib
+    import shutil
+    import threading
+
+    import p2cfg.fileio as fileio
+
+    rename_mod = importlib.import_module("p2cfg.flash.rename")
+    from p2cfg.flash import read_image
+
+    monkeypatch.setattr(fileio, "LOCK_TIMEOUT", 3.0)
+    a, b = tmp_path / "a", tmp_path / "b"
+    a.mkdir()
+    b.mkdir()
+    from click.testing import CliRunner
+
+    from p2cfg.cli import cli
+
+    source = tmp_path / "Rover.flash.yaml"
+    r = CliRunner().invoke(cli, ["--port", "sim://p3dx-sh?name=Rover&pace=0", "robot", "pull",
+                                 str(source)])
+    assert r.exit_code == 0, r.output
+    shutil.copy(source, a / "one.flash.yaml")
+    shutil.copy(source, b / "two.flash.yaml")
+    meet = threading.Barrier(2, timeout=0.5)
+    real = rename_mod._rename_override
+
+    def slow_override(*args, **kwargs):
+        try:
+            meet.wait()  # both runs inside their image's lock at once, if the locks allow it
+        except threading.BrokenBarrierError:
+            pass
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(rename_mod, "_rename_override", slow_override)
+    errors: list[BaseException] = []
+
+    def run(image, new, pdir):
+        try:
+            rename_mod.rename(image, new, pdir)
+        except BaseException as exc:  # noqa: BLE001 - reported below
+            errors.append(exc)
+
+    threads = [threading.Thread(target=run, args=(a / "one.flash.yaml", "One", b)),
+               threading.Thread(target=run, args=(b / "two.flash.yaml", "Two", a))]
+    start = time.monotonic()
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(timeout=20)
+    assert not errors, errors
+    assert time.monotonic() - start < 3.0
+    assert read_image(a / "one.flash.yaml").values["Name"] == "One"
+    assert read_image(b / "two.flash.yaml").values["Name"] == "Two"
+    assert (b / "One.yaml").is_file() and (a / "Two.yaml").is_file()
