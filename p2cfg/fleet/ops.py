@@ -696,6 +696,12 @@ def _audit_params(res: AuditResult, image: Any, doc: Any, cache: _FileCache) -> 
     except P2cfgError as exc:
         res.files.append(FileProblem(str(pdir), 1, 1, str(exc)))
         return
+    # what ARIA would do differently (a type file found only by case, a .yaml and a .p
+    # for one robot, ...): the files p2cfg shows are then not the ones ARIA loads
+    # (a warning that starts with a file's name is about that file)
+    named = {Path(e.path).name: e.path for e in found.files if e.exists}
+    res.files += [FileProblem(named.get(w.split(":", 1)[0], str(pdir)), 1, 1, w, severity="warning")
+                  for w in found.warnings]
     where, name_pos = str(pdir), (1, 1)
     if doc is not None:
         where = str(res.robot.image)

@@ -191,6 +191,21 @@ def test_audit_missing_and_disagreeing_params_files(tmp_path: Path, lab_factory,
                                        "message": "the params directory does not exist"}]
 
 
+def test_audit_warns_where_aria_would_not_load_the_files_shown(tmp_path: Path, lab_factory,
+                                                                run) -> None:
+    lab, fleet = _healthy_lab(tmp_path, lab_factory, run, {"Rover": ("p3dx-sh", "", None)})
+    params = tmp_path / "params"
+    (params / "p3dx-sh.yaml").rename(params / "P3DX-SH.yaml")  # found only by case
+    result = run("fleet", "audit", str(fleet), "-o", "json")
+    assert result.exit_code == 0  # a warning, not drift: p2cfg can still read the file
+    rover = json.loads(result.stdout)["robots"][0]
+    assert rover["state"] == "ok"
+    warning = [f for f in rover["file_problems"] if f["file"] == str(params / "P3DX-SH.yaml")]
+    assert len(warning) == 1 and warning[0]["severity"] == "warning"
+    assert warning[0]["message"].startswith("P3DX-SH.yaml: ARIA looks for params/p3dx-sh.p "
+                                            "(lower-cased); on Linux it would not find")
+
+
 def test_push_sends_only_to_the_right_robots_and_verifies(tmp_path: Path, lab_factory, run) -> None:
     lab, fleet = _healthy_lab(tmp_path, lab_factory, run,
                               {"Rover": ("p3dx-sh", "", None), "Scout": ("p3dx-sh", "", None)})
