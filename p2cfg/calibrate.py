@@ -34,13 +34,20 @@ Each value is pushed as a working value through :mod:`p2cfg.flash`'s push
 and, with an image file, written there through the ``params set`` edit.
 Nothing moves unless ``allow_motion`` is given.  A Ctrl-C, a lost link, a
 stall or a bumper hit sends E_STOP then STOP at once and puts the working
-values back to what they were before the step.
+values back to what they were before the step; so does an exception raised by
+a callback (``measure``, ``on_sip``), which then propagates unchanged.
+
+The measurements come from one ``measure(request) -> float`` callable, called
+once at the end of every measured run with a :class:`MeasurementRequest`: the
+CLI's :func:`ask_person` turns it into the prompt a person answers, and
+:func:`p2cfg.calibrate_robot` (the Python API) passes the caller's own.
 """
 
 from __future__ import annotations
 
 import functools
 import math
+import numbers
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
@@ -82,6 +89,9 @@ PULSE, ENABLE, SETO, MOVE, DHEAD, STOP, E_STOP, GYRO = 0, 4, 7, 8, 13, 29, 55, 5
 Ask = Callable[[str], str]
 Say = Callable[[str], None]
 
+#: what a measurement is of, and its unit
+QUANTITY_UNITS = {"distance": "mm", "lateral offset": "mm", "turn": "degrees"}
+
 
 class MotionStopped(P2cfgError):
     """The robot stopped a calibration run by itself (stall, bumper, e-stop, motors off)."""
@@ -103,6 +113,40 @@ class Settings:
     allow_motion: bool = False
     #: the check step turns (``turns`` turns) instead of driving ``distance``
     check_turn: bool = False
+    #: measure the check step's run too (the API; the CLI's check only reports)
+    measure_check: bool = False
+
+
+@dataclass(frozen=True)
+class MeasurementRequest:
+    """What a calibration run asks to be measured, once the robot is at rest after it.
+
+    ``measure(request)`` returns the measured number in ``unit``.  A run starts where
+    the one before it ended (the first where the robot stood when the call began).
+    """
+
+    #: the step: drift, ticks, revcount, gyro or check
+    step: str
+    #: ``distance`` (mm from the start to the end), ``lateral offset`` (mm the end lies
+    #: left of the start line, left positive) or ``turn`` (degrees turned, positive)
+    quantity: str
+    #: ``mm`` or ``degrees``
+    unit: str
+    #: which run of the step this is (1-based; the gyro step counts each direction apart)
+    run: int
+    #: how many runs the step makes (in this direction)
+    runs: int
+    #: what the robot's odometry says about the same quantity
+    reported: float
+    #: what the robot was told to do: mm straight, or degrees (counter-clockwise positive)
+    commanded: int
+    #: ``forward``, ``counter-clockwise`` or ``clockwise``
+    direction: str
+    #: the question the CLI puts to a person with a tape measure
+    prompt: str
+
+
+Measure = Callable[[MeasurementRequest], float]
 
 
 @dataclass
@@ -112,6 +156,8 @@ class Run:
     reported: float
     measured: float | None = None
     lateral: float = 0.0  # reported lateral offset (mm, left positive), straight runs
+    #: what ``measured`` is of (a key of QUANTITY_UNITS): the lateral offset for drift runs
+    quantity: str = ""
 
     def as_dict(self) -> dict[str, Any]:
         return {"reported": round(self.reported, 3), "measured": self.measured,
@@ -186,6 +232,32 @@ def parse_measurement(text: str, what: str) -> float:
     return value
 
 
+def ask_person(ask: Ask) -> Measure:
+    """``measure`` for a person: ``ask(prompt)`` returns the line typed ("" at end of input)."""
+
+    def measure(request: MeasurementRequest) -> float:
+        what = request.quantity
+        text = ask(request.prompt)
+        if text is None or text == "":
+            raise SettingError(f"no {what} measured (standard input ended)",
+                               hint="type the measurement and Enter, or pipe one number per line")
+        return parse_measurement(text, what)
+
+    return measure
+
+
+def checked_measurement(value: object, request: MeasurementRequest) -> float:
+    """A number ``measure`` returned, as a float (a bool, text, NaN or infinity is refused)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise SettingError(f"{request.step}: measure returned {type(value).__name__} "
+                           f"{str(value)[:40]!r} for the {request.quantity}, not a number",
+                           hint=f"return the measured {request.quantity} in {request.unit}")
+    number = float(value)
+    if not math.isfinite(number):
+        raise SettingError(f"{request.step}: {number} is not a measurement of the {request.quantity}")
+    return number
+
+
 def _mean(values: list[float]) -> float:
     return sum(values) / len(values)
 
@@ -216,13 +288,13 @@ class Session:
     """One connected robot being calibrated (use :func:`calibrate`)."""
 
     def __init__(self, link: Any, info: Any, live: dict[str, Any], settings: Settings, *,
-                 ask: Ask, say: Say, reconnect: Callable[[], Any],
+                 measure: Measure, say: Say, reconnect: Callable[[], Any],
                  on_sip: Callable[[Any], None] | None = None) -> None:
         self.link = link
         self.info = info
         self.live = live
         self.s = settings
-        self.ask = ask
+        self.measure = measure
         self.say = say
         self.reconnect = reconnect
         self.on_sip = on_sip
@@ -430,6 +502,12 @@ class Session:
                 exc.args = (f"{step}: {exc}; {what}",)
                 raise
             raise SettingError(f"{step}: {exc}; {what}") from exc
+        except Exception as exc:  # a callback's own error (measure, on_sip): it stays the caller's
+            what = self.abort(snapshot, exc)
+            self.say(f"{step}: {type(exc).__name__} from a callback: {what}")
+            if hasattr(exc, "add_note"):  # Python 3.11+
+                exc.add_note(f"p2cfg calibrate {step}: {what}")
+            raise
 
     def _prepare(self, step: str) -> None:
         caps: dict[str, Any] = {}
@@ -457,20 +535,24 @@ class Session:
     def has_gyro(self) -> bool:
         return self.live.get("GyroType") in FIRMWARE_GYROS
 
-    def measured(self, prompt: str, what: str) -> float:
-        text = self.ask(prompt)
-        if text is None or text == "":
-            raise SettingError(f"no {what} measured (standard input ended)",
-                               hint="type the measurement and Enter, or pipe one number per line")
-        return parse_measurement(text, what)
+    def measured(self, step: str, run: Run, n: int, runs: int, commanded: int, prompt: str,
+                 what: str) -> float:
+        """Ask ``measure`` about ``run`` (run ``n`` of ``runs``); the checked number."""
+        run.quantity = what
+        request = MeasurementRequest(
+            step=step, quantity=what, unit=QUANTITY_UNITS[what], run=n, runs=runs,
+            reported=run.lateral if what == "lateral offset" else run.reported,
+            commanded=commanded, direction=_direction(what, commanded), prompt=prompt)
+        return checked_measurement(self.measure(request), request)
 
-    def _runs(self, drive: Callable[[], Run], prompt: str, what: str, unit: str) -> list[Run]:
+    def _runs(self, step: str, drive: Callable[[], Run], commanded: int, prompt: str, what: str,
+              unit: str) -> list[Run]:
         runs = []
         for n in range(self.s.runs):
             label = f" (run {n + 1} of {self.s.runs})" if self.s.runs > 1 else ""
             run = drive()
             self.say(f"the robot reports {run.reported:.1f} {unit}{label}")
-            run.measured = self.measured(prompt, what)
+            run.measured = self.measured(step, run, n + 1, self.s.runs, commanded, prompt, what)
             runs.append(run)
             if n + 1 < self.s.runs:
                 self.say("mark where the robot is now: the next run starts there")
@@ -518,7 +600,7 @@ class Session:
                                  "FLASH value first (robot show)")
         self.say(f"ticks: drives {self.s.distance} mm straight ahead at up to {self.s.max_speed} mm/s; "
                  f"needs {self.s.distance + 500} mm of clear floor in front")
-        runs = self._runs(lambda: self.straight(self.s.distance),
+        runs = self._runs("ticks", lambda: self.straight(self.s.distance), self.s.distance,
                           "distance travelled, in mm, measured: ", "distance", "mm")
         result = StepResult("ticks", f"{self.s.distance} mm straight", runs,
                             formula="TicksMM x reported / measured distance")
@@ -529,7 +611,7 @@ class Session:
         track = self.track()
         self.say(f"drift: drives {self.s.distance} mm straight ahead; needs {self.s.distance + 500} mm "
                  "in front and 500 mm either side; mark the start line and the heading")
-        runs = self._runs(lambda: self.straight(self.s.distance),
+        runs = self._runs("drift", lambda: self.straight(self.s.distance), self.s.distance,
                           "lateral offset at the end, in mm, left positive, measured: ",
                           "lateral offset", "mm")
         lateral = _mean([r.measured or 0.0 for r in runs])
@@ -548,8 +630,8 @@ class Session:
         degrees = 360 * self.s.turns
         self.say(f"revcount: turns {self.s.turns} time(s) in place, counter-clockwise, at up to "
                  f"{self.s.max_turn_speed} deg/s; needs a circle of the robot's diameter plus 300 mm")
-        runs = self._runs(lambda: self.turn(degrees), "turned, in degrees, measured: ", "turn",
-                          "degrees")
+        runs = self._runs("revcount", lambda: self.turn(degrees), degrees,
+                          "turned, in degrees, measured: ", "turn", "degrees")
         result = StepResult("revcount", f"{self.s.turns} turn(s) counter-clockwise", runs,
                             formula="RevCount x reported / measured turn")
         return self._apply(result, {"RevCount": self._scaled(old, runs, "turn")})
@@ -569,7 +651,7 @@ class Session:
             if old <= 0:
                 raise RefusedCommand(f"the working {name} is {old}: nothing to scale")
             self.say(f"gyro: {way}")
-            runs = self._runs(functools.partial(self.turn, sign * degrees),
+            runs = self._runs("gyro", functools.partial(self.turn, sign * degrees), sign * degrees,
                               f"turned {way}, in degrees, measured: ", "turn", "degrees")
             result.runs += runs
             new[name] = self._scaled(old, runs, "turn")
@@ -577,13 +659,20 @@ class Session:
 
     def _step_check(self) -> StepResult:
         if self.s.check_turn:
+            degrees = 360 * self.s.turns
             self.say(f"check: turns {self.s.turns} time(s) counter-clockwise with the current values")
-            run = self.turn(360 * self.s.turns)
+            run = self.turn(degrees)
             self.say(f"the robot reports {run.reported:.1f} degrees")
+            if self.s.measure_check:
+                run.measured = self.measured("check", run, 1, 1, degrees,
+                                             "turned, in degrees, measured: ", "turn")
             return StepResult("check", f"{self.s.turns} turn(s) counter-clockwise", [run])
         self.say(f"check: drives {self.s.distance} mm straight with the current values")
         run = self.straight(self.s.distance)
         self.say(f"the robot reports {run.reported:.1f} mm, lateral {run.lateral:.1f} mm")
+        if self.s.measure_check:
+            run.measured = self.measured("check", run, 1, 1, self.s.distance,
+                                         "distance travelled, in mm, measured: ", "distance")
         return StepResult("check", f"{self.s.distance} mm straight", [run])
 
     def track(self) -> float:
@@ -595,6 +684,12 @@ class Session:
             raise SettingError("no wheel track for the drift formula: the robot's parameter file "
                                "has no DiffConvFactor", hint="give --track MM")
         return 2.0 / float(diff)
+
+
+def _direction(quantity: str, commanded: int) -> str:
+    if quantity != "turn":
+        return "forward"
+    return "counter-clockwise" if commanded > 0 else "clockwise"
 
 
 # ---------------------------------------------------------------- files and factors
@@ -673,19 +768,28 @@ def factor_notes(factors: dict[str, Any], results: list[StepResult]) -> list[str
     return notes
 
 
-def calibrate(url: str, steps: list[str], settings: Settings, *, ask: Ask, say: Say,
+def calibrate(url: str, steps: list[str], settings: Settings, *, ask: Ask | None = None,
+              measure: Measure | None = None, say: Say,
               baud_rates: list[int] | None = None, timeout: float = 5.0,
               trace: Callable[[str], None] | None = None,
-              on_sip: Callable[[Any], None] | None = None) -> Report:
+              on_sip: Callable[[Any], None] | None = None,
+              api: bool = False) -> Report:
     """Connect to the robot at ``url`` and run ``steps`` in order; the report.
 
-    ``ask(prompt)`` returns the line a person typed ("" at end of input);
-    ``say(text)`` narrates (stderr in the CLI).
+    The measurements come from ``measure(request)`` (a number), or from a person:
+    ``ask(prompt)`` returns the line typed ("" at end of input); one of the two.
+    ``say(text)`` narrates (stderr in the CLI).  ``api``: refusals name the Python
+    API's arguments (``distance=``) instead of the CLI's options (``--distance``).
     """
     from p2cfg.flash import cf_tool, read_config
     from p2cfg.link import Link
 
-    check_request(steps, settings)
+    if (ask is None) == (measure is None):
+        raise SettingError("calibrate takes one of ask= (a person) or measure= (a callable)")
+    check_request(steps, settings, api=api)
+    if measure is None and ask is not None:
+        measure = ask_person(ask)
+    assert measure is not None
 
     def connect() -> tuple[Any, Any, dict[str, Any]]:
         link = Link(url, baud_rates=baud_rates, timeout=timeout, trace=trace)
@@ -699,7 +803,8 @@ def calibrate(url: str, steps: list[str], settings: Settings, *, ask: Ask, say: 
 
     start_values = image_values(settings.image) if settings.image else {}
     link, info, live = connect()
-    session = Session(link, info, live, settings, ask=ask, say=say, reconnect=connect, on_sip=on_sip)
+    session = Session(link, info, live, settings, measure=measure, say=say, reconnect=connect,
+                      on_sip=on_sip)
     try:
         report = Report(robot=info.as_dict(), image=settings.image)
         if start_values:
@@ -721,20 +826,28 @@ def calibrate(url: str, steps: list[str], settings: Settings, *, ask: Ask, say: 
         session.link.close()
 
 
-def check_request(steps: list[str], settings: Settings) -> None:
-    """Refuse what cannot run before anything connects."""
-    unknown = [s for s in steps if s not in STEPS]
+def check_request(steps: list[str], settings: Settings, *, api: bool = False) -> None:
+    """Refuse what cannot run before anything connects (``api``: name the API's arguments)."""
+
+    def option(name: str, value: object) -> str:
+        return f"{name.replace('-', '_')}={value!r}" if api else f"--{name} {value}"
+
+    unknown = [str(s) for s in steps if s not in STEPS]
     if unknown or not steps:
         raise SettingError(f"unknown calibration step(s): {', '.join(unknown) or '(none)'}; "
                            f"steps: {', '.join(STEPS)}")
     if not settings.allow_motion:
+        if api:
+            raise RefusedCommand("calibration drives the robot: nothing moves without "
+                                 "allow_motion=True", hint="clear the room the step needs and have "
+                                 "someone watch, then pass allow_motion=True")
         raise RefusedCommand("calibration drives the robot: nothing moves without --allow-motion",
                              hint="clear the room the step needs, then add --allow-motion")
-    if not 100 <= settings.distance <= MAX_DISTANCE:
-        raise SettingError(f"--distance {settings.distance}: give 100..{MAX_DISTANCE} mm")
-    if not 1 <= settings.turns <= 10:
-        raise SettingError(f"--turns {settings.turns}: give 1..10")
-    if not 1 <= settings.runs <= 20:
-        raise SettingError(f"--runs {settings.runs}: give 1..20")
-    if settings.drift_sign not in (1, -1):
-        raise SettingError("--drift-sign: give +1 or -1")
+    for name, low, high, unit in (("distance", 100, MAX_DISTANCE, " mm"), ("turns", 1, 10, ""),
+                                  ("runs", 1, 20, "")):
+        value = getattr(settings, name)
+        if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+            raise SettingError(f"{option(name, value)}: give {low}..{high}{unit}")
+    if settings.drift_sign not in (1, -1) or isinstance(settings.drift_sign, bool):
+        raise SettingError(f"{option('drift-sign', settings.drift_sign) if api else '--drift-sign'}: "
+                           "give +1 or -1")
