@@ -7,6 +7,7 @@ The Python API (docs/api.md)::
     with p2cfg.connect("sim://p3dx-sh?name=Rover") as robot:
         print(robot.identity.name, robot.config()["TransVelMax"])
     problems = p2cfg.validate(["params/"])
+    report = p2cfg.calibrate_robot(url, ["ticks"], measure=my_tracker, allow_motion=True)
 
 The package is imported by the ``p2cfg`` command at start-up, so it imports
 nothing heavy: the names below load on first use (module ``__getattr__``),
@@ -33,6 +34,11 @@ _LAZY = {
     "PushResult": _API,
     "PullResult": _API,
     "fleet": "p2cfg.fleet",
+    "calibrate_robot": _API,
+    "CalibrationReport": _API,
+    "CalibrationStep": _API,
+    "CalibrationRun": _API,
+    "MeasurementRequest": "p2cfg.calibrate",
     "FieldResult": _API,
     "Sent": _API,
     "Problem": _API,
@@ -78,6 +84,11 @@ __all__ = [
     "PushResult",
     "PullResult",
     "fleet",
+    "calibrate_robot",
+    "CalibrationReport",
+    "CalibrationStep",
+    "CalibrationRun",
+    "MeasurementRequest",
     "FieldResult",
     "Sent",
     "Problem",
@@ -113,6 +124,9 @@ __all__ = [
 if TYPE_CHECKING:
     from p2cfg import fleet as fleet
     from p2cfg.api import (
+        CalibrationReport,
+        CalibrationRun,
+        CalibrationStep,
         FieldResult,
         Handshake,
         Identity,
@@ -123,12 +137,13 @@ if TYPE_CHECKING:
         PushResult,
         Robot,
         Sent,
+        calibrate_robot,
         connect,
         load_params,
         lookup,
         validate,
     )
-    from p2cfg.calibrate import MotionStopped
+    from p2cfg.calibrate import MeasurementRequest, MotionStopped
     from p2cfg.commandtable import ArgumentSyntaxError
     from p2cfg.errors import (
         ConnectionLost,

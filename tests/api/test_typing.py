@@ -37,7 +37,20 @@ SCRIPT = textwrap.dedent('''\
         audit = p2cfg.fleet.audit(p2cfg.fleet.load_fleet("fleet.yaml"))
         states: list[str] = [r.state for r in audit.robots]
         exit_code: int = audit.exit_code()
+
+        def tracker(request: p2cfg.MeasurementRequest) -> float:
+            unit: str = request.unit
+            return request.reported if unit == "mm" else 360.0
+
+        cal: p2cfg.CalibrationReport = p2cfg.calibrate_robot(
+            "sim://p3dx-sh", ["drift", "ticks"], measure=tracker, allow_motion=True, image="x.yaml")
+        new: dict[str, int] = cal.flash_values
+        step: p2cfg.CalibrationStep = cal.steps[0]
+        old_new: tuple[int, int] = step.values["TicksMM"]
+        run: p2cfg.CalibrationRun = step.runs[0]
+        measured: float = run.measured
         print(saved.path, name, serial, cfg, changed, ok, frame, paths, lines, params, code, states, exit_code)
+        print(new, old_new, measured, cal.as_dict())
         return 0
     ''')
 
