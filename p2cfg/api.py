@@ -562,16 +562,16 @@ def load_params(*files: PathLike, check: bool = True) -> Params:
 class CalibrationRun:
     """One run of a calibration step: what the robot's odometry said, and what was measured."""
 
-    #: what ``measured`` is of: ``distance``, ``lateral offset`` (drift runs) or ``turn``
+    #: what was measured: ``distance``, ``lateral offset`` (drift runs) or ``turn``
     quantity: str
     #: ``mm`` or ``degrees``
     unit: str
-    #: the odometry at the end of the run: mm from the start (straight runs), degrees turned
+    #: what the robot's odometry says about ``quantity`` (the request's ``reported``)
     reported: float
-    #: the lateral offset the odometry reports at the end of a straight run (mm, left positive)
-    reported_lateral: float
     #: what ``measure`` returned for the run
     measured: float
+    #: the lateral offset the odometry reports at the end of a straight run (mm, left positive)
+    reported_lateral: float
 
     def as_dict(self) -> dict[str, Any]:
         return {"quantity": self.quantity, "unit": self.unit, "reported": round(self.reported, 3),
@@ -625,8 +625,10 @@ class CalibrationReport:
     simulator: bool
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready: ``p2cfg calibrate -o json``'s document (without ``ok``), ``robot`` being
-        the identity's fields and each run also naming its ``quantity`` and ``unit``."""
+        """JSON-ready, by the names of ``p2cfg calibrate -o json``'s document (without ``ok``):
+        ``robot`` is the identity's fields, and each run names its ``quantity`` and ``unit``
+        too (a drift run's ``reported`` is then the lateral offset, where the CLI gives the
+        distance)."""
         import dataclasses
 
         return {"robot": dataclasses.asdict(self.identity),
@@ -702,8 +704,8 @@ def _calibration_report(report: CalibrateReport) -> CalibrationReport:
 
     def run_result(run: Run) -> CalibrationRun:
         assert run.measured is not None  # the API measures every run (measure_check)
-        return CalibrationRun(run.quantity, QUANTITY_UNITS[run.quantity], run.reported,
-                              run.lateral, run.measured)
+        return CalibrationRun(run.quantity, QUANTITY_UNITS[run.quantity], run.odometry,
+                              run.measured, run.lateral)
 
     r = report.robot
     identity = Identity(

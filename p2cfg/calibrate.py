@@ -159,6 +159,11 @@ class Run:
     #: what ``measured`` is of (a key of QUANTITY_UNITS): the lateral offset for drift runs
     quantity: str = ""
 
+    @property
+    def odometry(self) -> float:
+        """What the odometry says about ``quantity`` (``reported`` is the distance or turn)."""
+        return self.lateral if self.quantity == "lateral offset" else self.reported
+
     def as_dict(self) -> dict[str, Any]:
         return {"reported": round(self.reported, 3), "measured": self.measured,
                 "reported_lateral": round(self.lateral, 3)}
@@ -541,7 +546,7 @@ class Session:
         run.quantity = what
         request = MeasurementRequest(
             step=step, quantity=what, unit=QUANTITY_UNITS[what], run=n, runs=runs,
-            reported=run.lateral if what == "lateral offset" else run.reported,
+            reported=run.odometry,
             commanded=commanded, direction=_direction(what, commanded), prompt=prompt)
         return checked_measurement(self.measure(request), request)
 

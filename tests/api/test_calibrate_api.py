@@ -73,6 +73,9 @@ def test_values_improve_against_the_simulator_truth(tmp_path: Path) -> None:
     assert report.flash_values == {"DriftFactor": 89, "TicksMM": 125, "RevCount": 15690}
     assert {k: robot.working[k] for k in report.flash_values} == report.flash_values
     assert report.steps[2].values == {"TicksMM": (128, 125)}
+    # a run's reported is the odometry of what was measured: a drift run's lateral offset
+    assert report.steps[1].runs == (p2cfg.CalibrationRun("lateral offset", "mm", 0.0, -60.9, 0.0),)
+    assert report.steps[3].runs == (p2cfg.CalibrationRun("turn", "degrees", 360.0, 380.2, 0.0),)
     before, after = tracker.seen[0], tracker.seen[-1]
     assert report.steps[0].runs[0].measured == 2059.7  # 3 % too far
     assert before["lateral"] == pytest.approx(-60.9, abs=0.1)
@@ -187,8 +190,11 @@ def test_ctrl_c_in_measure_stops_and_restores(tmp_path: Path) -> None:
     def measure(request: p2cfg.MeasurementRequest) -> float:
         raise KeyboardInterrupt
 
+    said: list[str] = []
     with pytest.raises(KeyboardInterrupt):
-        p2cfg.calibrate_robot(url, "revcount", measure=measure, allow_motion=True)
+        p2cfg.calibrate_robot(url, "revcount", measure=measure, allow_motion=True, say=said.append)
+    assert said[-1] == ("interrupted: stopped (E_STOP, STOP) and restored the working values from "
+                        "before the step")
     after = _commands_after_motion(robot)
     assert after[after.index(E_STOP) + 1] == STOP
     assert robot.working["RotVelMax"] == 100 and robot.working["RevCount"] == 16570
