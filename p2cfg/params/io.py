@@ -15,6 +15,8 @@ from p2cfg.memo import once
 
 #: files larger than this are refused before they are parsed
 MAX_FILE_BYTES = 4 * 1024 * 1024
+#: a file changed this recently is not taken from :func:`load_param_file_shared`'s memo
+RACY_SECONDS = 2.0
 
 
 def read_bounded(path: str | os.PathLike[str], *, limit: int = MAX_FILE_BYTES) -> bytes:
@@ -95,13 +97,20 @@ def load_param_file_shared(path: str | os.PathLike[str]) -> dict[str, Any]:
     A fleet audit looks up the same type file for every robot, and a directory
     import reads the same few type files again and again.  A version is the
     file's inode, mtime and size (p2cfg's writers replace a file by rename, so
-    each write is a new inode).  Each caller gets its own copy.
+    each write is a new inode).  A file changed in the last :data:`RACY_SECONDS`
+    is read afresh every time: an edit in place that keeps the size within one
+    tick of the file system's clock (2 s on FAT) would keep its mtime too.
+    Each caller gets its own copy.
     """
+    import time
+
     p = str(path)
     try:
         st = os.stat(p)
     except OSError:
         return load_param_file(p)  # says why it cannot
+    if time.time() - st.st_mtime < RACY_SECONDS:  # also a time in the future (clock skew)
+        return load_param_file(p)
     return copy_params(_load_version(p, st.st_ino, st.st_mtime_ns, st.st_size))
 
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import time
 from pathlib import Path
 
 import pytest
@@ -76,27 +77,64 @@ def test_a_socket_link_keeps_its_read_slice_after_draining() -> None:
             assert link.port.timeout == READ_SLICE
 
 
-def test_shared_reads_give_each_caller_its_own_copy(tmp_path: Path) -> None:
+def _aged(path: Path, seconds: float = 60.0) -> Path:
+    """``path`` with its mtime ``seconds`` in the past (out of the racy window)."""
+    old = time.time() - seconds
+    os.utime(path, (old, old))
+    return path
+
+
+@pytest.fixture
+def parses(monkeypatch) -> list[str]:
+    """The paths load_param_file_shared actually parses."""
+    from p2cfg.params import io
+
+    seen: list[str] = []
+    real = io.load_param_file
+
+    def counting(path):
+        seen.append(str(path))
+        return real(path)
+
+    monkeypatch.setattr(io, "load_param_file", counting)
+    io._load_version.cache_clear()
+    return seen
+
+
+def test_shared_reads_parse_a_settled_file_once(tmp_path: Path, parses) -> None:
     path = tmp_path / "p3dx-sh.yaml"
     shutil.copy(REPO / "params" / "p3dx-sh.yaml", path)
+    _aged(path)
+    assert load_param_file_shared(path) == load_param_file_shared(path)
+    assert parses == [str(path)]
+
+
+def test_shared_reads_give_each_caller_its_own_copy(tmp_path: Path, parses) -> None:
+    path = _aged(Path(shutil.copy(REPO / "params" / "p3dx-sh.yaml", tmp_path / "p3dx-sh.yaml")))
     first = load_param_file_shared(path)
     first["kind"] = "changed"
     next(iter(v for v in first.values() if isinstance(v, dict))).clear()
     second = load_param_file_shared(path)
     assert second["kind"] == "robot-type"
     assert all(second[k] for k in second if isinstance(second[k], dict))
+    assert len(parses) == 1
 
 
-def test_shared_reads_see_a_rewritten_file(tmp_path: Path) -> None:
+def test_shared_reads_see_a_rewritten_file(tmp_path: Path, parses) -> None:
     path = tmp_path / "Rover.yaml"
     path.write_text("kind: robot-name\nname: Rover\n")
+    _aged(path)
     assert load_param_file_shared(path)["name"] == "Rover"
     new = tmp_path / "new.yaml"
-    new.write_text("kind: robot-name\nname: Rover2\n")
+    new.write_text("kind: robot-name\nname: Rove2\n")
     os.replace(new, path)  # as p2cfg's writers do: a new inode
-    assert load_param_file_shared(path)["name"] == "Rover2"
-    path.write_text("kind: robot-name\nname: Rover33\n")  # in place, a new size
-    assert load_param_file_shared(path)["name"] == "Rover33"
+    assert load_param_file_shared(path)["name"] == "Rove2"
+    # in place, same size, and (as a coarse file-system clock would) the same mtime as before
+    before = os.stat(path)
+    path.write_text("kind: robot-name\nname: Rove3\n")
+    os.utime(path, ns=(before.st_atime_ns, before.st_mtime_ns))
+    assert load_param_file_shared(path)["name"] == "Rove3"  # recent: read afresh
+    assert os.stat(path).st_mtime_ns == before.st_mtime_ns
 
 
 def test_shared_reads_report_what_load_param_file_reports(tmp_path: Path) -> None:
