@@ -297,8 +297,8 @@ COMMANDS: tuple[CommandSpec, ...] = (
                 firmware_note="P2OS from 1.M", working=("TransKV",)),
     CommandSpec(87, "TRANSKI", I, "working translation PID integral gain", families=P2_ON,
                 firmware_note="P2OS from 1.M", working=("TransKI",)),
-    CommandSpec(88, "REVCOUNT", I, "working differential encoder count for one full turn "
-                "(CONFIG RevCount; not TicksMM)", families=P2_ON, working=("RevCount",)),
+    CommandSpec(88, "REVCOUNT", I, "working differential encoder count for a 180 degree "
+                "turn, as the ARCOS manual defines it (CONFIG RevCount; not TicksMM)", families=P2_ON, working=("RevCount",)),
     CommandSpec(89, "DRIFTFACTOR", I, "working drift factor (differential wheel correction)",
                 families=P2_ON, working=("DriftFactor",)),
     CommandSpec(90, "SOUND", I, "play the stored sound with this number", families=(AMIGOS,),

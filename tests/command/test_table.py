@@ -49,8 +49,8 @@ def test_lateral_velocity_is_motion_and_setlatv_is_not_its_name() -> None:
 
 
 def test_meanings_follow_the_spec() -> None:
-    assert "180" not in BY_NAME["REVCOUNT"].meaning  # CONFIG RevCount: one full turn
-    assert "full turn" in BY_NAME["REVCOUNT"].meaning
+    # RevCount: ticks for a 180 degree turn, as the ARCOS manual says (some notes say 360)
+    assert "180 degree" in BY_NAME["REVCOUNT"].meaning and "full turn" not in BY_NAME["REVCOUNT"].meaning
     for name in ("LOWBATTERY", "GYRORATELIMIT"):  # CONFIG table: cmd 54 / 25, ARCOS 2.3+
         assert BY_NAME[name].firmware_note == "ARCOS 2.3"
     for n in (1, 2, 3):
