@@ -574,85 +574,120 @@ def _text_bytes(text: str) -> bytes:
     return data
 
 
-def prepare(
-    token: str,
-    arg_text: str | None = None,
-    *,
-    data: bytes | None = None,
-    allow_motion: bool = False,
-    raw: bool = False,
-    nul: bool = False,
-) -> Prepared:
-    """Check and encode one command as typed.  Nothing is sent.
+def _refuse_unknown_number(number: int) -> None:
+    """A number the table does not know is sent only with ``--raw``."""
+    raise RefusedCommand(
+        f"command number {number} is not in p2cfg's command table",
+        hint="--raw sends a number the table does not know (you take responsibility "
+        "for what it does)",
+    )
 
-    ``token`` is a name or a number; ``arg_text`` the argument as typed (an
-    integer, ``HI,LO`` for two-byte commands, text for string commands);
-    ``data`` raw bytes for a string argument (``--bytes``).  Raises
-    :class:`ArgumentSyntaxError` (exit 2) for what cannot be read and
-    :class:`~p2cfg.errors.RefusedCommand` (exit 1) for what must not be sent:
-    out of range, an unknown number without ``raw``, a motion command (or an
-    unknown number, which may be one) without ``allow_motion``, a dangerous
-    command without ``raw``.
-    """
-    number, spec = lookup(token)
-    if spec is None and not raw:
-        raise RefusedCommand(
-            f"command number {number} is not in p2cfg's command table",
-            hint="--raw sends a number the table does not know (you take responsibility "
-            "for what it does)",
-        )
-    if arg_text is not None and data is not None:
-        raise ArgumentSyntaxError("give either an argument or --bytes, not both")
-    arg: int | bytes | None = None
-    two: tuple[int, int] | None = None
+
+def _bytes_argument(data: bytes, spec: CommandSpec | None, label: str, raw: bool) -> bytes:
+    """``--bytes`` data, for a string-typed command (or any, with ``raw``)."""
     kind = spec.arg if spec is not None else None
-    label = spec.name if spec is not None else f"command {number}"
+    if kind not in (Arg.STR, None) and not raw:
+        raise ArgumentSyntaxError(
+            f"{label} takes {_ARG_KIND[kind].replace('none', 'no argument')}, "  # type: ignore[index]
+            "not bytes (--bytes is for string-typed commands)"
+        )
+    _check_str(data, spec, raw)
+    return data
 
-    if data is not None:
-        if kind not in (Arg.STR, None) and not raw:
-            raise ArgumentSyntaxError(
-                f"{label} takes {_ARG_KIND[kind].replace('none', 'no argument')}, "  # type: ignore[index]
-                "not bytes (--bytes is for string-typed commands)"
-            )
-        _check_str(data, spec, raw)
-        arg = data
-    elif arg_text is None:
-        if kind in (Arg.INT, Arg.STR, Arg.TWO_BYTES):
-            what = {Arg.INT: "an integer", Arg.STR: "a string (or --bytes)",
-                    Arg.TWO_BYTES: "two bytes as HI,LO"}[kind]
-            raise ArgumentSyntaxError(f"{label} needs an argument: {what}")
-        if spec is not None and spec.default_arg is not None:
-            arg = spec.default_arg
-    elif kind is Arg.INT or (kind is Arg.NONE and spec is not None and spec.int_optional):
+
+def _missing_argument(spec: CommandSpec | None, label: str) -> int | None:
+    """The argument sent when none was typed: the command's default, or none at all."""
+    kind = spec.arg if spec is not None else None
+    if kind in (Arg.INT, Arg.STR, Arg.TWO_BYTES):
+        what = {Arg.INT: "an integer", Arg.STR: "a string (or --bytes)",
+                Arg.TWO_BYTES: "two bytes as HI,LO"}[kind]
+        raise ArgumentSyntaxError(f"{label} needs an argument: {what}")
+    if spec is not None and spec.default_arg is not None:
+        return spec.default_arg
+    return None
+
+
+def _checked_int(arg_text: str, spec: CommandSpec | None, raw: bool) -> int:
+    """An integer argument, read and range-checked."""
+    arg = parse_int(arg_text)
+    _check_int(arg, spec, raw)
+    return arg
+
+
+def _two_bytes_argument(
+    arg_text: str, spec: CommandSpec | None, raw: bool
+) -> tuple[int, tuple[int, int]]:
+    """A two-byte argument as ``HI,LO`` or as the packed integer -> (int sent, (hi, lo))."""
+    if "," in arg_text:
+        hi, lo, arg = parse_two_bytes(arg_text)
+        return arg, (hi, lo)
+    arg = _checked_int(arg_text, spec, raw)
+    return arg, ((arg >> 8) & 0xFF, arg & 0xFF)
+
+
+def _raw_argument(
+    arg_text: str, spec: CommandSpec | None, raw: bool
+) -> tuple[int | bytes, tuple[int, int] | None]:
+    """With ``raw``, an argument the table does not type: an integer, ``HI,LO`` or text."""
+    two: tuple[int, int] | None = None
+    arg: int | bytes
+    try:
         arg = parse_int(arg_text)
-        _check_int(arg, spec, raw)
-    elif kind is Arg.TWO_BYTES:
+    except ArgumentSyntaxError:
         if "," in arg_text:
             hi, lo, arg = parse_two_bytes(arg_text)
             two = (hi, lo)
         else:
-            arg = parse_int(arg_text)
-            _check_int(arg, spec, raw)
-            two = ((arg >> 8) & 0xFF, arg & 0xFF)
-    elif kind is Arg.STR:
-        arg = _text_bytes(arg_text)
+            arg = _text_bytes(arg_text)
+    if isinstance(arg, bytes):
         _check_str(arg, spec, raw)
-    elif kind is Arg.NONE and not raw:
-        raise ArgumentSyntaxError(f"{label} takes no argument (got {arg_text!r})")
-    else:  # raw: an unknown number, or an argument where the table says none
-        try:
-            arg = parse_int(arg_text)
-        except ArgumentSyntaxError:
-            if "," in arg_text:
-                hi, lo, arg = parse_two_bytes(arg_text)
-                two = (hi, lo)
-            else:
-                arg = _text_bytes(arg_text)
-        if isinstance(arg, bytes):
-            _check_str(arg, spec, raw)
-        elif two is None:
-            _check_int(arg, spec, raw)
+    elif two is None:
+        _check_int(arg, spec, raw)
+    return arg, two
 
+
+def _typed_argument(
+    arg_text: str, spec: CommandSpec | None, label: str, raw: bool
+) -> tuple[int | bytes, tuple[int, int] | None]:
+    """An argument as typed, read as the command's table entry says -> (arg, (hi, lo) or None)."""
+    kind = spec.arg if spec is not None else None
+    if kind is Arg.INT or (kind is Arg.NONE and spec is not None and spec.int_optional):
+        return _checked_int(arg_text, spec, raw), None
+    if kind is Arg.TWO_BYTES:
+        return _two_bytes_argument(arg_text, spec, raw)
+    if kind is Arg.STR:
+        data = _text_bytes(arg_text)
+        _check_str(data, spec, raw)
+        return data, None
+    if kind is Arg.NONE and not raw:
+        raise ArgumentSyntaxError(f"{label} takes no argument (got {arg_text!r})")
+    # raw: an unknown number, or an argument where the table says none
+    return _raw_argument(arg_text, spec, raw)
+
+
+def _argument(
+    spec: CommandSpec | None, label: str, arg_text: str | None, data: bytes | None, raw: bool
+) -> tuple[int | bytes | None, tuple[int, int] | None]:
+    """The argument to send, from ``arg_text`` or ``data`` -> (arg, (hi, lo) or None)."""
+    if arg_text is not None and data is not None:
+        raise ArgumentSyntaxError("give either an argument or --bytes, not both")
+    if data is not None:
+        return _bytes_argument(data, spec, label, raw), None
+    if arg_text is None:
+        return _missing_argument(spec, label), None
+    return _typed_argument(arg_text, spec, label, raw)
+
+
+def _check_safety(
+    number: int,
+    spec: CommandSpec | None,
+    arg: int | bytes | None,
+    two: tuple[int, int] | None,
+    *,
+    allow_motion: bool,
+    raw: bool,
+) -> None:
+    """Refuse an unsafe working value, a dangerous command, or motion not allowed."""
     if spec is not None and spec.working and isinstance(arg, int) and two is None and not raw:
         _check_working_value(spec, arg)
     if spec is not None and spec.danger and not raw:
@@ -676,12 +711,44 @@ def prepare(
             hint="add --allow-motion as well as --raw if the robot has room to move and "
             "someone is watching",
         )
+
+
+def _encode(number: int, arg: int | bytes | None, nul: bool, label: str) -> bytes:
+    """The whole frame for one command; what cannot be encoded is refused."""
     try:
-        body = encode_command(number, arg, nul=nul and isinstance(arg, bytes))
-        frame = encode_frame(body)
+        return encode_frame(encode_command(number, arg, nul=nul))
     except LocalProtocolError as exc:
         raise RefusedCommand(f"{label} cannot be encoded: {exc}") from exc
-    return Prepared(number, spec, arg, nul and isinstance(arg, bytes), frame, two)
+
+
+def prepare(
+    token: str,
+    arg_text: str | None = None,
+    *,
+    data: bytes | None = None,
+    allow_motion: bool = False,
+    raw: bool = False,
+    nul: bool = False,
+) -> Prepared:
+    """Check and encode one command as typed.  Nothing is sent.
+
+    ``token`` is a name or a number; ``arg_text`` the argument as typed (an
+    integer, ``HI,LO`` for two-byte commands, text for string commands);
+    ``data`` raw bytes for a string argument (``--bytes``).  Raises
+    :class:`ArgumentSyntaxError` (exit 2) for what cannot be read and
+    :class:`~p2cfg.errors.RefusedCommand` (exit 1) for what must not be sent:
+    out of range, an unknown number without ``raw``, a motion command (or an
+    unknown number, which may be one) without ``allow_motion``, a dangerous
+    command without ``raw``.
+    """
+    number, spec = lookup(token)
+    if spec is None and not raw:
+        _refuse_unknown_number(number)
+    label = spec.name if spec is not None else f"command {number}"
+    arg, two = _argument(spec, label, arg_text, data, raw)
+    _check_safety(number, spec, arg, two, allow_motion=allow_motion, raw=raw)
+    nul = nul and isinstance(arg, bytes)
+    return Prepared(number, spec, arg, nul, _encode(number, arg, nul, label), two)
 
 
 def help_text(spec: CommandSpec) -> str:
