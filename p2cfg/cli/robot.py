@@ -114,57 +114,86 @@ def show(diff_file: str | None, output: str) -> None:
 
     Exit codes: 0 shown, 1 unreadable FILE, 3 no robot answered.
     """
-    from p2cfg.flash import differences, field_specs, groups, read_wanted
-    from p2cfg.text import safe
+    from p2cfg.flash import read_wanted
 
     app = get_app()
     wanted = read_wanted(diff_file) if diff_file else None
     with robot_session(app) as (_link, info, config):
         pass
+    if wanted is not None:
+        _show_differences(info, config, wanted, output)
+    elif output == "json":
+        _show_config_json(info, config)
+    else:
+        _show_config_text(app, info, config)
+
+
+def _how_to_set(spec: Any, kind: str) -> str:
+    """How a field that differs from the file can be set: push, the vendor tool, or not at all."""
+    if spec.settable:
+        return f"push ({spec.command_name} {spec.command})"
+    if kind == "rop":
+        return "FLASH only: apply the file with the vendor tool"
+    return "read-only" if spec.read_only else "FLASH only (vendor cf tool)"
+
+
+def _show_differences(info: Any, config: Any, wanted: Any, output: str) -> None:
+    """``robot show --diff``: what differs between the robot and the file, as text or JSON."""
+    from p2cfg.flash import differences, field_specs
+    from p2cfg.text import safe
+
+    diffs = differences(dict(config.values), wanted.values)
+    if output == "json":
+        echo_json({"robot": info.as_dict(), "file": wanted.path, "kind": wanted.kind,
+                   "differences": [d.as_dict() for d in diffs], "notes": wanted.notes,
+                   "flash_only": wanted.flash_only})
+        return
+    click.echo(f"robot: {_robot_line(info)}")
+    _file_lines(wanted)
+    if not diffs:
+        click.echo("no differences: the robot has every value the file asks for")
+        return
+    specs = field_specs()
+    click.echo(f"  {'field':<24} {'robot':<12} {'file':<12} {'unit':<9} how to set")
+    for d in diffs:
+        how = _how_to_set(specs[d.name], wanted.kind)
+        live = "(absent)" if d.absent else _val(d.live)
+        click.echo(f"  {d.name:<24} {live:<12} {_val(d.wanted):<12} {d.unit or '':<9} {how}")
+    settable = sum(1 for d in diffs if d.settable and not d.absent)
+    click.echo(f"{len(diffs)} difference{'s' if len(diffs) != 1 else ''}; {settable} can be set "
+               f"as working values with 'p2cfg robot push {safe(wanted.path)}'")
+
+
+def _show_config_json(info: Any, config: Any) -> None:
+    """``robot show -o json``: every CONFIG value, flat and by group."""
+    from p2cfg.flash import field_specs, grouped_names
+
     values = dict(config.values)
     specs = field_specs()
-    if wanted is not None:
-        diffs = differences(values, wanted.values)
-        if output == "json":
-            echo_json({"robot": info.as_dict(), "file": wanted.path, "kind": wanted.kind,
-                       "differences": [d.as_dict() for d in diffs], "notes": wanted.notes,
-                       "flash_only": wanted.flash_only})
-            return
-        click.echo(f"robot: {_robot_line(info)}")
-        _file_lines(wanted)
-        if not diffs:
-            click.echo("no differences: the robot has every value the file asks for")
-            return
-        click.echo(f"  {'field':<24} {'robot':<12} {'file':<12} {'unit':<9} how to set")
-        for d in diffs:
-            spec = specs[d.name]
-            how = (f"push ({spec.command_name} {spec.command})" if spec.settable
-                   else "FLASH only: apply the file with the vendor tool" if wanted.kind == "rop"
-                   else "read-only" if spec.read_only else "FLASH only (vendor cf tool)")
-            live = "(absent)" if d.absent else _val(d.live)
-            click.echo(f"  {d.name:<24} {live:<12} {_val(d.wanted):<12} {d.unit or '':<9} {how}")
-        settable = sum(1 for d in diffs if d.settable and not d.absent)
-        click.echo(f"{len(diffs)} difference{'s' if len(diffs) != 1 else ''}; {settable} can be set "
-                   f"as working values with 'p2cfg robot push {safe(wanted.path)}'")
-        return
-    if output == "json":
-        grouped = []
-        for gid, title in groups():
-            fields = [
-                {"name": n, "value": values[n], "unit": s.unit, "settable": s.settable,
-                 "command": s.command if s.settable else None}
-                for n, s in specs.items() if s.group == gid and n in values
-            ]
-            grouped.append({"id": gid, "title": title, "fields": fields})
-        echo_json({"robot": info.as_dict(), "config": values, "groups": grouped,
-                   "absent": list(config.absent), "warnings": list(config.warnings)})
-        return
+    grouped = []
+    for gid, title, names in grouped_names(values):
+        fields = [
+            {"name": n, "value": values[n], "unit": specs[n].unit, "settable": specs[n].settable,
+             "command": specs[n].command if specs[n].settable else None}
+            for n in names
+        ]
+        grouped.append({"id": gid, "title": title, "fields": fields})
+    echo_json({"robot": info.as_dict(), "config": values, "groups": grouped,
+               "absent": list(config.absent), "warnings": list(config.warnings)})
+
+
+def _show_config_text(app: AppContext, info: Any, config: Any) -> None:
+    """``robot show``: the robot, then its CONFIG values group by group, absent fields, notes."""
+    from p2cfg.flash import field_specs, grouped_names
+    from p2cfg.text import safe
+
+    values = dict(config.values)
+    specs = field_specs()
     sim, why = info.simulator
     click.echo(f"robot:     {_robot_line(info)}")
     click.echo(f"port:      {safe(info.port)}" + (f" at {info.baud} baud" if info.baud else ""))
     click.echo(f"simulator: {'yes (' + why + ')' if sim else 'no'}")
-    for gid, title in groups():
-        names = [n for n, s in specs.items() if s.group == gid and n in values]
+    for _gid, title, names in grouped_names(values):
         if not names:
             continue
         click.echo("")

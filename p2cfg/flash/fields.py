@@ -7,7 +7,7 @@ and the client command that changes its working value (:func:`field_specs`).
 from __future__ import annotations
 
 import json
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -128,6 +128,13 @@ def field_specs() -> dict[str, FieldSpec]:
 def groups() -> list[tuple[str, str]]:
     """``(group id, title)`` in display order."""
     return list(image_schema()["x-groups"].items())
+
+
+def grouped_names(values: Mapping[str, Any]) -> list[tuple[str, str, list[str]]]:
+    """``(group id, title, the group's fields in values)`` for every group, in display order."""
+    specs = field_specs()
+    return [(gid, title, [n for n, s in specs.items() if s.group == gid and n in values])
+            for gid, title in groups()]
 
 
 # ---------------------------------------------------------------- validation

@@ -10,7 +10,15 @@ from typing import Any
 
 from p2cfg.errors import ParamFileError
 
-from .fields import IMAGE_KIND, IMAGE_VERSION, FieldSpec, Value, field_specs, groups, image_problems
+from .fields import (
+    IMAGE_KIND,
+    IMAGE_VERSION,
+    FieldSpec,
+    Value,
+    field_specs,
+    grouped_names,
+    image_problems,
+)
 
 #: file names derived from robot names are capped at this many characters (before the suffix)
 MAX_STEM = 64
@@ -178,8 +186,7 @@ def render_image(
             absent = [str(a) for a in source["absent"]]
             lines.append(f"  absent: [{', '.join(absent)}]")
     lines.append("flash:" + ("" if values else " {}"))
-    for gid, title in groups():
-        names = [n for n, s in specs.items() if s.group == gid and n in values]
+    for _gid, title, names in grouped_names(values):
         if not names:
             continue
         lines.append(f"  # {title}")
