@@ -73,7 +73,7 @@ from __future__ import annotations
 import heapq
 import random
 from collections.abc import Callable
-from typing import Any, NamedTuple
+from typing import Any, ClassVar, NamedTuple
 
 from p2cfg.errors import SettingError
 from p2cfg.protocol import (
@@ -578,92 +578,154 @@ class SimRobot:
         return True
 
     def _dispatch(self, cmd: int, arg: Any, before: State, now: float) -> None:
+        """Act on one command of a connected session, by the handler tables below."""
+        session_handler = self._SESSION_COMMANDS.get(cmd)
+        if session_handler is not None:
+            session_handler(self, before, now)
+            return
         value = self._int(arg)
-        if cmd == 0:  # PULSE
-            return
-        if cmd == 1:  # OPEN
-            if before is State.READY:
-                self._open_session(now)
-            return
-        if cmd == 2:  # CLOSE
-            self._end_session(restore=not self.keep_working)
-            return
-        if cmd == 18:  # CONFIG
-            self._send_config(now)
-            return
-        if cmd == 253:  # RESET: power-on-like
-            self.conn.reset()
-            self._end_session()
-            return
-        if cmd == 29:  # STOP: decelerate to rest, motors stay enabled
-            self.drive.stop()
-            return
-        if cmd == 55:  # E_STOP: at once, ignoring the deceleration
+        handler = self._VALUE_COMMANDS.get(cmd)
+        if value is not None and handler is not None:
+            handler(self, cmd, value, now)
+
+    # commands acted on whatever their argument (or none): (self, before, now)
+
+    def _cmd_pulse(self, before: State, now: float) -> None:
+        """PULSE: nothing beyond resetting the watchdog (done for every packet)."""
+
+    def _cmd_open(self, before: State, now: float) -> None:
+        """OPEN: start the session (SIPs) once the handshake is done."""
+        if before is State.READY:
+            self._open_session(now)
+
+    def _cmd_close(self, before: State, now: float) -> None:
+        """CLOSE: end the session; working values revert unless the robot keeps them."""
+        self._end_session(restore=not self.keep_working)
+
+    def _cmd_config(self, before: State, now: float) -> None:
+        """CONFIG: send a CONFIG packet."""
+        self._send_config(now)
+
+    def _cmd_reset(self, before: State, now: float) -> None:
+        """RESET: power-on-like."""
+        self.conn.reset()
+        self._end_session()
+
+    def _cmd_stop(self, before: State, now: float) -> None:
+        """STOP: decelerate to rest, motors stay enabled."""
+        self.drive.stop()
+
+    def _cmd_e_stop(self, before: State, now: float) -> None:
+        """E_STOP: stop at once, ignoring the deceleration."""
+        self.drive.halt()
+        self.estop = True
+
+    def _cmd_seto(self, before: State, now: float) -> None:
+        """SETO: zero the odometry, bare or with an argument."""
+        self.drive.zero_odometry()
+
+    # commands acted on only with an integer argument: (self, command, value, now)
+
+    def _cmd_motion(self, cmd: int, value: int, now: float) -> None:
+        """A motion command clears E_STOP and the stall/bumper flags; moves if motors are on."""
+        self.estop = False
+        self.stall_bumpers = 0
+        if self.motors_enabled:
+            self._motion(cmd, value)
+
+    def _cmd_working(self, cmd: int, value: int, now: float) -> None:
+        """A plain change-working-value command."""
+        self._set_field(_WORKING[cmd], value)
+
+    def _cmd_clamped(self, cmd: int, value: int, now: float) -> None:
+        """A maximum, clamped to its top value; a negative one is ignored."""
+        name, top = _CLAMPED[cmd]
+        if value >= 0:
+            self._set_field(name, min(value, int(self.working[top])))
+
+    def _cmd_accel(self, cmd: int, value: int, now: float) -> None:
+        """+acceleration / -deceleration, clamped to the top value; 0 is ignored."""
+        accel, decel, top = _ACCEL[cmd]
+        if value:
+            self._set_field(accel if value > 0 else decel, min(abs(value), int(self.working[top])))
+
+    def _cmd_enable(self, cmd: int, value: int, now: float) -> None:
+        """ENABLE: motors on (not 0) or off (0, which halts the robot)."""
+        self.motors_enabled = value != 0
+        if not self.motors_enabled:
             self.drive.halt()
-            self.estop = True
-            return
-        if cmd == 7:  # SETO: bare or with an argument
-            self.drive.zero_odometry()
-            return
-        if value is None:
-            return
-        if cmd in _MOTION:
-            self.estop = False
-            self.stall_bumpers = 0
-            if self.motors_enabled:
-                self._motion(cmd, value)
-            return
-        if cmd in _WORKING:
-            self._set_field(_WORKING[cmd], value)
-        elif cmd in _CLAMPED:
-            name, top = _CLAMPED[cmd]
-            if value >= 0:
-                self._set_field(name, min(value, int(self.working[top])))
-        elif cmd in _ACCEL:
-            accel, decel, top = _ACCEL[cmd]
-            if value:
-                self._set_field(accel if value > 0 else decel, min(abs(value), int(self.working[top])))
-        elif cmd == 4:  # ENABLE
-            self.motors_enabled = value != 0
-            if not self.motors_enabled:
-                self.drive.halt()
-        elif cmd == 19:  # ENCODER: 0 stop, 1 once, >1 after every SIP
-            if value >= 0:
-                self.encoder_stream = value if value > 1 else 0
-                if value == 1:
-                    self._send_encoder(now, reply=True)
-        elif cmd == 40:  # IOREQUEST: 0 stop, 1 once, >1 after every SIP
-            if value >= 0:
-                self.io_stream = value if value > 1 else 0
-                if value == 1:
-                    self._send_io(now, reply=True)
-        elif cmd == 30:  # DIGOUT: high byte = which bits, low byte = their values
-            mask, bits = (value >> 8) & 0xFF, value & 0xFF
-            self.digout = (self.digout & ~mask & 0xFF) | (bits & mask)
-        elif cmd == 28:  # SONAR: bit 0 on/off, bits 1-3 the array (0 = all)
-            array = (value >> 1) & 0x7
-            bits = 0x1E if array == 0 else (1 << array) & 0x1E
-            self.sonar_flags = (self.sonar_flags | bits) if value & 1 else (self.sonar_flags & ~bits)
-        elif cmd == 50:  # HOSTBAUD
-            if 0 <= value < len(BAUD_RATES):
-                self.working["HostBaud"] = value
-                if self.serial_line:
-                    self._switch_baud(BAUD_RATES[value], now)
-        elif cmd in _AUX_BAUD:
-            if 0 <= value < len(BAUD_RATES):
-                self.working[_AUX_BAUD[cmd]] = value
-        elif cmd == 54:  # low battery override; 0 reverts to FLASH
-            if value == 0:
-                self.working["LowBattery"] = self.flash["LowBattery"]
-            else:
-                self._set_field("LowBattery", value)
-        elif cmd == 44:
-            self.bump_stall = value
-        elif cmd == 24:
-            self.gyro_range = value
-        elif cmd == 58:  # GYRO: firmware gyro 0 off, 1 on
-            if self.firmware_gyro and value in (0, 1):
-                self.gyro_on = value == 1
+
+    def _cmd_encoder(self, cmd: int, value: int, now: float) -> None:
+        """ENCODER: 0 stop, 1 once, >1 after every SIP."""
+        if value >= 0:
+            self.encoder_stream = value if value > 1 else 0
+            if value == 1:
+                self._send_encoder(now, reply=True)
+
+    def _cmd_iorequest(self, cmd: int, value: int, now: float) -> None:
+        """IOREQUEST: 0 stop, 1 once, >1 after every SIP."""
+        if value >= 0:
+            self.io_stream = value if value > 1 else 0
+            if value == 1:
+                self._send_io(now, reply=True)
+
+    def _cmd_digout(self, cmd: int, value: int, now: float) -> None:
+        """DIGOUT: high byte = which bits, low byte = their values."""
+        mask, bits = (value >> 8) & 0xFF, value & 0xFF
+        self.digout = (self.digout & ~mask & 0xFF) | (bits & mask)
+
+    def _cmd_sonar(self, cmd: int, value: int, now: float) -> None:
+        """SONAR: bit 0 on/off, bits 1-3 the array (0 = all)."""
+        array = (value >> 1) & 0x7
+        bits = 0x1E if array == 0 else (1 << array) & 0x1E
+        self.sonar_flags = (self.sonar_flags | bits) if value & 1 else (self.sonar_flags & ~bits)
+
+    def _cmd_hostbaud(self, cmd: int, value: int, now: float) -> None:
+        """HOSTBAUD: the working host baud index; a serial line switches to it."""
+        if 0 <= value < len(BAUD_RATES):
+            self.working["HostBaud"] = value
+            if self.serial_line:
+                self._switch_baud(BAUD_RATES[value], now)
+
+    def _cmd_aux_baud(self, cmd: int, value: int, now: float) -> None:
+        """AUX1BAUD..AUX3BAUD: an auxiliary port's working baud index."""
+        if 0 <= value < len(BAUD_RATES):
+            self.working[_AUX_BAUD[cmd]] = value
+
+    def _cmd_low_battery(self, cmd: int, value: int, now: float) -> None:
+        """Low battery override; 0 reverts to FLASH."""
+        if value == 0:
+            self.working["LowBattery"] = self.flash["LowBattery"]
+        else:
+            self._set_field("LowBattery", value)
+
+    def _cmd_bump_stall(self, cmd: int, value: int, now: float) -> None:
+        """BUMPSTALL: stall on bumper hits (0 none, 1 front, 2 rear, 3 both)."""
+        self.bump_stall = value
+
+    def _cmd_gyro_range(self, cmd: int, value: int, now: float) -> None:
+        """GYRORANGE: the gyro sensitivity range."""
+        self.gyro_range = value
+
+    def _cmd_gyro(self, cmd: int, value: int, now: float) -> None:
+        """GYRO: firmware gyro 0 off, 1 on."""
+        if self.firmware_gyro and value in (0, 1):
+            self.gyro_on = value == 1
+
+    _SESSION_COMMANDS: ClassVar[dict[int, Callable[[SimRobot, State, float], None]]] = {
+        0: _cmd_pulse, 1: _cmd_open, 2: _cmd_close, 18: _cmd_config, 253: _cmd_reset,
+        29: _cmd_stop, 55: _cmd_e_stop, 7: _cmd_seto,
+    }
+    _VALUE_COMMANDS: ClassVar[dict[int, Callable[[SimRobot, int, int, float], None]]] = {
+        **dict.fromkeys(_MOTION, _cmd_motion),
+        **dict.fromkeys(_WORKING, _cmd_working),
+        **dict.fromkeys(_CLAMPED, _cmd_clamped),
+        **dict.fromkeys(_ACCEL, _cmd_accel),
+        **dict.fromkeys(_AUX_BAUD, _cmd_aux_baud),
+        4: _cmd_enable, 19: _cmd_encoder, 40: _cmd_iorequest, 30: _cmd_digout, 28: _cmd_sonar,
+        50: _cmd_hostbaud, 54: _cmd_low_battery, 44: _cmd_bump_stall, 24: _cmd_gyro_range,
+        58: _cmd_gyro,
+    }
 
     def _motion(self, cmd: int, value: int) -> None:
         drive = self.drive
