@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any
 
 import click
@@ -13,6 +15,17 @@ def _usage(exc: Exception, param_hint: str | None = None) -> click.BadParameter:
     from p2cfg.text import safe
 
     return click.BadParameter(safe(str(exc)), param_hint=param_hint)
+
+
+@contextmanager
+def _bad_parameter(param_hint: str) -> Iterator[None]:
+    """An :class:`ArgumentSyntaxError` in the block becomes a usage error about ``param_hint``."""
+    from p2cfg.commandtable import ArgumentSyntaxError
+
+    try:
+        yield
+    except ArgumentSyntaxError as exc:
+        raise _usage(exc, param_hint) from None
 
 
 def safety_options(func: Any) -> Any:
@@ -100,13 +113,7 @@ def command(
     Exit codes: 0 sent (and the reply arrived), 1 refused (nothing sent), 2
     usage error, 3 no robot answered, or no reply within --wait.
     """
-    from p2cfg.commandtable import (
-        ArgumentSyntaxError,
-        lookup,
-        parse_bytes,
-        parse_packet_type,
-        prepare,
-    )
+    from p2cfg.commandtable import lookup, parse_bytes, parse_packet_type, prepare
 
     app = get_app()
     if list_:
@@ -116,45 +123,38 @@ def command(
         raise click.UsageError("give a command NAME or NUMBER (--list shows them)")
     if expect is not None and sips is not None:
         raise click.UsageError("give --expect or --sips, not both")
-    try:
+    with _bad_parameter("--bytes"):
         raw_bytes = parse_bytes(data) if data is not None else None
-    except ArgumentSyntaxError as exc:
-        raise _usage(exc, "--bytes") from None
-    try:
+    with _bad_parameter("--expect"):
         wanted = parse_packet_type(expect) if expect is not None else None
-    except ArgumentSyntaxError as exc:
-        raise _usage(exc, "--expect") from None
-    try:
+    with _bad_parameter("NAME|NUMBER"):
         lookup(name)
-    except ArgumentSyntaxError as exc:
-        raise _usage(exc, "NAME|NUMBER") from None
-    try:
+    with _bad_parameter("ARG"):
         prepared = prepare(name, arg, data=raw_bytes, allow_motion=allow_motion, raw=raw,
                            nul=nul)
-    except ArgumentSyntaxError as exc:
-        raise _usage(exc, "ARG") from None
-
     if dry_run:
-        if output == "json":
-            echo_json({"dry_run": True, "sent": prepared.as_dict()})
-        else:
-            click.echo(prepared.frame_hex)
+        _print_dry_run(prepared, output)
         return
-
     # text is printed as it happens (a dropped link or Ctrl-C keeps what arrived); JSON at the end
     out = _run(app, prepared, wanted, sips, wait, emit=None if output == "json" else click.echo)
     if output == "json":
         echo_json(out)
 
 
+def _print_dry_run(prepared: Any, output: str) -> None:
+    """``--dry-run``: the frame that would be sent, as hex (or JSON)."""
+    if output == "json":
+        echo_json({"dry_run": True, "sent": prepared.as_dict()})
+    else:
+        click.echo(prepared.frame_hex)
+
+
 def _print_table(name: str | None, output: str) -> None:
-    from p2cfg.commandtable import COMMANDS, ArgumentSyntaxError, help_text, lookup, table_rows
+    from p2cfg.commandtable import COMMANDS, help_text, lookup, table_rows
 
     if name is not None:
-        try:
+        with _bad_parameter("NAME|NUMBER"):
             number, spec = lookup(name)
-        except ArgumentSyntaxError as exc:
-            raise _usage(exc, "NAME|NUMBER") from None
         if spec is None:
             raise click.BadParameter(f"command number {number} is not in the table",
                                      param_hint="NAME|NUMBER")
