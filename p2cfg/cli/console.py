@@ -179,18 +179,6 @@ class Console:
 
     def handle(self, line: str, reader: Callable[[str], str]) -> bool:
         """Run one input line; False when the console should end."""
-        from p2cfg.commandtable import (
-            BY_NAME,
-            ArgumentSyntaxError,
-            help_text,
-            lookup,
-            parse_bytes,
-            prepare,
-        )
-        from p2cfg.errors import RefusedCommand
-        from p2cfg.protocol import Arg
-        from p2cfg.text import safe
-
         text = line.strip()
         if not text:
             return True
@@ -200,63 +188,96 @@ class Console:
         if low in ("quit", "exit"):
             return False
         if low in ("help", "?"):
-            if rest:
-                try:
-                    number, spec = lookup(rest)
-                except ArgumentSyntaxError as exc:
-                    self.emit([f"error: {safe(str(exc))}"])
-                    return True
-                if spec is None:
-                    self.emit([f"command number {number} is not in the table"])
-                else:
-                    self.emit(help_text(spec).splitlines())
-            else:
-                from p2cfg.commandtable import COMMANDS
-
-                names = [f"{s.number}:{s.name}" for s in COMMANDS]
-                rows = [" ".join(f"{n:<18}" for n in names[i:i + 4]).rstrip()
-                        for i in range(0, len(names), 4)]
-                self.emit(CONSOLE_HELP.splitlines() + ["Commands:"] + ["  " + r for r in rows])
+            self._help(rest)
             return True
         if low == "sips":
-            arg = rest.lower()
-            if arg in ("off", "0"):
-                self.sip_interval = 0.0
-            elif arg in ("on", ""):
-                self.sip_interval = 1.0
-            else:
-                try:
-                    self.sip_interval = max(0.05, float(arg))
-                except ValueError:
-                    self.emit(["usage: sips on|off|SECONDS"])
-                    return True
-            self.emit(["SIPs hidden" if self.sip_interval <= 0 else
-                       f"SIPs shown at most every {self.sip_interval:g} s"])
+            self._set_sips(rest)
             return True
+        return self._send_line(word, rest, reader)
+
+    def _help(self, name: str) -> None:
+        """``help [NAME]``: all about one command, or the console help and every command."""
+        from p2cfg.commandtable import COMMANDS, ArgumentSyntaxError, help_text, lookup
+        from p2cfg.text import safe
+
+        if not name:
+            names = [f"{s.number}:{s.name}" for s in COMMANDS]
+            rows = [" ".join(f"{n:<18}" for n in names[i:i + 4]).rstrip()
+                    for i in range(0, len(names), 4)]
+            self.emit(CONSOLE_HELP.splitlines() + ["Commands:"] + ["  " + r for r in rows])
+            return
         try:
-            number, spec = lookup(word)
+            number, spec = lookup(name)
+        except ArgumentSyntaxError as exc:
+            self.emit([f"error: {safe(str(exc))}"])
+            return
+        if spec is None:
+            self.emit([f"command number {number} is not in the table"])
+        else:
+            self.emit(help_text(spec).splitlines())
+
+    def _set_sips(self, arg: str) -> None:
+        """``sips on|off|SECONDS``: show SIPs (at most one line per SECONDS) or hide them."""
+        arg = arg.lower()
+        if arg in ("off", "0"):
+            self.sip_interval = 0.0
+        elif arg in ("on", ""):
+            self.sip_interval = 1.0
+        else:
+            try:
+                self.sip_interval = max(0.05, float(arg))
+            except ValueError:
+                self.emit(["usage: sips on|off|SECONDS"])
+                return
+        self.emit(["SIPs hidden" if self.sip_interval <= 0 else
+                   f"SIPs shown at most every {self.sip_interval:g} s"])
+
+    def _prepare(self, word: str, rest: str) -> Any:
+        """The command typed, checked and encoded (motion is asked about later); None, with
+        the error printed, when it is refused or cannot be read."""
+        from p2cfg.commandtable import ArgumentSyntaxError, lookup, parse_bytes, prepare
+        from p2cfg.errors import RefusedCommand
+        from p2cfg.protocol import Arg
+        from p2cfg.text import safe
+
+        try:
+            _number, spec = lookup(word)
             data = None
             arg_text: str | None = rest or None
             if rest and (spec is not None and spec.arg is Arg.STR):
                 data, arg_text = parse_bytes(rest), None
-            prepared = prepare(word, arg_text, data=data, allow_motion=True, raw=self.raw)
+            return prepare(word, arg_text, data=data, allow_motion=True, raw=self.raw)
         except (ArgumentSyntaxError, RefusedCommand) as exc:
             self.emit([f"error: {safe(str(exc))}"] + ([f"  hint: {safe(exc.hint)}"]
                                                     if exc.hint else []))
+            return None
+
+    def _motion_allowed(self, prepared: Any, reader: Callable[[str], str]) -> bool:
+        """Ask once per session before the first command that can move the robot."""
+        if not prepared.moves or self.allow_motion:
             return True
-        if prepared.moves and not self.allow_motion:
-            answer = self.ask(
-                f"{prepared.describe()} can move the robot or enable its motors. "
-                "Allow motion commands for this session? [y/N] ", reader)
-            if answer.strip().lower() not in ("y", "yes"):
-                self.emit(["not sent"])
-                return True
-            self.allow_motion = True
+        answer = self.ask(
+            f"{prepared.describe()} can move the robot or enable its motors. "
+            "Allow motion commands for this session? [y/N] ", reader)
+        if answer.strip().lower() not in ("y", "yes"):
+            self.emit(["not sent"])
+            return False
+        self.allow_motion = True
+        return True
+
+    def _send_line(self, word: str, rest: str, reader: Callable[[str], str]) -> bool:
+        """A client command typed at the prompt: check, confirm motion, send; False after
+        the link failed or CLOSE was sent."""
+        from p2cfg.commandtable import BY_NAME
+
+        prepared = self._prepare(word, rest)
+        if prepared is None or not self._motion_allowed(prepared, reader):
+            return True
         job = _Job(prepared.number, prepared.arg, prepared.nul,
                    f"sent {prepared.describe()}: {prepared.frame_hex}")
         if not self.send(job):
             return False
-        if spec is not None and spec is BY_NAME["CLOSE"]:
+        if prepared.spec is not None and prepared.spec is BY_NAME["CLOSE"]:
             self.emit(["session closed"])
             return False
         return True
