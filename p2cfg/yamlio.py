@@ -431,6 +431,12 @@ def _too_large(doc: YamlDoc) -> None:
     doc.problems.append(Problem(1, 1, (), "too-large", f"file is larger than {MAX_BYTES // (1024 * 1024)} MiB"))
 
 
+def _binary(doc: YamlDoc, text: str, pos: int) -> None:
+    """Note the NUL byte at ``text[pos]``: a binary file, not YAML text."""
+    line, col = _line_col(text, pos)
+    doc.problems.append(Problem(line, col, (), "binary", "binary file (NUL byte); not a YAML text file"))
+
+
 def _decode(raw: bytes, doc: YamlDoc) -> str | None:
     if len(raw) > MAX_BYTES:
         _too_large(doc)
@@ -440,8 +446,8 @@ def _decode(raw: bytes, doc: YamlDoc) -> str | None:
         doc.bom = True
     nul = raw.find(b"\0")
     if nul >= 0:
-        line, col = _line_col(raw[:nul].decode("utf-8", "replace"), len(raw[:nul].decode("utf-8", "replace")))
-        doc.problems.append(Problem(line, col, (), "binary", "binary file (NUL byte); not a YAML text file"))
+        before = raw[:nul].decode("utf-8", "replace")
+        _binary(doc, before, len(before))
         return None
     try:
         return raw.decode("utf-8")
@@ -515,6 +521,100 @@ def _tab_problem(text: str) -> Problem | None:
     return None
 
 
+def _start_doc(content: str | bytes, source: str) -> tuple[YamlDoc, str | None]:
+    """The document and its text (size limit, byte order mark, NUL, UTF-8 checked); the
+    text is None when the content is refused (the problem is in the document)."""
+    if isinstance(content, bytes):
+        doc = YamlDoc(source=source, text="")
+        text = _decode(content, doc)
+        if text is not None:
+            doc.text = text
+        return doc, text
+    doc = YamlDoc(source=source, text=content)
+    if len(content) > MAX_BYTES or (
+        len(content) * 4 > MAX_BYTES and len(content.encode("utf-8", "surrogatepass")) > MAX_BYTES
+    ):
+        _too_large(doc)
+        return doc, None
+    if content.startswith("\ufeff"):
+        doc.text = content = content[1:]
+        doc.bom = True
+    if "\0" in content:
+        _binary(doc, content, content.index("\0"))
+        return doc, None
+    return doc, content
+
+
+def _character_problem(text: str) -> Problem | None:
+    """The first character YAML does not allow, or that readers disagree is a line break."""
+    bad = _BAD_CHARS.search(text)
+    if bad:
+        line, col = _line_col(text, bad.start())
+        return Problem(line, col, (), "control-char",
+                       f"control character U+{ord(bad.group()):04X} is not allowed in YAML text")
+    odd = _ODD_BREAKS.search(text)
+    if odd:
+        line, col = _line_col(text, odd.start())
+        ch = odd.group()
+        return Problem(line, col, (), "line-separator",
+                       f"character U+{ord(ch):04X} ({_ODD_BREAK_NAMES[ch]}): YAML 1.1 readers (PyYAML, LibYAML) "
+                       "take it for a line break, YAML 1.2 readers and editors do not, so they read different "
+                       "settings (a comment can hide a key); replace it with a newline or remove it")
+    return None
+
+
+def _syntax_problem(doc: YamlDoc, exc: yaml.MarkedYAMLError) -> Problem:
+    """What a parse error means: a tab where YAML takes none, or a syntax error."""
+    text = doc.text
+    mark = exc.problem_mark or exc.context_mark
+    line, col = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
+    starts = doc.line_starts()
+    if (mark is not None and mark.line < len(starts)
+            and text[starts[mark.line] + mark.column : starts[mark.line] + mark.column + 1] == "\t"):
+        return Problem(line, col, (), "tab", TAB_MESSAGE)
+    parts = [p for p in (exc.context, exc.problem) if p]
+    message = "YAML syntax error: " + (", ".join(parts) if parts else "cannot parse")
+    return Problem(line, col, (), "syntax", message)
+
+
+def _compose(doc: YamlDoc, text: str) -> Any:
+    """The node tree of ``text``; None, with the problem noted, when it does not parse or is empty."""
+    try:
+        root = yaml.compose(text, Loader=_Loader)
+    except yaml.MarkedYAMLError as exc:
+        doc.problems.append(_syntax_problem(doc, exc))
+        return None
+    except yaml.YAMLError as exc:  # pragma: no cover - defensive
+        doc.problems.append(Problem(1, 1, (), "syntax", f"YAML syntax error: {exc}"))
+        return None
+    if root is None:
+        doc.problems.append(Problem(1, 1, (), "empty", "empty file: expected a mapping with a 'kind' key"))
+    return root
+
+
+def _build_data(doc: YamlDoc, root: Any, text: str) -> bool:
+    """Build :attr:`YamlDoc.data` from the node tree; False when it is refused or too large."""
+    builder = _Builder(doc, check_aliases=("&" in text or "*" in text))
+    try:
+        doc.data = builder.build(root, ())
+    except _Refused:
+        doc.data = None
+        return False
+    except (_TooBig, RecursionError):
+        doc.data = None
+        doc.problems.append(Problem(1, 1, (), "too-large", "document is too large or too deeply nested"))
+        return False
+    return True
+
+
+def _not_mapping(data: Any, root: Any) -> Problem:
+    """The document is a list or a single value where a mapping of sections is wanted."""
+    kind = "a list" if isinstance(data, list) else f"a single value ({type(data).__name__})"
+    mark = root.start_mark
+    return Problem(mark.line + 1, mark.column + 1, (), "not-mapping",
+                   f"the document is {kind}, not a mapping of sections")
+
+
 def load_yaml(content: str | bytes, source: str = "<string>", *, require_mapping: bool = True) -> YamlDoc:
     """Parse YAML text into a :class:`YamlDoc`; never raises for bad content.
 
@@ -522,90 +622,26 @@ def load_yaml(content: str | bytes, source: str = "<string>", *, require_mapping
     leading byte order mark is dropped from :attr:`YamlDoc.text` and noted in
     :attr:`YamlDoc.bom`.
     """
-    if isinstance(content, bytes):
-        doc = YamlDoc(source=source, text="")
-        text = _decode(content, doc)
-        if text is None:
-            return doc
-        doc.text = text
-    else:
-        doc = YamlDoc(source=source, text=content)
-        if len(content) > MAX_BYTES or (
-            len(content) * 4 > MAX_BYTES and len(content.encode("utf-8", "surrogatepass")) > MAX_BYTES
-        ):
-            _too_large(doc)
-            return doc
-        if content.startswith("\ufeff"):
-            doc.text = content = content[1:]
-            doc.bom = True
-        if "\0" in content:
-            line, col = _line_col(content, content.index("\0"))
-            doc.problems.append(Problem(line, col, (), "binary", "binary file (NUL byte); not a YAML text file"))
-            return doc
-    text = doc.text
-    bad = _BAD_CHARS.search(text)
-    if bad:
-        line, col = _line_col(text, bad.start())
-        doc.problems.append(
-            Problem(line, col, (), "control-char",
-                    f"control character U+{ord(bad.group()):04X} is not allowed in YAML text")
-        )
+    doc, text = _start_doc(content, source)
+    if text is None:
         return doc
-    odd = _ODD_BREAKS.search(text)
-    if odd:
-        line, col = _line_col(text, odd.start())
-        ch = odd.group()
-        doc.problems.append(
-            Problem(line, col, (), "line-separator",
-                    f"character U+{ord(ch):04X} ({_ODD_BREAK_NAMES[ch]}): YAML 1.1 readers (PyYAML, LibYAML) "
-                    "take it for a line break, YAML 1.2 readers and editors do not, so they read different "
-                    "settings (a comment can hide a key); replace it with a newline or remove it")
-        )
+    problem = _character_problem(text)
+    if problem is not None:
+        doc.problems.append(problem)
         return doc
-    try:
-        root = yaml.compose(text, Loader=_Loader)
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        line, col = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
-        starts = doc.line_starts()
-        if (mark is not None and mark.line < len(starts)
-                and text[starts[mark.line] + mark.column : starts[mark.line] + mark.column + 1] == "\t"):
-            doc.problems.append(Problem(line, col, (), "tab", TAB_MESSAGE))
-            return doc
-        parts = [p for p in (exc.context, exc.problem) if p]
-        message = "YAML syntax error: " + (", ".join(parts) if parts else "cannot parse")
-        doc.problems.append(Problem(line, col, (), "syntax", message))
-        return doc
-    except yaml.YAMLError as exc:  # pragma: no cover - defensive
-        doc.problems.append(Problem(1, 1, (), "syntax", f"YAML syntax error: {exc}"))
-        return doc
-    doc.root = root
+    root = doc.root = _compose(doc, text)
     if root is None:
-        doc.problems.append(Problem(1, 1, (), "empty", "empty file: expected a mapping with a 'kind' key"))
         return doc
     if "\t" in text and HAVE_LIBYAML:
         tab = _tab_problem(text)
         if tab is not None:
             doc.problems.append(tab)
-    builder = _Builder(doc, check_aliases=("&" in text or "*" in text))
-    try:
-        doc.data = builder.build(root, ())
-    except _Refused:
-        doc.data = None
-        return doc
-    except (_TooBig, RecursionError):
-        doc.data = None
-        doc.problems.append(Problem(1, 1, (), "too-large", "document is too large or too deeply nested"))
+    if not _build_data(doc, root, text):
         return doc
     if doc.problems and doc.data is not None:
         doc.problems[:] = label_problems(doc.data, doc.problems)
     if require_mapping and not isinstance(doc.data, dict):
-        kind = "a list" if isinstance(doc.data, list) else f"a single value ({type(doc.data).__name__})"
-        mark = root.start_mark
-        doc.problems.append(
-            Problem(mark.line + 1, mark.column + 1, (), "not-mapping",
-                    f"the document is {kind}, not a mapping of sections")
-        )
+        doc.problems.append(_not_mapping(doc.data, root))
     return doc
 
 
