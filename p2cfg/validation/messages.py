@@ -91,85 +91,113 @@ def _count_leaves(error: Any) -> int:
     return sum(_count_leaves(e) for e in error.context)
 
 
-def error_problems(doc: YamlDoc, schema: Schema, error: Any) -> list[Problem]:
-    """One jsonschema error -> one or more problems (one per unknown/missing key)."""
+def _at(doc: YamlDoc, path: tuple[Any, ...], message: str, code: str, *, key: bool = False) -> Problem:
+    """A problem at ``path``'s value (or its key) in the file."""
+    line, col = doc.position(path, key=key)
+    return Problem(line, col, path, code, message)
+
+
+def _unknown_keys(doc: YamlDoc, schema: Schema, error: Any, path: tuple[Any, ...]) -> list[Problem]:
+    """An ``additionalProperties`` error: one problem per key the schema does not know."""
+    import re
+
+    props = error.schema.get("properties", {})
+    patterns = list(error.schema.get("patternProperties", {}))
+    known = list(props) or schema.known_keys(path)
+    out = []
+    for key in error.instance:
+        if key in props or any(re.search(p, key) for p in patterns):
+            continue
+        what = "unknown key" if path else "unknown section"
+        out.append(_at(doc, path + (key,), f"{what}{_suggest(key, known)}", "unknown-key", key=True))
+    return out
+
+
+def _missing_keys(doc: YamlDoc, error: Any, path: tuple[Any, ...]) -> list[Problem]:
+    """A ``required`` error: one problem per missing key, at the mapping's key."""
+    out = []
+    for key in error.validator_value:
+        if key not in error.instance:
+            line, col = doc.position(path, key=True) if path else (1, 1)
+            out.append(Problem(line, col, path, "missing-key", f"missing required key {key}"))
+    return out
+
+
+def _best_alternative(doc: YamlDoc, schema: Schema, error: Any) -> list[Problem] | None:
+    """An ``anyOf``/``oneOf`` error: the best-matching branch's first problem, with a count
+    of the others; None when no branch is better than the error itself."""
     from jsonschema.exceptions import best_match
 
+    best = best_match([error])
+    if best is None or best is error:
+        return None
+    inner = error_problems(doc, schema, best)
+    more = _count_leaves(error) - 1
+    suffix = f" ({more} more error{'s' if more != 1 else ''})" if more > 0 else ""
+    return [Problem(p.line, p.column, p.path, p.code, p.message + suffix) for p in inner[:1]]
+
+
+#: messages about a bound: the value as the file shows it, the schema's number, its unit
+_BOUND_MESSAGES = {
+    "minimum": "{shown} is less than the minimum {limit}{unit}",
+    "maximum": "{shown} is greater than the maximum {limit}{unit}",
+    "exclusiveMinimum": "{shown} must be greater than {limit}{unit}",
+    "exclusiveMaximum": "{shown} must be less than {limit}{unit}",
+}
+#: messages about a length: the text's characters or the list's entries, and the limit
+_LENGTH_MESSAGES = {
+    "maxLength": "text is {n} characters long; at most {limit} allowed",
+    "minLength": "text is {n} characters long; at least {limit} needed",
+    "minItems": "the list has {n} entries; at least {limit} needed",
+    "maxItems": "the list has {n} entries; at most {limit} allowed",
+}
+
+
+def _message(error: Any, shown: str, unit: str) -> str:
+    """What one schema error says, in words, about the value as the file ``shown`` it."""
+    v = error.validator
+    want = error.validator_value
+    if v in _BOUND_MESSAGES:
+        return _BOUND_MESSAGES[v].format(shown=shown, limit=_num(want), unit=unit)
+    if v in _LENGTH_MESSAGES:
+        return _LENGTH_MESSAGES[v].format(n=len(error.instance), limit=want)
+    if v == "type":
+        return f"{shown} is {describe(error.instance)}, expected {_expected(want)}"
+    if v == "enum":
+        choices = ", ".join(str(c) if not isinstance(c, str) else c for c in want[:12])
+        ellipsis = " ..." if len(want) > 12 else ""
+        return f"{shown} is not one of: {choices}{ellipsis}"
+    if v == "const":
+        return f"{shown} must be {want!r}"
+    if v == "pattern":
+        says = error.schema.get("x-pattern-message") if isinstance(error.schema, dict) else None
+        return (f"{shown} is not allowed here: {says}" if says
+                else f"{shown} does not match the pattern {want}")
+    if v == "false" or v is False:
+        return "not allowed here"
+    return error.message
+
+
+def error_problems(doc: YamlDoc, schema: Schema, error: Any) -> list[Problem]:
+    """One jsonschema error -> one or more problems (one per unknown/missing key)."""
     path = tuple(error.absolute_path)
     v = error.validator
     inst = error.instance
-    label = path[-1] if path else None
-
-    def at(p: tuple[Any, ...], message: str, code: str, *, key: bool = False) -> Problem:
-        line, col = doc.position(p, key=key)
-        return Problem(line, col, p, code, message)
-
     if v == "additionalProperties" and isinstance(inst, dict):
-        import re
-
-        props = error.schema.get("properties", {})
-        patterns = list(error.schema.get("patternProperties", {}))
-        known = list(props) or schema.known_keys(path)
-        out = []
-        for key in inst:
-            if key in props or any(re.search(p, key) for p in patterns):
-                continue
-            what = "unknown key" if path else "unknown section"
-            out.append(at(path + (key,), f"{what}{_suggest(key, known)}", "unknown-key", key=True))
-        if out:
-            return out
+        unknown = _unknown_keys(doc, schema, error, path)
+        if unknown:
+            return unknown
     if v == "required" and isinstance(inst, dict):
-        out = []
-        for key in error.validator_value:
-            if key not in inst:
-                line, col = doc.position(path, key=True) if path else (1, 1)
-                out.append(Problem(line, col, path, "missing-key", f"missing required key {key}"))
-        if out:
-            return out
+        missing = _missing_keys(doc, error, path)
+        if missing:
+            return missing
     if v in ("anyOf", "oneOf") and error.context:
-        best = best_match([error])
-        if best is not None and best is not error:
-            inner = error_problems(doc, schema, best)
-            more = _count_leaves(error) - 1
-            suffix = f" ({more} more error{'s' if more != 1 else ''})" if more > 0 else ""
-            return [Problem(p.line, p.column, p.path, p.code, p.message + suffix) for p in inner[:1]]
+        best = _best_alternative(doc, schema, error)
+        if best is not None:
+            return best
     shown = _shown(doc, path, inst)
     unit = _unit(error.schema)
-    if v == "type":
-        message = f"{shown} is {describe(inst)}, expected {_expected(error.validator_value)}"
-    elif v == "minimum":
-        message = f"{shown} is less than the minimum {_num(error.validator_value)}{unit}"
-    elif v == "maximum":
-        message = f"{shown} is greater than the maximum {_num(error.validator_value)}{unit}"
-    elif v == "exclusiveMinimum":
-        message = f"{shown} must be greater than {_num(error.validator_value)}{unit}"
-    elif v == "exclusiveMaximum":
-        message = f"{shown} must be less than {_num(error.validator_value)}{unit}"
-    elif v == "enum":
-        choices = ", ".join(str(c) if not isinstance(c, str) else c for c in error.validator_value[:12])
-        ellipsis = " ..." if len(error.validator_value) > 12 else ""
-        message = f"{shown} is not one of: {choices}{ellipsis}"
-    elif v == "const":
-        message = f"{shown} must be {error.validator_value!r}"
-    elif v == "maxLength":
-        message = f"text is {len(inst)} characters long; at most {error.validator_value} allowed"
-    elif v == "minLength":
-        message = f"text is {len(inst)} characters long; at least {error.validator_value} needed"
-    elif v == "pattern":
-        says = error.schema.get("x-pattern-message") if isinstance(error.schema, dict) else None
-        message = (f"{shown} is not allowed here: {says}" if says
-                   else f"{shown} does not match the pattern {error.validator_value}")
-    elif v == "minItems":
-        message = f"the list has {len(inst)} entries; at least {error.validator_value} needed"
-    elif v == "maxItems":
-        message = f"the list has {len(inst)} entries; at most {error.validator_value} allowed"
-    elif v == "false" or error.validator is False:
-        message = "not allowed here"
-    else:
-        message = error.message
-    if label is None and not path:
-        pass
-    return [at(path, message, f"schema-{v}")]
+    return [_at(doc, path, _message(error, shown, unit), f"schema-{v}")]
 
 
 def schema_problems(doc: YamlDoc, schema: Schema) -> list[Problem]:
