@@ -124,3 +124,17 @@ def test_units_claim_only_what_is_known():
     spec = field_specs()["StallCount"]
     assert spec.unit is None
     assert "10 ms" in spec.description and "ms" in spec.description
+
+
+def test_grouped_names_lists_every_group_in_order_and_each_given_field_once():
+    from p2cfg.flash import grouped_names, groups
+
+    specs = field_specs()
+    values = {name: 0 for name in list(specs)[::3]}
+    values["NotAField"] = 1
+    grouped = grouped_names(values)
+    assert [(gid, title) for gid, title, _ in grouped] == groups()
+    listed = [name for _, _, names in grouped for name in names]
+    assert sorted(listed) == sorted(n for n in values if n in specs)
+    for gid, _, names in grouped:
+        assert names == [n for n in specs if n in values and specs[n].group == gid]
