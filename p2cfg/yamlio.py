@@ -42,6 +42,10 @@ from p2cfg.errors import ParamFileError
 MAX_BYTES = 4 * 1024 * 1024
 #: a bound on nodes per document (a 4 MiB file cannot need more)
 MAX_NODES = 1_000_000
+#: collections nested deeper than this are refused before they are composed: LibYAML's
+#: composer recurses in C and crashes the process (a segmentation fault) some tens of
+#: thousands of levels deep; the builder refused anything past about 490 levels already
+MAX_NESTING = 500
 
 PathElem = str | int
 YPath = tuple[PathElem, ...]
@@ -577,8 +581,42 @@ def _syntax_problem(doc: YamlDoc, exc: yaml.MarkedYAMLError) -> Problem:
     return Problem(line, col, (), "syntax", message)
 
 
+def _could_nest_deeply(text: str) -> bool:
+    """Cheap and sure: False only if no collection in ``text`` can be nested past MAX_NESTING.
+
+    A level of nesting needs a flow bracket, a ``-`` or ``?`` indicator, or one
+    more column of indentation, so their count plus the deepest indentation
+    bounds the depth (indentation is spaces; a line starts after LF or CR).
+    """
+    left = MAX_NESTING - sum(text.count(c) for c in "[{-?")
+    if left < 0:
+        return True
+    indent = " " * (left + 1)
+    return text.startswith(indent) or "\n" + indent in text or "\r" + indent in text
+
+
+def _too_deep(text: str) -> bool:
+    """Whether collections nest past MAX_NESTING, from LibYAML's event stream (no recursion)."""
+    depth = 0
+    try:
+        for event in yaml.parse(text, Loader=_BaseLoader):
+            if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+                depth += 1
+                if depth > MAX_NESTING:
+                    return True
+            elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+                depth -= 1
+    except yaml.YAMLError:
+        return False  # the composer reports the syntax error, at the same place
+    return False
+
+
 def _compose(doc: YamlDoc, text: str) -> Any:
-    """The node tree of ``text``; None, with the problem noted, when it does not parse or is empty."""
+    """The node tree of ``text``; None, with the problem noted, when it does not parse, is
+    empty or nests too deeply to compose safely."""
+    if _could_nest_deeply(text) and _too_deep(text):
+        doc.problems.append(Problem(1, 1, (), "too-large", "document is too large or too deeply nested"))
+        return None
     try:
         root = yaml.compose(text, Loader=_Loader)
     except yaml.MarkedYAMLError as exc:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -139,6 +140,37 @@ def test_fifty_megabyte_file_is_refused_quickly(tmp_path: Path) -> None:
     ):
         check({"exit": code, "says": says}, invoke(args, limit=5.0))
     assert big.stat().st_mtime_ns == before
+
+
+DEEP = {  # collections nested 50,000 deep: LibYAML's composer recursed in C and crashed
+    "flow-list": "kind: robot-name\nname: " + "[" * 50_000 + "]" * 50_000 + "\n",
+    "flow-map": "kind: robot-name\nname: " + "{a: " * 50_000 + "1" + "}" * 50_000 + "\n",
+    "block-list": "kind: robot-name\nname:\n" + "- " * 50_000 + "x\n",
+}
+
+
+@pytest.mark.parametrize("shape", sorted(DEEP))
+def test_deeply_nested_files_are_refused_not_a_crash(shape: str, tmp_path: Path) -> None:
+    """In a subprocess: the crash was a segmentation fault, which would take pytest down."""
+    need("validate")
+    path = tmp_path / "deep.yaml"
+    path.write_text(DEEP[shape])
+    before = path.read_bytes()
+    for args in (["validate", str(path)], ["params", "set", str(path), "name=Deep"]):
+        code, out, err, _secs = matrix.run([sys.executable, "-m", "p2cfg", *args], limit=60)
+        assert code == 1, f"p2cfg {args[0]} exited {code}\n{out}\n{err}"
+        assert "too deeply nested" in out + err and "Traceback" not in err
+    assert path.read_bytes() == before
+
+
+def test_deep_indentation_alone_is_not_refused(tmp_path: Path) -> None:
+    """A long run of spaces makes the cheap bound look; the real depth is what counts."""
+    from p2cfg.yamlio import MAX_NESTING, load_yaml
+
+    text = "kind: robot-name\nname: Rover\ncomment: >\n" + " " * (MAX_NESTING + 10) + "x\n"
+    assert load_yaml(text).problems == []
+    nested = "kind: robot-name\nname:\n" + "".join(" " * i + f"k{i}:\n" for i in range(1, 600))
+    assert [p.code for p in load_yaml(nested).problems] == ["too-large"]
 
 
 def test_fifty_megabyte_p_file_is_refused(tmp_path: Path) -> None:
