@@ -96,8 +96,6 @@ KIND_CHECKS = {"fleet": _fleet_problems}
 
 def check_doc(doc: YamlDoc, schema: Schema | None = None, schema_dir: Path | None = None) -> list[Problem]:
     """Every problem of one parsed document: YAML-level ones, then schema ones."""
-    from p2cfg.validation.messages import schema_problems
-
     problems = list(doc.problems)
     if not isinstance(doc.data, dict):
         return problems
@@ -124,11 +122,22 @@ def check_doc(doc: YamlDoc, schema: Schema | None = None, schema_dir: Path | Non
                 f" (known kinds: {', '.join(kinds_list)})" if kinds_list else "")
             problems.append(Problem(line, col, ("kind",), "bad-kind", f"unknown kind {safe(kind)!r}{hint}"))
             return problems
+    try:
+        problems += _schema_check(doc, schema, problems)
+    except RecursionError:  # a schema that recurses (``$ref``) into data nested hundreds deep
+        problems.append(Problem(1, 1, (), "too-large",
+                                "document is nested too deeply to check against its schema"))
+    problems.sort(key=lambda p: (p.line, p.column))
+    return problems
+
+
+def _schema_check(doc: YamlDoc, schema: Schema, problems: list[Problem]) -> list[Problem]:
+    """The schema's problems with ``doc`` (``problems``: what the YAML level already said)."""
+    from p2cfg.validation.messages import schema_problems
+
     repeated = unique_by_problems(doc, schema)
-    problems.extend(repeated)
     if schema.is_valid(doc.data):
-        problems.sort(key=lambda p: (p.line, p.column))
-        return problems
+        return repeated
     # a value the YAML level already reported as unreadable (kept as its text) is not
     # reported again by the schema; other YAML problems (a duplicate key, ...) leave the
     # value that is there to be checked; a list with a repeated index is not reported
@@ -140,12 +149,8 @@ def check_doc(doc: YamlDoc, schema: Schema | None = None, schema_dir: Path | Non
         # the fast checker said invalid and jsonschema found nothing: never let that pass
         found = [Problem(1, 1, (), "schema", "the schema rejects this file, but jsonschema names no "
                          "error (the fast checker and jsonschema disagree; please report this)")]
-    for p in label_problems(doc.data, found):
-        if p.path in flagged or (p.code == "schema-uniqueItems" and p.path in same_entries):
-            continue
-        problems.append(p)
-    problems.sort(key=lambda p: (p.line, p.column))
-    return problems
+    return repeated + [p for p in label_problems(doc.data, found) if p.path not in flagged
+                       and not (p.code == "schema-uniqueItems" and p.path in same_entries)]
 
 
 def unique_by_problems(doc: YamlDoc, schema: Schema) -> list[Problem]:

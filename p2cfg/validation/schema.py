@@ -33,6 +33,8 @@ def _load_json(path: Path) -> Any:
         raise SchemaError(f"cannot read schema {path}: {exc.strerror or exc}") from exc
     except ValueError as exc:
         raise SchemaError(f"schema {path} is not valid JSON: {exc}") from exc
+    except RecursionError as exc:
+        raise SchemaError(f"schema {path} is nested too deeply to read") from exc
 
 
 class Schema:
@@ -52,6 +54,8 @@ class Schema:
             self.fast: fast.Check | None = fast.compile_schema(self.document, self.uri, self.documents())
         except fast.Unsupported:
             self.fast = None
+        except RecursionError as exc:
+            raise SchemaError(f"schema {path} is nested too deeply to use") from exc
         except (re.error, KeyError, TypeError, ValueError, IndexError) as exc:
             if check_metaschema:
                 raise SchemaError(f"schema {path} cannot be used: {exc}") from exc
@@ -70,7 +74,7 @@ class Schema:
                 try:
                     with open(other, "rb") as fh:
                         docs[uri] = json.loads(fh.read())
-                except (OSError, ValueError):
+                except (OSError, ValueError, RecursionError):
                     continue
             for uri, doc in list(docs.items()):
                 if isinstance(doc, dict) and isinstance(doc.get("$id"), str):
@@ -103,6 +107,8 @@ class Schema:
         cls = jsonschema.validators.validator_for(self.document, default=jsonschema.Draft202012Validator)
         try:
             cls.check_schema(self.document)
+        except RecursionError as exc:
+            raise SchemaError(f"schema {self.path} is nested too deeply to use") from exc
         except jsonschema.exceptions.SchemaError as exc:
             where = "/".join(str(p) for p in exc.absolute_path) or "(root)"
             raise SchemaError(f"{self.path} is not a valid JSON Schema at {where}: {exc.message}") from exc

@@ -314,3 +314,22 @@ def test_params_set_through_symlink(tmp_path: Path) -> None:
     assert link.is_symlink(), "the symbolic link was replaced by a regular file"
     assert code == 2 and "symbolic link" in err
     assert "261" not in real.read_text()
+
+
+def test_a_deep_schema_or_a_recursive_one_over_deep_data_is_an_error_not_a_traceback(
+        tmp_path: Path) -> None:
+    need("validate")
+    import json
+
+    data = tmp_path / "deep.yaml"
+    data.write_text("a: " + "[" * 300 + "1" + "]" * 300 + "\n")  # well under MAX_NESTING
+    recursive = tmp_path / "recursive.schema.json"
+    recursive.write_text(json.dumps({"additionalProperties": {"$ref": "#/$defs/l"}, "$defs": {
+        "l": {"items": {"$ref": "#/$defs/l"}, "type": ["array", "string"]}}}))
+    code, out, _err = invoke(["validate", "--schema", str(recursive), str(data)])
+    assert code == 1 and "nested too deeply to check against its schema" in out
+    for depth, says in ((300, "nested too deeply to use"), (50_000, "nested too deeply to read")):
+        deep = tmp_path / f"deep{depth}.schema.json"
+        deep.write_text('{"properties": {"a": ' * depth + "{}" + "}}" * depth)
+        code, _out, err = invoke(["validate", "--schema", str(deep), str(data)])
+        assert code == 1 and says in err, err
