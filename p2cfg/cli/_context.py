@@ -108,6 +108,11 @@ def handle_errors(func: F) -> F:
             return func(*args, **kwargs)
         except P2cfgError as exc:
             fail(exc)
+        except RecursionError:  # the last line of defence; the readers refuse deep input first
+            from p2cfg.errors import InvalidParams
+
+            fail(InvalidParams("the input is nested too deeply to process",
+                               hint="a parameter file or schema needs no more than a few levels"))
         except KeyboardInterrupt:
             click.echo("p2cfg: interrupted", err=True)
             emit_error_json("interrupted", "interrupted (Ctrl-C)", 130)

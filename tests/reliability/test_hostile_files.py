@@ -333,3 +333,21 @@ def test_a_deep_schema_or_a_recursive_one_over_deep_data_is_an_error_not_a_trace
         deep.write_text('{"properties": {"a": ' * depth + "{}" + "}}" * depth)
         code, _out, err = invoke(["validate", "--schema", str(deep), str(data)])
         assert code == 1 and says in err, err
+
+
+def test_a_stray_recursion_error_is_a_message_and_one_json_document(monkeypatch) -> None:
+    """The readers refuse deep input first; the CLI's edge still never prints a traceback."""
+    import json
+
+    from p2cfg.validation import runner
+
+    def deep(*_args, **_kwargs):
+        raise RecursionError("maximum recursion depth exceeded")
+
+    monkeypatch.setattr(runner, "validate_paths", deep)
+    code, out, err = invoke(["validate", "-o", "json", str(SHIPPED_PARAMS / "p3dx-sh.yaml")])
+    assert code == 1
+    assert err.startswith("p2cfg: error: the input is nested too deeply to process\n")
+    assert json.loads(out)["error"] == {"code": "invalid-params", "exit": 1, "hint": (
+        "a parameter file or schema needs no more than a few levels"),
+        "message": "the input is nested too deeply to process"}
