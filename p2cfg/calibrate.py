@@ -507,7 +507,7 @@ class Session:
                 exc.args = (f"{step}: {exc}; {what}",)
                 raise
             raise SettingError(f"{step}: {exc}; {what}") from exc
-        except Exception as exc:  # a callback's own error (measure, on_sip): it stays the caller's
+        except BaseException as exc:  # a callback's own error (measure, on_sip; even SystemExit)
             what = self.abort(snapshot, exc)
             self.say(f"{step}: {type(exc).__name__} from a callback: {what}")
             if hasattr(exc, "add_note"):  # Python 3.11+

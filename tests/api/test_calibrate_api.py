@@ -184,6 +184,21 @@ def test_a_measurement_that_is_not_one_is_refused_and_restored(tmp_path: Path, a
     assert robot.working["TicksMM"] == 130 and robot.working["TransVelMax"] == 750
 
 
+def test_a_measure_that_exits_still_stops_and_restores(tmp_path: Path) -> None:
+    """sys.exit() in a callback is not an Exception; the robot is stopped and restored all the same."""
+    robot, url, _ = _robot(tmp_path)
+    robot.working["TicksMM"] = 130
+
+    def measure(request: p2cfg.MeasurementRequest) -> float:
+        raise SystemExit(4)
+
+    with pytest.raises(SystemExit):
+        p2cfg.calibrate_robot(url, ["ticks"], measure=measure, allow_motion=True, distance=2000)
+    after = _commands_after_motion(robot)
+    assert after[after.index(E_STOP) + 1] == STOP
+    assert robot.working["TicksMM"] == 130 and robot.working["TransVelMax"] == 750
+
+
 def test_ctrl_c_in_measure_stops_and_restores(tmp_path: Path) -> None:
     robot, url, _ = _robot(tmp_path)
 
