@@ -3,7 +3,9 @@
 Everything here is built on the library the CLI uses (:mod:`p2cfg.link`,
 :mod:`p2cfg.flash`, :mod:`p2cfg.params.lookup`, :mod:`p2cfg.validation`,
 :mod:`p2cfg.calibrate`); the ``identify``, ``lookup`` and ``validate`` commands
-call these functions, and :func:`calibrate_robot` runs the session ``p2cfg
+call these functions, :meth:`Robot.pull` and ``robot pull`` write their files with
+:mod:`p2cfg.flash.pull`, :func:`load_params` and ``params show --effective`` layer with
+:func:`p2cfg.editing.layer`, and :func:`calibrate_robot` runs the session ``p2cfg
 calibrate`` runs, so a script and the CLI get the same answers.  Every error raised on purpose is a
 :class:`p2cfg.errors.P2cfgError`; a robot that does not answer raises a
 :class:`p2cfg.errors.LinkError` (the CLI's exit code 3).
@@ -280,37 +282,24 @@ class Robot:
         return self._pull_image(path, force)
 
     def _pull_image(self, path: PathLike | None, force: bool) -> PullResult:
-        import datetime
-
         from p2cfg import __version__
-        from p2cfg.flash import (
-            _parse_text,
-            default_image_name,
-            image_problems,
-            pull_text,
-            write_new,
-        )
+        from p2cfg.flash.pull import image_pull
 
-        target = os.fspath(path) if path is not None else default_image_name(self.identity.name)
-        config = self._read_config()
-        date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
-        text, image = pull_text(self._info, config, date=date, tool=f"p2cfg {__version__} API pull")
-        problems = image_problems(_parse_text(text))
-        write_new(target, text, force=force)
-        return PullResult(target, len(image.values), tuple(image.absent), tuple(problems))
+        target = os.fspath(path) if path is not None else None
+        pulled = image_pull(self._info, self._read_config(), target, tool=f"p2cfg {__version__} API pull")
+        pulled.write(force=force)
+        return PullResult(pulled.path, len(pulled.image.values), tuple(pulled.image.absent),
+                          tuple(pulled.problems))
 
     def _pull_rop(self, target: str, base: PathLike | None, force: bool) -> PullResult:
-        from p2cfg.flash import vendor_step, write_new
-        from p2cfg.flash.convert import rop_from_config
+        from p2cfg.flash.pull import rop_pull
         from p2cfg.flash.rop import read_valid
 
         base_rop = read_valid(base) if base is not None else None
-        config = self._read_config()
-        pull = rop_from_config(dict(config.values), base=base_rop)
-        write_new(target, pull.text, force=force)
-        step = vendor_step(target, port=self.identity.port, have=len(pull.sources))
-        return PullResult(target, len(pull.sources), tuple(pull.missing), (),
-                          dict(pull.sources), step)
+        saved = rop_pull(self._read_config(), target, base=base_rop, port=self.identity.port,
+                         force=force)
+        return PullResult(target, len(saved.pull.sources), tuple(saved.pull.missing), (),
+                          dict(saved.pull.sources), saved.vendor_step)
 
     def command(self, name: str | int, payload: CommandPayload = None, *,
                 raw: bool = False) -> Sent:
@@ -547,11 +536,8 @@ def load_params(*files: PathLike, check: bool = True) -> Params:
                 problems=list(problems),
                 hint="run p2cfg validate on the files for the full report, or pass check=False",
             )
-    data: dict[str, Any] = editing.read_checked(Path(names[0])).data
-    notes: list[str] = []
-    for other in names[1:]:
-        data, more_notes = editing.merge(data, editing.read_checked(Path(other)).data)
-        notes.extend(more_notes)
+    # the layering ``params show --effective`` does; each file is read just before it is merged
+    data, notes = editing.layer(editing.read_checked(Path(n)).data for n in names)
     return Params(data, files=names, notes=notes)
 
 

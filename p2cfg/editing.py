@@ -19,6 +19,7 @@ import difflib
 import json
 import math
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, cast
@@ -687,6 +688,23 @@ def merge(base: dict[str, Any], overlay: dict[str, Any]) -> tuple[dict[str, Any]
                 continue
             out.setdefault(s, {}).update(body)
         return out, []
+
+
+def layer(layers: Iterable[dict[str, Any]]) -> tuple[dict[str, Any], list[str]]:
+    """Parameter sets merged in order (a type file, then name files), as ARIA applies them.
+
+    Each later set replaces the keys it holds (:func:`merge`); returns the result and
+    the notes about values ARIA would not apply.  ``layers`` is read one set at a time
+    (a generator that reads files reads each just before it is merged) and must not be
+    empty.
+    """
+    sets = iter(layers)
+    data = next(sets)
+    notes: list[str] = []
+    for other in sets:
+        data, more = merge(data, other)
+        notes.extend(more)
+    return data, notes
 
 
 def layering_warnings(files: list[tuple[str, Any]]) -> list[str]:

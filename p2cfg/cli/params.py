@@ -81,7 +81,6 @@ def show(files: tuple[str, ...], from_robot: bool, params_dir: str | None, effec
       p2cfg --port /dev/ttyUSB0 params show --robot
       p2cfg params show rover.rop            # grouped, with units and meanings
     """
-    from p2cfg import editing
     from p2cfg.errors import SettingError
 
     if from_robot:
@@ -99,15 +98,17 @@ def show(files: tuple[str, ...], from_robot: bool, params_dir: str | None, effec
             raise SettingError(".rop files are not layered: give one")
         _show_rop(files[0], output)
         return
-    docs = [_read(f).data for f in files]
-    data = docs[0]
-    notes: list[str] = []
-    for other in docs[1:]:
-        data, more = editing.merge(data, other)
-        notes.extend(more)
-    app = get_app()
+    _show_layered(files, output)
+
+
+def _show_layered(files: tuple[str, ...], output: str) -> None:
+    """One parameter file, or several layered as :func:`p2cfg.load_params` layers them."""
+    from p2cfg import editing
     from p2cfg.text import safe
 
+    docs = [_read(f).data for f in files]
+    data, notes = editing.layer(docs)
+    app = get_app()
     for warning in editing.layering_warnings([(f, d.get("kind")) for f, d in zip(files, docs, strict=True)]):
         app.info(f"warning: {safe(warning)}")
     for note in notes:

@@ -265,23 +265,20 @@ def pull(file: str | None, base: str | None, force: bool, output: str) -> None:
 
 
 def _pull_image(app: AppContext, file: str | None, force: bool, output: str) -> None:
-    import datetime
-
+    """``robot pull [FILE]``: the image :meth:`p2cfg.Robot.pull` writes, or it on stdout for '-'."""
     from p2cfg import __version__
-    from p2cfg.flash import _parse_text, default_image_name, image_problems, pull_text, write_new
+    from p2cfg.flash.pull import image_pull
     from p2cfg.text import safe
 
     with robot_session(app) as (_link, info, config):
         pass
-    date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
-    text, image = pull_text(info, config, date=date, tool=f"p2cfg {__version__} robot pull")
-    problems = image_problems(_parse_text(text))
-    target = file or default_image_name(info.identity.name)
+    pulled = image_pull(info, config, file or None, tool=f"p2cfg {__version__} robot pull")
+    target, image, problems = pulled.path, pulled.image, pulled.problems
     if target == "-":
-        sys.stdout.write(text)
+        sys.stdout.write(pulled.text)
         sys.stdout.flush()
     else:
-        write_new(target, text, force=force)
+        pulled.write(force=force)
     if output == "json":
         echo_json({"file": target, "robot": info.as_dict(), "fields": len(image.values),
                    "absent": image.absent, "problems": problems,
@@ -302,18 +299,16 @@ def _pull_rop(app: AppContext, file: str, base: str | None, force: bool, output:
     """``robot pull FILE.rop [--base BASE.rop]``: the keys CONFIG carries, the rest from BASE."""
     import textwrap
 
-    from p2cfg.flash import vendor_step, write_new
-    from p2cfg.flash.convert import rop_from_config
+    from p2cfg.flash.pull import rop_pull
     from p2cfg.flash.rop import parse, read_valid
     from p2cfg.text import safe
 
     base_rop = read_valid(base) if base else None  # a bad base is refused before connecting
     with robot_session(app) as (_link, info, config):
         pass
-    pull = rop_from_config(dict(config.values), base=base_rop)
-    write_new(file, pull.text, force=force)
+    saved = rop_pull(config, file, base=base_rop, port=info.port, force=force)
+    pull, step = saved.pull, saved.vendor_step
     values = parse(pull.text).values
-    step = vendor_step(file, port=info.port, have=len(pull.sources))
     if output == "json":
         echo_json({**outcome(True), "file": file, "robot": info.as_dict(), "base": base,
                    "keys": len(pull.sources),

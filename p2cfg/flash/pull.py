@@ -1,0 +1,72 @@
+"""Pulling: a connected robot's CONFIG values saved as a FLASH image or a ``.rop`` file.
+
+``p2cfg robot pull`` and :meth:`p2cfg.Robot.pull` both build (and write) their files
+here, so a script and the CLI get the same file by construction.  The robot is read
+by the caller: these functions take its :class:`p2cfg.link.RobotInfo` and CONFIG.
+"""
+
+from __future__ import annotations
+
+import datetime
+from dataclasses import dataclass
+from typing import Any
+
+from .convert import RopPull, rop_from_config
+from .fields import image_problems
+from .image import Image, _parse_text, default_image_name, pull_text, write_new
+from .rop import RopFile
+from .vendor import vendor_step
+
+
+def _now() -> str:
+    """The pull's date: now, UTC, to the second (``2024-05-01T12:00:00Z``)."""
+    return datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+
+
+@dataclass(frozen=True)
+class ImagePull:
+    """A FLASH image made from a robot's CONFIG, checked but not yet written."""
+
+    #: where it goes (``<name>.flash.yaml`` unless the caller named a file)
+    path: str
+    text: str
+    image: Image
+    #: what does not validate in the robot's values (the image is written anyway)
+    problems: list[str]
+
+    def write(self, *, force: bool = False) -> None:
+        """Write :attr:`text` to :attr:`path` atomically; an existing file only with ``force``."""
+        write_new(self.path, self.text, force=force)
+
+
+def image_pull(info: Any, config: Any, path: str | None, *, tool: str) -> ImagePull:
+    """The FLASH image for a connected robot (``info``) and its CONFIG, dated now.
+
+    ``path`` ``None`` means ``<name>.flash.yaml`` (the robot's name made safe);
+    ``tool`` is recorded as the image's ``source.tool``.
+    """
+    target = path if path is not None else default_image_name(info.identity.name)
+    text, image = pull_text(info, config, date=_now(), tool=tool)
+    return ImagePull(target, text, image, image_problems(_parse_text(text)))
+
+
+@dataclass(frozen=True)
+class RopSave:
+    """A ``.rop`` written from a robot's CONFIG (and a base file)."""
+
+    path: str
+    pull: RopPull
+    #: how to apply the file with the vendor tool
+    vendor_step: str
+
+
+def rop_pull(config: Any, path: str, *, base: RopFile | None, port: str | None,
+             force: bool = False) -> RopSave:
+    """Write ``path``: the keys CONFIG carries from the robot, the others from ``base``.
+
+    ``base`` is an already read, valid ``.rop`` (or ``None``: those keys are left out,
+    never invented); ``port`` is the robot's, for the vendor step.
+    """
+    pull = rop_from_config(dict(config.values), base=base)
+    write_new(path, pull.text, force=force)
+    return RopSave(path, pull, vendor_step(path, port=port, have=len(pull.sources)))
