@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import click
 
 from p2cfg.cli._context import echo_json, get_app, handle_errors, output_option
+
+if TYPE_CHECKING:
+    from pathlib import Path
 
 
 @click.command()
@@ -47,37 +52,51 @@ def name(new: str | None, image: str | None, params_dir: str | None, force: bool
 
     Exit codes: 0 done, 1 invalid name or file, 2 usage error, 3 no robot answered.
     """
-    from p2cfg.text import safe
-
-    app = get_app()
     if new is None:
         if image is not None:
-            from p2cfg.flash import read_image
-
-            img = read_image(image)
-            data = {"name": img.name, "source": "image", "image": image}
-            if output == "json":
-                echo_json(data)
-            else:
-                click.echo(safe(img.name or ""))
-            return
-        from p2cfg.link import identify_robot
-
-        info = identify_robot(app.port_url, **app.link_options())
-        config_name = info.config.get("Name") if info.config is not None else None
-        if output == "json":
-            echo_json({"name": info.identity.name, "config_name": config_name,
-                       "class": info.identity.robot_class, "subclass": info.identity.subclass,
-                       "port": info.port, "simulator": info.simulator[0]})
-            return
-        click.echo(safe(info.identity.name))
-        if config_name is not None and config_name != info.identity.name:
-            app.info(f"note: the CONFIG packet's Name is {safe(str(config_name))!r}")
+            _print_image_name(image, output)
+        else:
+            _print_robot_name(output)
         return
     if image is None:
         raise click.UsageError("setting a name needs --image FILE (the robot's FLASH image)")
+    _rename_image(image, new, params_dir, force, output)
+
+
+def _print_image_name(image: str, output: str) -> None:
+    """``name --image FILE``: the name a FLASH image holds."""
+    from p2cfg.flash import read_image
+    from p2cfg.text import safe
+
+    img = read_image(image)
+    data = {"name": img.name, "source": "image", "image": image}
+    if output == "json":
+        echo_json(data)
+    else:
+        click.echo(safe(img.name or ""))
+
+
+def _print_robot_name(output: str) -> None:
+    """``name``: the name the connected robot reports (and CONFIG's Name if it differs)."""
+    from p2cfg.link import identify_robot
+    from p2cfg.text import safe
+
+    app = get_app()
+    info = identify_robot(app.port_url, **app.link_options())
+    config_name = info.config.get("Name") if info.config is not None else None
+    if output == "json":
+        echo_json({"name": info.identity.name, "config_name": config_name,
+                   "class": info.identity.robot_class, "subclass": info.identity.subclass,
+                   "port": info.port, "simulator": info.simulator[0]})
+        return
+    click.echo(safe(info.identity.name))
+    if config_name is not None and config_name != info.identity.name:
+        app.info(f"note: the CONFIG packet's Name is {safe(str(config_name))!r}")
+
+
+def _writable_params_dir(params_dir: str | None) -> Path:
+    """The params directory for the robot's name file; never the shipped one."""
     from p2cfg.errors import SettingError
-    from p2cfg.flash import cf_tool, read_image, rename
     from p2cfg.resources import default_params_dir
     from p2cfg.resources import params_dir as resolve_params_dir
 
@@ -88,7 +107,14 @@ def name(new: str | None, image: str | None, params_dir: str | None, force: bool
             "and is not written to",
             hint="give --params-dir DIR (or set $P2CFG_PARAMS) for your robots' parameter files",
         )
-    result = rename(image, new, pdir, force=force)
+    return pdir
+
+
+def _rename_image(image: str, new: str, params_dir: str | None, force: bool, output: str) -> None:
+    """``name NEW --image FILE``: rename the image and the override file, say what to enter."""
+    from p2cfg.flash import cf_tool, read_image, rename
+
+    result = rename(image, new, _writable_params_dir(params_dir), force=force)
     img = read_image(image)
     sub = img.values.get("SubType") or img.identity.get("subclass")
     sim = bool(img.source.get("simulator"))
@@ -99,6 +125,14 @@ def name(new: str | None, image: str | None, params_dir: str | None, force: bool
                    "params_action": result.params_action, "flash_tool": tool,
                    "flash_values": {"Name": result.new}, "messages": result.messages})
         return
+    _rename_lines(result)
+    _flash_step_lines(result, image, sub, sim, tool)
+
+
+def _rename_lines(result: Any) -> None:
+    """What the rename changed: the image's Name, the override file, and warnings."""
+    from p2cfg.text import safe
+
     click.echo(f"image {safe(result.image)}: Name {safe(str(result.old))!r} -> {safe(result.new)!r}")
     if result.params_action == "renamed":
         click.echo(f"params: renamed {safe(str(result.params_old))} -> {safe(result.params_new)}")
@@ -108,6 +142,13 @@ def name(new: str | None, image: str | None, params_dir: str | None, force: bool
         click.echo(f"params: {safe(result.params_new)} already exists; kept")
     for message in result.messages:
         click.echo(f"warning: {safe(message)}")
+
+
+def _flash_step_lines(result: Any, image: str, sub: Any, sim: bool, tool: str) -> None:
+    """How the new name reaches the robot: boot the simulator from the image, or the vendor tool."""
+    from p2cfg.flash.rop import is_rop
+    from p2cfg.text import safe
+
     if sim:
         click.echo("The image came from a simulator: boot it with "
                    f"sim://{safe(str(sub or 'MODEL'))}?flash={safe(result.image)} to use the new name.")
@@ -115,8 +156,6 @@ def name(new: str | None, image: str | None, params_dir: str | None, force: bool
         click.echo("The robot itself is unchanged: p2cfg cannot write a controller's FLASH.")
         click.echo(f"To rename it, enter this value with {tool}:")
     click.echo(f"  Name  {safe(result.new)}")
-    from p2cfg.flash.rop import is_rop
-
     if is_rop(image) and not sim:
         from p2cfg.flash import vendor_step
 
