@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from typing import Any
 
 import click
@@ -102,21 +103,35 @@ def sim(listen: str, use_pty: bool, model: str, name: str | None, flash: str | N
       p2cfg sim --wheel-scale 1.03 --wheel-diff 0.01 --track-scale 0.97 --truth truth.jsonl
       p2cfg sim --listen 127.0.0.1:8101 --next-free --relisten-delay 0.08
     """
-    import signal
-
     from p2cfg.sim.faults import parse_faults
-    from p2cfg.sim.kinematics import Physics
-    from p2cfg.sim.robot import SimRobot
     from p2cfg.sim.server import SimServer
-    from p2cfg.text import safe
 
     app = get_app()
     host, port = _parse_listen(listen)
+    _check_port_block(port, count, use_pty)
+    log, trace = _stderr_printers(app)
+    fault_set_specs = list(faults)
+    parse_faults(fault_set_specs)  # report a bad spec before anything opens
+    physics = _physics(wheel_scale, wheel_diff, track_scale, gyro_scale)
+    robots = _make_robots(model, count, name=name, flash=flash, faults=fault_set_specs, seed=seed,
+                          trace=trace if trace_flag or app.trace else None,
+                          keep_working=keep_working, physics=physics, truth=truth)
+    server = SimServer(log=log, relisten_delay=relisten_delay)
+    if _serve(server, robots, log, use_pty=use_pty, host=host, port=port, next_free=next_free):
+        log("stopped")
+
+
+def _check_port_block(port: int, count: int, use_pty: bool) -> None:
+    """Refuse a --count of robots whose consecutive TCP ports would pass 65535."""
     if port and not use_pty and port + count - 1 > 65535:
         raise click.BadParameter(
             f"{count} robots from port {port} need ports up to {port + count - 1}; the highest "
             "TCP port is 65535", param_hint="--count")
-    trace_on = trace_flag or app.trace
+
+
+def _stderr_printers(app: Any) -> tuple[Callable[[str], None], Callable[[str], None]]:
+    """The server's log (``p2cfg sim: ...``, silent with -q) and the packet trace, on stderr."""
+    from p2cfg.text import safe
 
     def log(text: str) -> None:
         if app.verbosity >= 0:
@@ -125,24 +140,43 @@ def sim(listen: str, use_pty: bool, model: str, name: str | None, flash: str | N
     def trace(text: str) -> None:
         click.echo(safe(text), err=True)
 
-    fault_set_specs = list(faults)
-    parse_faults(fault_set_specs)  # report a bad spec before anything opens
+    return log, trace
+
+
+def _physics(wheel_scale: float, wheel_diff: float, track_scale: float, gyro_scale: float) -> Any:
+    """The simulated tires, track and gyro; a bad value is a usage error."""
+    from p2cfg.sim.kinematics import Physics
+
     try:
-        physics = Physics(wheel_scale, wheel_diff, track_scale, gyro_scale)
+        return Physics(wheel_scale, wheel_diff, track_scale, gyro_scale)
     except ValueError as exc:
         raise click.UsageError(f"physics: {exc}") from exc
+
+
+def _make_robots(model: str, count: int, *, name: str | None, flash: str | None,
+                 faults: list[str], seed: int, trace: Callable[[str], None] | None,
+                 keep_working: bool, physics: Any, truth: str | None) -> list[Any]:
+    """``count`` simulated robots; with several, numbered names, seeds, serials and truth files."""
+    from p2cfg.sim.robot import SimRobot
+
     robots: list[Any] = []
     for i in range(count):
         robot_name = name
         if count > 1:
             robot_name = f"{name or 'p2cfg-sim'}-{i + 1}"
         robots.append(SimRobot(
-            model, name=robot_name, flash=flash, faults=fault_set_specs, seed=seed + i,
-            serial=f"SIM{i + 1:04d}", trace=trace if trace_on else None, keep_working=keep_working,
+            model, name=robot_name, flash=flash, faults=faults, seed=seed + i,
+            serial=f"SIM{i + 1:04d}", trace=trace, keep_working=keep_working,
             physics=physics, truth=(f"{truth}.{i + 1}" if count > 1 else truth) if truth else None,
         ))
+    return robots
 
-    server = SimServer(log=log, relisten_delay=relisten_delay)
+
+def _serve(server: Any, robots: list[Any], log: Callable[[str], None], *, use_pty: bool,
+           host: str, port: int, next_free: bool) -> bool:
+    """Open the robots' ports, print them, serve until Ctrl-C or SIGTERM; whether a signal came."""
+    import signal
+
     stopping: list[int] = []
 
     def on_signal(signum: int, frame: Any) -> None:
@@ -156,16 +190,20 @@ def sim(listen: str, use_pty: bool, model: str, name: str | None, flash: str | N
         else:
             bound = server.add_tcp_block(robots, host, port, next_free=next_free)
             lines = [(f"[{h}]" if ":" in h else h) + f":{p}" for h, p in bound]
-        sys.stdout.write("\n".join(lines) + "\n")
-        sys.stdout.flush()
-        for line, robot in zip(lines, robots, strict=False):
-            ident = robot.identity
-            log(f"{line}: {ident.robot_class} {ident.subclass} {ident.name!r}"
-                + (f" faults {robot.faults.describe()}" if robot.faults.active else ""))
+        _announce(lines, robots, log)
         server.serve_forever()
     finally:
         server.close()
         for s, handler in old.items():
             signal.signal(s, handler)
-    if stopping:
-        log("stopped")
+    return bool(stopping)
+
+
+def _announce(lines: list[str], robots: list[Any], log: Callable[[str], None]) -> None:
+    """Each robot's address on stdout (one line each, first), and what it simulates in the log."""
+    sys.stdout.write("\n".join(lines) + "\n")
+    sys.stdout.flush()
+    for line, robot in zip(lines, robots, strict=False):
+        ident = robot.identity
+        log(f"{line}: {ident.robot_class} {ident.subclass} {ident.name!r}"
+            + (f" faults {robot.faults.describe()}" if robot.faults.active else ""))
