@@ -104,6 +104,7 @@ from p2cfg.sim.models import (
     DEFAULT_NAME,
     DEFAULT_SERIAL,
     FlashImage,
+    ModelSpec,
     Value,
     apply_overrides,
     baud_index,
@@ -201,6 +202,37 @@ def _check_truth(path: str) -> str:
     return path
 
 
+def _boot_values(spec: ModelSpec, image: FlashImage | None, *, serial: str | None,
+                 overrides: dict[str, Any] | None, name: str | None,
+                 baud: int | None) -> dict[str, Value]:
+    """The FLASH a controller boots with: the model's defaults, then the image, the overrides,
+    the name and the baud rate, with the identifiers cut to what the controller holds."""
+    values = flash_defaults(spec, serial=serial or DEFAULT_SERIAL)
+    values["Name"] = DEFAULT_NAME
+    if image is not None:
+        if image.name is not None:
+            values["Name"] = image.name
+        if image.robot_class is not None:
+            values["Type"] = image.robot_class
+        if image.subclass is not None:
+            values["SubType"] = image.subclass
+        values.update(image.values)
+    if overrides:
+        values = apply_overrides(values, overrides)
+    if name is not None:
+        values = apply_overrides(values, {"Name": name})
+    if baud is not None:
+        index = baud_index(baud)
+        if index is None:
+            raise SettingError(
+                f"{baud} is not a controller baud rate ({', '.join(map(str, BAUD_RATES))})"
+            )
+        values["HostBaud"] = index
+    for key in ("Name", "Type", "SubType", "SerialNumber"):
+        values[key] = str(values[key])[: IDENTIFIER_LEN - 1]
+    return values
+
+
 class SimRobot:
     """One simulated controller.  Not thread-safe: transports serialise calls."""
 
@@ -226,29 +258,8 @@ class SimRobot:
         self.keep_working = keep_working
         self.spec = model_spec(model)
         image = flash if flash is None or isinstance(flash, FlashImage) else load_flash_image(flash)
-        values = flash_defaults(self.spec, serial=serial or DEFAULT_SERIAL)
-        values["Name"] = DEFAULT_NAME
-        if image is not None:
-            if image.name is not None:
-                values["Name"] = image.name
-            if image.robot_class is not None:
-                values["Type"] = image.robot_class
-            if image.subclass is not None:
-                values["SubType"] = image.subclass
-            values.update(image.values)
-        if overrides:
-            values = apply_overrides(values, overrides)
-        if name is not None:
-            values = apply_overrides(values, {"Name": name})
-        if baud is not None:
-            index = baud_index(baud)
-            if index is None:
-                raise SettingError(
-                    f"{baud} is not a controller baud rate ({', '.join(map(str, BAUD_RATES))})"
-                )
-            values["HostBaud"] = index
-        for key in ("Name", "Type", "SubType", "SerialNumber"):
-            values[key] = str(values[key])[: IDENTIFIER_LEN - 1]
+        values = _boot_values(self.spec, image, serial=serial, overrides=overrides, name=name,
+                              baud=baud)
         #: the FLASH values (read-only over the protocol)
         self.flash: dict[str, Value] = values
         #: the working values (what CONFIG reports)
@@ -257,6 +268,12 @@ class SimRobot:
         self.rng = random.Random(seed)
         self.trace = trace
         self.label = label
+        self._init_session()
+        self._init_motion(physics, truth)
+        self.baud: int = self._base_baud()
+
+    def _init_session(self) -> None:
+        """The link and protocol state of a robot that has not been connected yet."""
         #: True for serial lines (sim://, pty): HOSTBAUD really switches rates
         self.serial_line = True
         self.conn = Connection(Role.ROBOT)
@@ -282,6 +299,9 @@ class SimRobot:
         self._baud_deadline: float | None = None
         self._prev_baud: int | None = None
         self._sonar_next = 0
+
+    def _init_motion(self, physics: Physics | None, truth: str | None) -> None:
+        """The drive, its physics and truth file, and the robot at rest at the origin."""
         self.physics = physics or Physics()
         #: file the true pose is appended to at every SIP cycle (JSON lines)
         self.truth_path = _check_truth(truth) if truth is not None else None
@@ -292,7 +312,6 @@ class SimRobot:
         model_ticks = int(flash_defaults(self.spec).get("TicksMM", 0) or 0)
         self._default_ticks_mm = model_ticks if model_ticks > 0 else FALLBACK_TICKS_MM
         self._reset_motion()
-        self.baud: int = self._base_baud()
 
     # ------------------------------------------------------------ identity, values
 
