@@ -112,75 +112,96 @@ def resolve(data: Any, schema: Schema | None, addr: Address | str) -> YPath:
     if isinstance(addr, str):
         addr = parse_address(addr)
     top = data if isinstance(data, dict) else {}
-    if addr.section is None and addr.index is None and top.get("kind") == "flash-image":
-        field_path = _image_field(top, schema, addr.key)
-        if field_path is not None:
-            return field_path
     if addr.section is None and addr.index is None:
-        # top-level scalars such as kind and name
-        scalars = [k for k, v in top.items() if not isinstance(v, dict) and v is not None] + ["kind", "name"]
-        found = _ci_find(addr.key, scalars)
-        if found is not None:
-            return (found,)
+        bare = _top_level(top, schema, addr.key)
+        if bare is not None:
+            return bare
     sections = _sections(data, schema)
     if addr.section is not None:
-        section = _ci_find(addr.section, sections)
-        if section is None:
-            raise SettingError(f"unknown section {addr.section!r}{_suggest(addr.section, sections)}")
-        key = _ci_find(addr.key, _keys(data, schema, section))
-        if key is None:
-            raise SettingError(
-                f"section {section!r} has no key {addr.key!r}{_suggest(addr.key, _keys(data, schema, section))}"
-            )
-        path: YPath = (section, key)
+        path = _in_section(data, schema, sections, addr.section, addr.key)
     else:
-        in_file = [
-            (s, k) for s in sections if isinstance(top.get(s), dict)
-            for k in [_ci_find(addr.key, list(top[s]))] if k is not None
-        ]
-        candidates = in_file
-        if not candidates and schema is not None:
-            candidates = [
-                (s, k) for s in sections for k in [_ci_find(addr.key, schema.known_keys((s,)))] if k is not None
-            ]
-        if not candidates:
-            every = sorted({k for s in sections for k in _keys(data, schema, s)})
-            raise SettingError(f"unknown key {addr.key!r}{_suggest(addr.key, every)}")
-        if len(candidates) > 1:
-            listed = ", ".join(f"{s}.{k}" for s, k in candidates)
-            raise SettingError(
-                f"{addr.key!r} is in {len(candidates)} sections; say which: {listed}",
-                hint=f"e.g. '{candidates[0][0]}.{candidates[0][1]}'",
-            )
-        path = candidates[0]
+        path = _in_some_section(data, schema, sections, addr.key)
     if addr.index is not None:
-        entries = top.get(path[0], {}).get(path[1]) if isinstance(top.get(path[0]), dict) else None
-        if not isinstance(entries, list):
-            raise SettingError(
-                f"{dotted_path(path)} has no entries in this file, so there is no "
-                f"{addr.key}[{addr.index}] to change",
-                hint="p2cfg edits list entries that exist; add the whole entry to the file by hand "
-                "(e.g. '- {index: 3, x: 170, \"y\": 27, th: 10}'), then set its fields",
-            )
-        pos = next((i for i, e in enumerate(entries) if isinstance(e, dict) and e.get("index") == addr.index), None)
-        if pos is None:
-            have = ", ".join(str(e.get("index")) for e in entries if isinstance(e, dict))
-            raise SettingError(
-                f"{dotted_path(path)} has no entry with index {addr.index} (indexes: {have or 'none'})",
-                hint="p2cfg edits list entries that exist; add the whole entry to the file by hand, "
-                "then set its fields",
-            )
-        path = path + (pos,)
-        if addr.field is not None:
-            entry = entries[pos]
-            fields = list(entry)
-            if schema is not None:
-                fields += [f for f in schema.known_keys(path) if f not in fields]
-            fname = _ci_find(addr.field, fields)
-            if fname is None:
-                raise SettingError(f"{dotted_path(path)} has no field {addr.field!r}{_suggest(addr.field, fields)}")
-            path = path + (fname,)
+        path = _entry_path(top, schema, path, addr)
     return path
+
+
+def _top_level(top: dict[str, Any], schema: Schema | None, key: str) -> YPath | None:
+    """A bare key that is not in a section: a FLASH image's CONFIG field, else a top-level
+    scalar such as ``kind`` and ``name``; ``None`` if it is neither."""
+    if top.get("kind") == "flash-image":
+        field_path = _image_field(top, schema, key)
+        if field_path is not None:
+            return field_path
+    scalars = [k for k, v in top.items() if not isinstance(v, dict) and v is not None] + ["kind", "name"]
+    found = _ci_find(key, scalars)
+    return (found,) if found is not None else None
+
+
+def _in_section(data: Any, schema: Schema | None, sections: list[str], section_name: str,
+                key_name: str) -> YPath:
+    """``Section.Key``: both found case-insensitively, in the file or the schema."""
+    section = _ci_find(section_name, sections)
+    if section is None:
+        raise SettingError(f"unknown section {section_name!r}{_suggest(section_name, sections)}")
+    keys = _keys(data, schema, section)
+    key = _ci_find(key_name, keys)
+    if key is None:
+        raise SettingError(f"section {section!r} has no key {key_name!r}{_suggest(key_name, keys)}")
+    return (section, key)
+
+
+def _in_some_section(data: Any, schema: Schema | None, sections: list[str], key: str) -> YPath:
+    """A key without its section: the one section of the file (else of the schema) that has it."""
+    top = data if isinstance(data, dict) else {}
+    candidates = [
+        (s, k) for s in sections if isinstance(top.get(s), dict)
+        for k in [_ci_find(key, list(top[s]))] if k is not None
+    ]
+    if not candidates and schema is not None:
+        candidates = [
+            (s, k) for s in sections for k in [_ci_find(key, schema.known_keys((s,)))] if k is not None
+        ]
+    if not candidates:
+        every = sorted({k for s in sections for k in _keys(data, schema, s)})
+        raise SettingError(f"unknown key {key!r}{_suggest(key, every)}")
+    if len(candidates) > 1:
+        listed = ", ".join(f"{s}.{k}" for s, k in candidates)
+        raise SettingError(
+            f"{key!r} is in {len(candidates)} sections; say which: {listed}",
+            hint=f"e.g. '{candidates[0][0]}.{candidates[0][1]}'",
+        )
+    return candidates[0]
+
+
+def _entry_path(top: dict[Any, Any], schema: Schema | None, path: YPath, addr: Address) -> YPath:
+    """``Key[index]`` (and ``.field``): the position of the list entry with that ``index``."""
+    entries = top.get(path[0], {}).get(path[1]) if isinstance(top.get(path[0]), dict) else None
+    if not isinstance(entries, list):
+        raise SettingError(
+            f"{dotted_path(path)} has no entries in this file, so there is no "
+            f"{addr.key}[{addr.index}] to change",
+            hint="p2cfg edits list entries that exist; add the whole entry to the file by hand "
+            "(e.g. '- {index: 3, x: 170, \"y\": 27, th: 10}'), then set its fields",
+        )
+    pos = next((i for i, e in enumerate(entries) if isinstance(e, dict) and e.get("index") == addr.index), None)
+    if pos is None:
+        have = ", ".join(str(e.get("index")) for e in entries if isinstance(e, dict))
+        raise SettingError(
+            f"{dotted_path(path)} has no entry with index {addr.index} (indexes: {have or 'none'})",
+            hint="p2cfg edits list entries that exist; add the whole entry to the file by hand, "
+            "then set its fields",
+        )
+    path = path + (pos,)
+    if addr.field is None:
+        return path
+    fields = list(entries[pos])
+    if schema is not None:
+        fields += [f for f in schema.known_keys(path) if f not in fields]
+    fname = _ci_find(addr.field, fields)
+    if fname is None:
+        raise SettingError(f"{dotted_path(path)} has no field {addr.field!r}{_suggest(addr.field, fields)}")
+    return path + (fname,)
 
 
 def _image_field(top: dict[str, Any], schema: Schema | None, key: str) -> YPath | None:
