@@ -675,33 +675,15 @@ def _audit_params(res: AuditResult, image: Any, doc: Any, cache: _FileCache) -> 
     run as ``p2cfg validate`` judges it; only ARIA ``.p`` files are read as ARIA
     reads them, since validate does not check those.
     """
-    from p2cfg.params.lookup import locate, lookup
     from p2cfg.resources import params_dir
-    from p2cfg.text import safe
 
     pdir = params_dir(res.robot.params)
     if not pdir.is_dir():
         res.files.append(FileProblem(str(pdir), 1, 1, "the params directory does not exist"))
         return
-    robot_class, subclass = _ident_for_params(res, image)
-    if not subclass:
-        res.problems.append("the robot's subclass is unknown (no answer, no image): its parameter "
-                            "files were not checked")
+    found = _locate_params(res, image, pdir)
+    if found is None:
         return
-    try:
-        found = locate(robot_class, subclass, res.robot.name, pdir)
-        if any(e.exists and e.format == "aria" for e in found.files):
-            # validate does not check ARIA's .p files; reading them as ARIA would does
-            lookup(robot_class, subclass, res.robot.name, pdir)
-    except P2cfgError as exc:
-        res.files.append(FileProblem(str(pdir), 1, 1, str(exc)))
-        return
-    # what ARIA would do differently (a type file found only by case, a .yaml and a .p
-    # for one robot, ...): the files p2cfg shows are then not the ones ARIA loads
-    # (a warning that starts with a file's name is about that file)
-    named = {Path(e.path).name: e.path for e in found.files if e.exists}
-    res.files += [FileProblem(named.get(w.split(":", 1)[0], str(pdir)), 1, 1, w, severity="warning")
-                  for w in found.warnings]
     where, name_pos = str(pdir), (1, 1)
     if doc is not None:
         where = str(res.robot.image)
@@ -710,21 +692,58 @@ def _audit_params(res: AuditResult, image: Any, doc: Any, cache: _FileCache) -> 
         if entry.exists:
             res.params_files.append(entry.path)
         if entry.role == "name" and not entry.exists and res.robot.params is not None:
-            line, col = name_pos
-            res.files.append(FileProblem(
-                where, line, col, f"no name (override) file for robot {safe(res.robot.name)!r} in "
-                f"{safe(str(pdir))}; ARIA will use the type file alone (p2cfg name NEW --image FILE "
-                "--params-dir DIR creates one)", "name" if where != str(pdir) else "",
-                severity="warning"))
-        if not entry.exists or entry.format != "yaml":
-            continue
-        checked = cache.check(entry.path)
-        res.files += _problems_of(entry.path, checked.problems)
-        if entry.role == "name" and checked.robot_name not in (None, res.robot.name):
-            line, col = checked.name_pos
-            res.files.append(FileProblem(entry.path, line, col, f"the name file says "
-                                         f"{safe(checked.robot_name)!r}, the fleet file and image "
-                                         f"{safe(res.robot.name)!r}", "name"))
+            res.files.append(_no_name_file(res, pdir, where, name_pos))
+        if entry.exists and entry.format == "yaml":
+            _judge_params_file(res, entry, cache)
+
+
+def _locate_params(res: AuditResult, image: Any, pdir: Path) -> Any:
+    """The files ARIA would load for the robot (``Located``), with ARIA's surprises as
+    warnings; None, with the reason noted, when they cannot be found."""
+    from p2cfg.params.lookup import locate, lookup
+
+    robot_class, subclass = _ident_for_params(res, image)
+    if not subclass:
+        res.problems.append("the robot's subclass is unknown (no answer, no image): its parameter "
+                            "files were not checked")
+        return None
+    try:
+        found = locate(robot_class, subclass, res.robot.name, pdir)
+        if any(e.exists and e.format == "aria" for e in found.files):
+            # validate does not check ARIA's .p files; reading them as ARIA would does
+            lookup(robot_class, subclass, res.robot.name, pdir)
+    except P2cfgError as exc:
+        res.files.append(FileProblem(str(pdir), 1, 1, str(exc)))
+        return None
+    # what ARIA would do differently (a type file found only by case, a .yaml and a .p
+    # for one robot, ...): the files p2cfg shows are then not the ones ARIA loads
+    # (a warning that starts with a file's name is about that file)
+    named = {Path(e.path).name: e.path for e in found.files if e.exists}
+    res.files += [FileProblem(named.get(w.split(":", 1)[0], str(pdir)), 1, 1, w, severity="warning")
+                  for w in found.warnings]
+    return found
+
+
+def _no_name_file(res: AuditResult, pdir: Path, where: str, pos: tuple[int, int]) -> FileProblem:
+    from p2cfg.text import safe
+
+    return FileProblem(
+        where, pos[0], pos[1], f"no name (override) file for robot {safe(res.robot.name)!r} in "
+        f"{safe(str(pdir))}; ARIA will use the type file alone (p2cfg name NEW --image FILE "
+        "--params-dir DIR creates one)", "name" if where != str(pdir) else "", severity="warning")
+
+
+def _judge_params_file(res: AuditResult, entry: Any, cache: _FileCache) -> None:
+    """One YAML parameter file, as validate judges it; a name file must name the robot."""
+    from p2cfg.text import safe
+
+    checked = cache.check(entry.path)
+    res.files += _problems_of(entry.path, checked.problems)
+    if entry.role == "name" and checked.robot_name not in (None, res.robot.name):
+        line, col = checked.name_pos
+        res.files.append(FileProblem(entry.path, line, col, f"the name file says "
+                                     f"{safe(checked.robot_name)!r}, the fleet file and image "
+                                     f"{safe(res.robot.name)!r}", "name"))
 
 
 def _audit_state(res: AuditResult) -> str:
