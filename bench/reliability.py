@@ -134,6 +134,10 @@ def hostile_tables() -> str:
               "| case | outcome |", "|---|---|",
               "| a 50 MB YAML file through `validate`, `params show/get/set` | exit 1 `larger than`, in under 5 s, file untouched |",
               "| a 50 MB `.p` file through `aria import` | exit 1 `too large` |",
+              "| lists or mappings nested 50,000 deep (flow `[[[`, `{a: {a:`, block `- - -`) through `validate`, `params set` "
+              "(in a subprocess) | exit 1 `too deeply nested`, file untouched (was a segmentation fault) |",
+              "| `validate --schema` with a schema nested 300 or 50,000 deep, or a `$ref`-recursive one over a list "
+              "300 deep | exit 1 `nested too deeply` (was a RecursionError traceback) |",
               "| `lookup --name Evil` where `Evil.yaml` / `Evil.p` is a symlink out of the params directory | exit 1 `outside the params directory` |",
               "| the subclass file is a symlink out of the params directory | exit 1 `outside the params directory` |",
               "| a symlink inside the params directory | exit 0 (followed) |",
