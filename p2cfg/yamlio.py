@@ -606,7 +606,11 @@ def _too_deep(text: str) -> bool:
                     return True
             elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
                 depth -= 1
-    except yaml.YAMLError:
+    except yaml.YAMLError as exc:
+        # LibYAML from PyYAML 6.0.5 refuses a flow level past 1000 itself (scanning ahead of
+        # the events, so possibly before MAX_NESTING is seen): the same verdict
+        if "maximum nesting depth" in str(exc):
+            return True
         return False  # the composer reports the syntax error, at the same place
     return False
 
