@@ -148,15 +148,34 @@ def test_shared_reads_report_what_load_param_file_reports(tmp_path: Path) -> Non
         load_param_file_shared(bad)
 
 
-@pytest.mark.parametrize("subclass,name", [("p3dx-sh", "Rover"), ("P3DX-SH", None),
-                                            ("p3at-sh", "p3dx-sh"), ("p2d8+", "Rover")])
-def test_locate_finds_the_files_lookup_reports(tmp_path: Path, subclass, name) -> None:
+NAMED = "the robot's name 'p3dx-sh' is also a subclass name, so its name file is a type file"
+
+
+@pytest.mark.parametrize("subclass,name,files,warnings", [
+    ("p3dx-sh", "Rover", [("subclass", "p3dx-sh.yaml", True), ("name", "Rover.yaml", True)], []),
+    ("P3DX-SH", None, [("subclass", "p3dx-sh.yaml", True)], []),  # lower-cased, as ARIA does
+    ("p3at-sh", "p3dx-sh", [("subclass", "p3at-sh.yaml", False), ("name", "p3dx-sh.yaml", True)],
+     [NAMED]),
+    ("p3dx-sh", "rover", [("subclass", "p3dx-sh.yaml", True), ("name", "rover.yaml", False)], []),
+])
+def test_locate_finds_the_files_aria_loads_without_opening_any(tmp_path: Path, monkeypatch,
+                                                               subclass, name, files,
+                                                               warnings) -> None:
+    from p2cfg.params import io
+
     shutil.copy(REPO / "params" / "p3dx-sh.yaml", tmp_path)
     (tmp_path / "Rover.yaml").write_text("kind: robot-name\nname: Rover\n")
+
+    def no_reading(*_args, **_kwargs):
+        raise AssertionError("locate read a file")
+
+    monkeypatch.setattr(io, "read_bounded", no_reading)
     found = locate("Pioneer", subclass, name, tmp_path)
-    full = lookup("Pioneer", subclass, name, tmp_path)
-    assert [e.to_dict() for e in found.files] == [e.to_dict() for e in full.files]
-    assert set(found.warnings) <= set(full.warnings)
+    assert [(e.role, Path(e.path).name, e.exists) for e in found.files] == files
+    assert found.warnings == warnings
+    monkeypatch.undo()
+    full = lookup("Pioneer", subclass, name, tmp_path)  # the same files, then merged
+    assert [e.to_dict() for e in full.files] == [e.to_dict() for e in found.files]
 
 
 def test_locate_refuses_what_lookup_refuses(tmp_path: Path) -> None:
