@@ -84,6 +84,16 @@ class Identity:
     baud: int | None
 
 
+def _identity(robot: dict[str, Any]) -> Identity:
+    """An :class:`Identity` from ``RobotInfo.as_dict()`` (which calibration reports carry)."""
+    return Identity(
+        name=robot["name"], robot_class=robot["class"], subclass=robot["subclass"],
+        serial=robot["serial"], firmware=robot["firmware"], port=robot["port"],
+        simulator=robot["simulator"], simulator_reason=robot["simulator_reason"],
+        baud=robot["baud"],
+    )
+
+
 @dataclass(frozen=True)
 class Handshake:
     """How the connection went."""
@@ -184,12 +194,7 @@ class Robot:
         self._link = link
         self._info = info
         self.allow_motion = allow_motion
-        sim, why = info.simulator
-        self.identity = Identity(
-            name=info.identity.name, robot_class=info.identity.robot_class,
-            subclass=info.identity.subclass, serial=info.serial, firmware=info.firmware,
-            port=info.port, simulator=sim, simulator_reason=why, baud=info.baud,
-        )
+        self.identity = _identity(info.as_dict())
         self.handshake = Handshake(
             seconds=info.handshake_seconds, tries=info.tries,
             config_received=info.config is not None, notes=tuple(info.notes),
@@ -693,12 +698,7 @@ def _calibration_report(report: CalibrateReport) -> CalibrationReport:
         return CalibrationRun(run.quantity, QUANTITY_UNITS[run.quantity], run.odometry,
                               run.measured, run.lateral)
 
-    r = report.robot
-    identity = Identity(
-        name=r["name"], robot_class=r["class"], subclass=r["subclass"], serial=r["serial"],
-        firmware=r["firmware"], port=r["port"], simulator=r["simulator"],
-        simulator_reason=r["simulator_reason"], baud=r["baud"],
-    )
+    identity = _identity(report.robot)
     steps = tuple(
         CalibrationStep(
             step=s.step, what=s.what,
