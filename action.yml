@@ -3,7 +3,7 @@
 # the step fails when any file is invalid.  Usage (README, "In CI"):
 #
 #   - uses: actions/checkout@v4
-#   - uses: OWNER/p2cfg@TAG
+#   - uses: OWNER/p2cfg@v0.1.0
 #     with:
 #       paths: params/ my-robots/
 name: p2cfg validate
