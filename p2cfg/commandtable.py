@@ -20,6 +20,7 @@ trigger (CONFIG, SIP, ENCODER, IO, ...) for display.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from enum import Enum
 from typing import Any
@@ -646,6 +647,29 @@ def _raw_argument(
     return arg, two
 
 
+#: a backslash escape as C writes one: octal digits, \\xNN, or one of the letter escapes
+_C_ESCAPE = re.compile(r"\\(?:[0-7]|x[0-9A-Fa-f]|[abfnrtv\\])")
+
+
+def _refuse_c_escapes(arg_text: str, label: str) -> None:
+    """Text that looks like C escapes is refused: it would go out as backslashes and digits.
+
+    The manuals write string commands as C strings (``"\\1\\6\\2\\105"``); typed as a
+    plain argument, those are ten literal characters, not the four bytes meant.
+    """
+    if _C_ESCAPE.search(arg_text) is None:
+        return
+    import shlex
+
+    typed = shlex.quote(arg_text)
+    raise ArgumentSyntaxError(
+        f"{label}: {typed} looks like C escapes, but a text argument is sent as typed "
+        f"({len(arg_text.encode('ascii', 'replace'))} characters, backslashes included); "
+        f"for the bytes the escapes mean give --bytes {typed} "
+        "(or --raw to send the characters as typed)"
+    )
+
+
 def _typed_argument(
     arg_text: str, spec: CommandSpec | None, label: str, raw: bool
 ) -> tuple[int | bytes, tuple[int, int] | None]:
@@ -656,6 +680,8 @@ def _typed_argument(
     if kind is Arg.TWO_BYTES:
         return _two_bytes_argument(arg_text, spec, raw)
     if kind is Arg.STR:
+        if not raw:
+            _refuse_c_escapes(arg_text, label)
         data = _text_bytes(arg_text)
         _check_str(data, spec, raw)
         return data, None

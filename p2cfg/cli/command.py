@@ -89,7 +89,9 @@ def command(
 
     ARG is what the command takes: an integer (sent as 0x3B, or 0x1B when
     negative), text for string commands (or --bytes for binary data), or
-    HI,LO for two-byte commands (VEL2, DIGOUT, PTUPOS).  Names are
+    HI,LO for two-byte commands (VEL2, DIGOUT, PTUPOS).  Text that looks
+    like C escapes (\\1, \\x45, as the manuals write strings) is refused:
+    give it with --bytes for the bytes it means (--raw sends it as typed).  Names are
     case-insensitive; --list shows the table.  Everything is checked before
     anything is sent: commands that can move the robot need --allow-motion;
     the commands that are dangerous in other ways (HOSTBAUD, RESET,

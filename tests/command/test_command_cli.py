@@ -201,6 +201,38 @@ def test_raw_alone_does_not_send_an_unknown_number(run: Callable[..., Any], sim_
     assert sim_robot.received == []
 
 
+def test_c_escapes_typed_as_text_are_refused_with_the_bytes_spelling(
+    run: Callable[..., Any], sim_robot: Any
+) -> None:
+    """The manual's sfRobotComStrn(sfCOMSAY, "\\1\\6\\2\\105", 4), typed as text, would send
+    ten characters (backslashes and digits): refused, naming --bytes; nothing is sent."""
+    result = run("--port", sim_robot.url, "command", "SAY", r"\1\6\2\105")
+    assert result.exit_code == 2
+    assert ("SAY: '\\1\\6\\2\\105' looks like C escapes, but a text argument is sent as typed "
+            "(10 characters, backslashes included); for the bytes the escapes mean give "
+            "--bytes '\\1\\6\\2\\105' (or --raw to send the characters as typed)") in result.stderr
+    assert sim_robot.received == []
+
+
+@pytest.mark.parametrize(
+    ("text", "frame"),
+    [
+        ("hello", "FA FB 0A 0F 2B 05 68 65 6C 6C 6F E6 6E"),  # plain text: no escape, sent
+        ("a/b", "FA FB 08 0F 2B 03 61 2F 62 41 EE"),  # 0x0F2B + 0x0361 + 0x2F62 = 0x41EE
+    ],
+)
+def test_plain_text_is_sent_as_typed(run: Callable[..., Any], text: str, frame: str) -> None:
+    result = run("command", "SAY", text, "--dry-run")
+    assert result.exit_code == 0, result.stderr
+    assert result.stdout == frame + "\n"
+
+
+def test_raw_sends_backslashes_as_typed(run: Callable[..., Any]) -> None:
+    result = run("command", "SAY", "--raw", r"\1\6", "--dry-run")
+    assert result.exit_code == 0, result.stderr
+    assert result.stdout == "FA FB 09 0F 2B 04 5C 31 5C 36 44 D5\n"
+
+
 @pytest.mark.parametrize(
     ("args", "message"),
     [
