@@ -40,6 +40,13 @@ def _norm(row: dict) -> dict:
     return row
 
 
+def _met(met: object) -> str:
+    """A target's verdict: a reference row or one not measured has none ("-"), never "NO"."""
+    if met is None:
+        return "-"
+    return "yes" if met else "NO"
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m bench", description=__doc__)
     parser.add_argument("--quick", action="store_true", help="fewer repeats (a smoke run)")
@@ -76,8 +83,8 @@ def main(argv: list[str] | None = None) -> int:
             _fmt(r.get("value"), r.get("unit", "")),
             _fmt(r.get("spread"), r.get("unit", "")),
             str(r.get("target", "-")),
-            "yes" if r.get("met") else "NO",
-            str(r.get("note", "")),
+            _met(r.get("met")),
+            str(r.get("note") or (f"not measured: {r['skipped']}" if r.get("skipped") else "")),
         )
         for r in rows
     ]

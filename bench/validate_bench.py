@@ -95,6 +95,15 @@ def _peak_rss_mib(cmd: list[str]) -> float:
     return int(out.stdout.strip() or 0) / 1024.0
 
 
+def find_check_jsonschema() -> str | None:
+    """check-jsonschema beside the running interpreter (a venv not activated), else on PATH."""
+    beside = Path(sys.executable).parent / ("check-jsonschema.exe" if os.name == "nt"
+                                            else "check-jsonschema")
+    if beside.is_file() and os.access(beside, os.X_OK):
+        return str(beside)
+    return shutil.which("check-jsonschema")
+
+
 def run(runs: int = RUNS, quick: bool = False) -> list[dict]:
     if quick:
         runs = min(runs, 2)
@@ -108,11 +117,13 @@ def run(runs: int = RUNS, quick: bool = False) -> list[dict]:
         ours, rc = _time(p2cfg + [str(d1000)], runs)
         rows.append(_row("validate 1000 robot-type files (p2cfg, cold)", ours, "valid (exit 0)", rc == 0,
                          runs=runs, files=len(files), sources=len(_sources())))
-        cj = shutil.which("check-jsonschema")
+        cj = find_check_jsonschema()
         if cj is None:
             rows.append({"name": "check-jsonschema 1000 files", "median_s": None, "spread_s": None,
                          "target": "reference", "met": None,
-                         "skipped": "check-jsonschema not installed (pip install check-jsonschema ruamel.yaml.clib)"})
+                         "skipped": "check-jsonschema is neither beside this Python "
+                         f"({Path(sys.executable).parent}) nor on PATH: "
+                         "pip install -e '.[bench]'"})
         else:
             theirs, crc = _time([cj, "--schemafile", str(schema), *files], runs)
             rows.append(_row("check-jsonschema 1000 files (same run)", theirs, "reference", crc == 0, runs=runs))
