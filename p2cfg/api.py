@@ -661,28 +661,40 @@ def calibrate_robot(
     Each new value is range-checked, pushed as a working value and verified by reading
     CONFIG back, and written to ``image`` (whose values are pushed first) when given.
 
-    Nothing moves unless ``allow_motion=True`` (else :class:`~p2cfg.errors.RefusedCommand`
-    before anything connects).  A stall, a bumper hit, a lost link, Ctrl-C or an exception
+    Nothing moves unless ``allow_motion`` is ``True`` (``False``:
+    :class:`~p2cfg.errors.RefusedCommand`; any other value: a ``SettingError``; both
+    before anything connects).  ``distance``, ``turns``, ``runs``, ``max_speed``,
+    ``max_turn_speed`` and ``track`` out of range (0, negative, NaN, infinity) are a
+    ``SettingError`` (exit code 2) before anything connects; a speed above the robot's
+    TransVelMax or RotVelMax is said (``say``), and the robot's limit applies.  A stall, a bumper hit, a lost link, Ctrl-C or an exception
     raised by ``measure`` sends E_STOP then STOP at once and restores the working values
     from before the step; ``measure``'s exception and KeyboardInterrupt then propagate
     unchanged, everything else as a :class:`~p2cfg.errors.P2cfgError` saying what was done.
     ``distance`` (mm), ``turns``, ``runs``, ``check_turn`` (check turns instead of driving),
     ``max_speed``, ``max_turn_speed``, ``track`` and ``drift_sign`` are the CLI's options;
     ``say`` gets the narration the CLI prints to stderr, ``trace`` one line per packet.
+    When a step fails after others finished, the exception's ``partial_report`` is the
+    :class:`CalibrationReport` of those (their values stay pushed and written).
     """
     from p2cfg.calibrate import Settings, calibrate
 
     if not callable(measure):
         raise SettingError(f"measure must be a callable taking a MeasurementRequest, not {measure!r}")
     names = [steps] if isinstance(steps, str) else list(steps)
-    settings = Settings(
-        distance=distance, turns=turns, runs=runs, max_speed=max_speed,
+    settings = Settings.checked(
+        names, api=True, distance=distance, turns=turns, runs=runs, max_speed=max_speed,
         max_turn_speed=max_turn_speed, drift_sign=drift_sign, track=track,
         image=os.fspath(image) if image is not None else None, allow_motion=allow_motion,
         check_turn=check_turn, measure_check=True,
     )
-    report = calibrate(url, names, settings, measure=measure, say=say or _quiet,
-                       baud_rates=_baud_rates(baud), timeout=timeout, trace=trace, api=True)
+    try:
+        report = calibrate(url, names, settings, measure=measure, say=say or _quiet,
+                           baud_rates=_baud_rates(baud), timeout=timeout, trace=trace, api=True)
+    except BaseException as exc:
+        partial = getattr(exc, "partial_report", None)
+        if partial is not None:
+            exc.partial_report = _calibration_report(partial)  # type: ignore[attr-defined]
+        raise
     return _calibration_report(report)
 
 

@@ -45,15 +45,18 @@ CLI's :func:`ask_person` turns it into the prompt a person answers, and
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import math
 import numbers
+import re
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
 from p2cfg.errors import (
     EXIT_UNREACHABLE,
+    EXIT_USAGE,
     LinkError,
     P2cfgError,
     RefusedCommand,
@@ -78,6 +81,13 @@ STALL_MASK = 0x0101
 BUMPER_MASK = 0xFEFE
 #: largest straight run: MOVE takes a signed 16-bit argument
 MAX_DISTANCE = 32767
+#: the ranges check_request allows (before anything connects): name -> (low, high, unit)
+RANGES: dict[str, tuple[float, float, str]] = {
+    "distance": (100, MAX_DISTANCE, " mm"), "turns": (1, 10, ""), "runs": (1, 20, ""),
+    "max-speed": (1, 32767, " mm/s"), "max-turn-speed": (1, 32767, " deg/s"),
+    # 2 / DiffConvFactor of ARIA's parameter files spans 182..625 mm
+    "track": (100, 2000, " mm"),
+}
 #: a measurement further than this factor from what the robot reports is refused
 MAX_RATIO = 1.5
 CHUNK_DEG = 90
@@ -99,6 +109,13 @@ class MotionStopped(P2cfgError):
     exit_code = EXIT_UNREACHABLE
 
 
+class MotionSettingError(SettingError):
+    """A motion setting (distance, turns, speed, track, ...) that cannot be used: a usage
+    error, raised before anything connects or moves."""
+
+    exit_code = EXIT_USAGE
+
+
 @dataclass
 class Settings:
     distance: int = 3000
@@ -115,6 +132,13 @@ class Settings:
     check_turn: bool = False
     #: measure the check step's run too (the API; the CLI's check only reports)
     measure_check: bool = False
+
+    @classmethod
+    def checked(cls, steps: list[str], *, api: bool = False, **values: Any) -> Settings:
+        """The settings, refused (:func:`check_request`) before anything connects or moves."""
+        settings = cls(**values)
+        check_request(steps, settings, api=api)
+        return settings
 
 
 @dataclass(frozen=True)
@@ -222,16 +246,46 @@ def drift_update(old: int, lateral: float, distance: float, track: float, sign: 
     return round(DRIFT_UNIT * ((1.0 + old / DRIFT_UNIT) * (1.0 + sign * excess) - 1.0))
 
 
+#: how a unit may be typed after the number (every other word after it is refused)
+UNIT_SPELLINGS = {"mm": ("mm",), "degrees": ("degrees", "degree", "deg", "\u00b0")}
+_MEASUREMENT = re.compile(r"([+-]?[0-9.,]*[0-9.](?:e[+-]?[0-9]+)?)\s*(.*)")
+#: a comma that can only be a thousands separator: 2,043 or 12,345.5 (not 6,1, 0,500, 1,5)
+_THOUSANDS = re.compile(r"[+-]?[1-9][0-9]{0,2}(?:,[0-9]{3})+(?:\.[0-9]*)?")
+
+
 def parse_measurement(text: str, what: str) -> float:
-    """A number typed by a person (``2,043`` and ``2043 mm`` are fine)."""
-    cleaned = text.strip().lower().replace(",", "")
-    for unit in ("mm", "deg", "degrees", "°"):
-        cleaned = cleaned.removesuffix(unit).strip()
+    """A number typed by a person, of ``what`` (a key of :data:`QUANTITY_UNITS`).
+
+    ``2,043`` is read as 2043 (a comma is only ever a thousands separator); a
+    decimal comma (``6,1``) and a unit other than the quantity's (``2059 deg`` for
+    a distance) are refused, with how to write it.
+    """
+    typed = text.strip()
+    unit = QUANTITY_UNITS.get(what, "")
+    example = {"lateral offset": "-12.5", "turn": "361"}.get(what, "2043")
+    match = _MEASUREMENT.fullmatch(typed.lower())
+    if match is None:
+        raise SettingError(f"{what}: {typed[:40]!r} is not a number",
+                           hint=f"type the {what} in {unit}, the number only, e.g. {example}")
+    number, rest = match.groups()
+    if rest and rest not in UNIT_SPELLINGS.get(unit, ()):
+        raise SettingError(f"{what}: {typed[:40]!r}: the {what} is measured in {unit}, "
+                           f"not {rest[:20]!r}",
+                           hint=f"type the {what} in {unit}, the number only, e.g. {example}")
+    if "," in number:
+        if not _THOUSANDS.fullmatch(number):
+            how = (f"write {number.replace(',', '.')} with a decimal point" if number.count(",") == 1
+                   else "write the number without commas, decimals with a point")
+            raise SettingError(f"{what}: {typed[:40]!r} has a decimal comma (or a misplaced "
+                               f"thousands separator); {how}",
+                               hint="a comma is read only as a thousands separator (2,043 is "
+                                    "2043); decimals take a point: 6.1")
+        number = number.replace(",", "")
     try:
-        value = float(cleaned)
+        value = float(number)
     except ValueError:
-        raise SettingError(f"{what}: {text.strip()[:40]!r} is not a number",
-                           hint="type the number only, e.g. 2043") from None
+        raise SettingError(f"{what}: {typed[:40]!r} is not a number",
+                           hint=f"type the {what} in {unit}, the number only, e.g. {example}") from None
     if not math.isfinite(value):
         raise SettingError(f"{what}: {value} is not a measurement")
     return value
@@ -294,7 +348,8 @@ class Session:
 
     def __init__(self, link: Any, info: Any, live: dict[str, Any], settings: Settings, *,
                  measure: Measure, say: Say, reconnect: Callable[[], Any],
-                 on_sip: Callable[[Any], None] | None = None) -> None:
+                 on_sip: Callable[[Any], None] | None = None, ready: Say | None = None,
+                 progress: Say | None = None, api: bool = False) -> None:
         self.link = link
         self.info = info
         self.live = live
@@ -303,7 +358,37 @@ class Session:
         self.say = say
         self.reconnect = reconnect
         self.on_sip = on_sip
+        #: ``ready(what)`` before each drive returns when it may start (the CLI waits for Enter)
+        self.ready = ready
+        #: ``progress(line)`` while driving (distance and heading so far); "" when a drive ends
+        self.progress = progress
+        self.api = api
         self.gyro_off_sent = False
+        #: the speeds the runs go at: the settings' caps, or the robot's own limit below them
+        self.speed, self.turn_speed = settings.max_speed, settings.max_turn_speed
+
+    # ------------------------------------------------------------ before anything moves
+
+    def check_robot(self, steps: list[str]) -> None:
+        """What needs the robot's CONFIG, checked before the first motion command.
+
+        A speed cap above the robot's own limit does not apply: it is said, and the
+        narration gives the limit.  The drift formula's wheel track must be known.
+        """
+        for attr, name, unit in (("max_speed", "TransVelMax", "mm/s"),
+                                 ("max_turn_speed", "RotVelMax", "deg/s")):
+            wanted, limit = getattr(self.s, attr), self.live.get(name)
+            if isinstance(limit, int) and 0 < limit < wanted:
+                option = option_name(attr.replace("_", "-"), self.api)
+                self.say(f"{option}{'' if self.api else ' '}{wanted} is above the robot's {name} "
+                         f"({limit} {unit}), which stays the limit: the runs go at up to "
+                         f"{limit} {unit}")
+                if attr == "max_speed":
+                    self.speed = limit
+                else:
+                    self.turn_speed = limit
+        if "drift" in steps:
+            self.track()
 
     # ------------------------------------------------------------ pushing
 
@@ -417,10 +502,20 @@ class Session:
     def _motion(self, command: int, arg: int, odo: Odometry, seconds: float, what: str) -> None:
         """Send one motion command and follow it until the robot is at rest again."""
         self.link.send(command, arg)
+        try:
+            self._follow(odo, seconds, what)
+        finally:
+            if self.progress is not None:
+                self.progress("")
+
+    def _follow(self, odo: Odometry, seconds: float, what: str) -> None:
         moved = False
         start = self.link.clock()
         for sip in self._sips(seconds, what):
             odo.update(sip.fields)
+            if self.progress is not None:
+                self.progress(f"{what}: {math.hypot(odo.x, odo.y):.0f} mm, "
+                              f"heading {odo.th:+.0f} degrees so far")
             if not sip.fields.get("flags", 0) & MOTORS_FLAG:
                 raise MotionStopped("the motors are off (the motors button?)",
                                     hint="switch the motors on; then run the step again")
@@ -431,17 +526,22 @@ class Session:
                 raise MotionStopped(f"{what}: the robot did not start moving")
 
     def straight(self, mm: int) -> Run:
+        if self.ready is not None:
+            self.ready(f"drive {mm} mm straight ahead")
         odo = self._settle()
-        seconds = abs(mm) / max(self.s.max_speed, 1) * 2 + 10
+        seconds = abs(mm) / max(self.speed, 1) * 2 + 10
         self._motion(MOVE, mm, odo, seconds, f"the {mm} mm run")
         return Run(reported=math.hypot(odo.x, odo.y), lateral=odo.y)
 
     def turn(self, degrees: int) -> Run:
+        if self.ready is not None:
+            way = "counter-clockwise" if degrees > 0 else "clockwise"
+            self.ready(f"turn {abs(degrees)} degrees {way} in place")
         odo = self._settle()
         left = degrees
         while left:
             chunk = max(-CHUNK_DEG, min(CHUNK_DEG, left))
-            seconds = abs(chunk) / max(self.s.max_turn_speed, 1) * 3 + 8
+            seconds = abs(chunk) / max(self.turn_speed, 1) * 3 + 8
             self._motion(DHEAD, chunk, odo, seconds, f"the {degrees} degree turn")
             left -= chunk
         return Run(reported=abs(odo.th))
@@ -498,21 +598,27 @@ class Session:
             result = getattr(self, f"_step_{step}")()
             self._finish(step, snapshot)
             return result
-        except (KeyboardInterrupt, P2cfgError, OSError) as exc:
-            what = self.abort(snapshot, exc)
-            if isinstance(exc, KeyboardInterrupt):
-                self.say(f"interrupted: {what}")
-                raise
-            if isinstance(exc, P2cfgError):
-                exc.args = (f"{step}: {exc}; {what}",)
-                raise
-            raise SettingError(f"{step}: {exc}; {what}") from exc
-        except BaseException as exc:  # a callback's own error (measure, on_sip; even SystemExit)
-            what = self.abort(snapshot, exc)
+        except BaseException as exc:  # also a callback's own error (measure, on_sip; SystemExit)
+            with ctrl_c_held():  # a second Ctrl-C must not cut the stop, the restore or the news
+                what = self.abort(snapshot, exc)
+                replacement = self._stopped(step, exc, what)
+            if replacement is not None:
+                raise replacement from exc
+            raise
+
+    def _stopped(self, step: str, exc: BaseException, what: str) -> P2cfgError | None:
+        """Say what the abort did (or put it in ``exc``'s message); an error to raise instead."""
+        if isinstance(exc, KeyboardInterrupt):
+            self.say(f"interrupted: {what}")
+        elif isinstance(exc, P2cfgError):
+            exc.args = (f"{step}: {exc}; {what}",)
+        elif isinstance(exc, OSError):
+            return SettingError(f"{step}: {exc}; {what}")
+        else:
             self.say(f"{step}: {type(exc).__name__} from a callback: {what}")
             if hasattr(exc, "add_note"):  # Python 3.11+
                 exc.add_note(f"p2cfg calibrate {step}: {what}")
-            raise
+        return None
 
     def _prepare(self, step: str) -> None:
         caps: dict[str, Any] = {}
@@ -603,7 +709,7 @@ class Session:
         if old <= 0:
             raise RefusedCommand("the working TicksMM is 0 (the firmware default): enter the "
                                  "FLASH value first (robot show)")
-        self.say(f"ticks: drives {self.s.distance} mm straight ahead at up to {self.s.max_speed} mm/s; "
+        self.say(f"ticks: drives {self.s.distance} mm straight ahead at up to {self.speed} mm/s; "
                  f"needs {self.s.distance + 500} mm of clear floor in front")
         runs = self._runs("ticks", lambda: self.straight(self.s.distance), self.s.distance,
                           "distance travelled, in mm, measured: ", "distance", "mm")
@@ -634,7 +740,7 @@ class Session:
         old = self._field("RevCount")
         degrees = 360 * self.s.turns
         self.say(f"revcount: turns {self.s.turns} time(s) in place, counter-clockwise, at up to "
-                 f"{self.s.max_turn_speed} deg/s; needs a circle of the robot's diameter plus 300 mm")
+                 f"{self.turn_speed} deg/s; needs a circle of the robot's diameter plus 300 mm")
         runs = self._runs("revcount", lambda: self.turn(degrees), degrees,
                           "turned, in degrees, measured: ", "turn", "degrees")
         result = StepResult("revcount", f"{self.s.turns} turn(s) counter-clockwise", runs,
@@ -681,7 +787,7 @@ class Session:
         return StepResult("check", f"{self.s.distance} mm straight", [run])
 
     def track(self) -> float:
-        if self.s.track:
+        if self.s.track is not None:
             return float(self.s.track)
         factors = client_factors(self.info)
         diff = factors.get("DiffConvFactor")
@@ -689,6 +795,27 @@ class Session:
             raise SettingError("no wheel track for the drift formula: the robot's parameter file "
                                "has no DiffConvFactor", hint="give --track MM")
         return 2.0 / float(diff)
+
+
+@contextlib.contextmanager
+def ctrl_c_held() -> Iterator[None]:
+    """Hold Ctrl-C (SIGINT) off while the robot is being stopped and restored.
+
+    It is used only while an error (or the first Ctrl-C) is on its way out, which
+    then goes on: a Ctrl-C pressed meanwhile has nothing more to stop.  Only the
+    main thread receives signals; elsewhere this does nothing.
+    """
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def _direction(quantity: str, commanded: int) -> str:
@@ -713,13 +840,18 @@ def image_values(path: str) -> dict[str, int]:
     import os
 
     from p2cfg.errors import ParamFileError
-    from p2cfg.fileio import check_writable
+    from p2cfg.fileio import WriteRefused, check_writable
     from p2cfg.flash import read_image
 
     if not os.path.lexists(path):
         raise ParamFileError("no such calibration image; nothing was driven", path=path,
                              hint="pull one first: p2cfg robot pull FILE")
-    check_writable(path)  # a link, a non-regular or a read-only file: refused before driving
+    try:
+        check_writable(path)  # a link, a non-regular or a read-only file: refused before driving
+    except WriteRefused as exc:
+        if "--force" in exc.hint:  # calibrate has no --force: each new value is written there
+            exc.hint = "make it writable (chmod u+w): calibrate writes each new value into it"
+        raise
     image = read_image(path)
     return {k: v for k, v in image.values.items() if k in CAL_FIELDS and isinstance(v, int)}
 
@@ -778,15 +910,23 @@ def calibrate(url: str, steps: list[str], settings: Settings, *, ask: Ask | None
               baud_rates: list[int] | None = None, timeout: float = 5.0,
               trace: Callable[[str], None] | None = None,
               on_sip: Callable[[Any], None] | None = None,
+              ready: Say | None = None, progress: Say | None = None,
               api: bool = False) -> Report:
     """Connect to the robot at ``url`` and run ``steps`` in order; the report.
 
     The measurements come from ``measure(request)`` (a number), or from a person:
     ``ask(prompt)`` returns the line typed ("" at end of input); one of the two.
-    ``say(text)`` narrates (stderr in the CLI).  ``api``: refusals name the Python
-    API's arguments (``distance=``) instead of the CLI's options (``--distance``).
+    ``say(text)`` narrates (stderr in the CLI); ``ready(what)``, if given, is called
+    before each drive and returns when it may start; ``progress(line)`` gets the
+    distance and heading so far while driving ("" when a drive ends).  ``api``:
+    refusals name the Python API's arguments (``distance=``) instead of the CLI's
+    options (``--distance``).
+
+    When a step fails after others finished, the exception (a P2cfgError, Ctrl-C or
+    a callback's own) carries the report of the finished steps, whose values stay
+    pushed and written, as ``partial_report`` (its message names them too).
     """
-    from p2cfg.flash import cf_tool, read_config
+    from p2cfg.flash import read_config
     from p2cfg.link import Link
 
     if (ask is None) == (measure is None):
@@ -809,50 +949,98 @@ def calibrate(url: str, steps: list[str], settings: Settings, *, ask: Ask | None
     start_values = image_values(settings.image) if settings.image else {}
     link, info, live = connect()
     session = Session(link, info, live, settings, measure=measure, say=say, reconnect=connect,
-                      on_sip=on_sip)
+                      on_sip=on_sip, ready=ready, progress=progress, api=api)
     try:
+        session.check_robot(steps)
         report = Report(robot=info.as_dict(), image=settings.image)
         if start_values:
             differ = {k: v for k, v in start_values.items() if live.get(k) != v}
             report.image_start = [f"{k} {live.get(k)} -> {v}" for k, v in differ.items()]
             session.push(differ, f"pushing the values of {settings.image}")
-        for step in steps:
-            report.steps.append(session.run_step(step))
-        sim, _ = session.info.simulator
-        report.simulator = sim
-        report.flash_values = {k: n for r in report.steps for k, (_, n) in r.values.items()}
-        report.vendor_step = cf_tool(info.identity.subclass, info.firmware, simulator=sim)
-        if report.flash_values and settings.image:
-            report.image_vendor_step = rop_vendor_step(settings.image, info.port)
-        report.client_factors = client_factors(info)
-        report.factor_notes = factor_notes(report.client_factors, report.steps)
-        return report
+        try:
+            for step in steps:
+                report.steps.append(session.run_step(step))
+        except BaseException as exc:
+            if report.steps:
+                _summarise(report, session)
+                _attach_partial(exc, report)
+            raise
+        return _summarise(report, session)
     finally:
         session.link.close()
 
 
+def _summarise(report: Report, session: Session) -> Report:
+    """Fill in the summary of the steps that finished: new values, vendor step, factors."""
+    from p2cfg.flash import cf_tool
+
+    info = session.info
+    sim, _ = info.simulator
+    report.simulator = sim
+    report.flash_values = {k: n for r in report.steps for k, (_, n) in r.values.items()}
+    report.vendor_step = cf_tool(info.identity.subclass, info.firmware, simulator=sim)
+    if report.flash_values and report.image:
+        report.image_vendor_step = rop_vendor_step(report.image, info.port)
+    report.client_factors = client_factors(info)
+    report.factor_notes = factor_notes(report.client_factors, report.steps)
+    return report
+
+
+def _attach_partial(exc: BaseException, report: Report) -> None:
+    """Give ``exc`` the report of the steps that finished before it (and name them)."""
+    done = "; ".join(
+        f"{r.step} ({', '.join(f'{k} {o} -> {n}' for k, (o, n) in r.values.items()) or 'no change'}"
+        f"{', written to ' + report.image if r.image_diff and report.image else ''})"
+        for r in report.steps)
+    exc.partial_report = report  # type: ignore[attr-defined]
+    if isinstance(exc, P2cfgError) and exc.args:
+        exc.args = (f"{exc.args[0]}; finished before it, and kept: {done}",)
+    elif hasattr(exc, "add_note"):  # Python 3.11+
+        exc.add_note(f"p2cfg calibrate finished before it, and kept: {done}")
+
+
+def option_name(name: str, api: bool) -> str:
+    """How the user gave setting ``name``: ``--max-speed`` (the CLI) or ``max_speed=`` (the API)."""
+    return f"{name.replace('-', '_')}=" if api else f"--{name}"
+
+
 def check_request(steps: list[str], settings: Settings, *, api: bool = False) -> None:
-    """Refuse what cannot run before anything connects (``api``: name the API's arguments)."""
+    """Refuse what cannot run before anything connects (``api``: name the API's arguments).
+
+    The one check of the motion settings, for the CLI and the API: a value out of
+    :data:`RANGES` (0, negative, NaN, infinity, not a number) is a
+    :class:`MotionSettingError` (exit code 2) naming the option, the value and the range.
+    """
 
     def option(name: str, value: object) -> str:
-        return f"{name.replace('-', '_')}={value!r}" if api else f"--{name} {value}"
+        if api:
+            return f"{option_name(name, True)}{value!r}"
+        return f"--{name} {value:g}" if isinstance(value, float) else f"--{name} {value}"
 
     unknown = [str(s) for s in steps if s not in STEPS]
     if unknown or not steps:
-        raise SettingError(f"unknown calibration step(s): {', '.join(unknown) or '(none)'}; "
-                           f"steps: {', '.join(STEPS)}")
-    if not settings.allow_motion:
+        raise MotionSettingError(f"unknown calibration step(s): {', '.join(unknown) or '(none)'}; "
+                                 f"steps: {', '.join(STEPS)}")
+    if not isinstance(settings.allow_motion, bool):
+        raise MotionSettingError(f"allow_motion={settings.allow_motion!r}: give True to let the "
+                                 "robot drive, or False", hint="only True lets anything move")
+    if settings.allow_motion is not True:
         if api:
             raise RefusedCommand("calibration drives the robot: nothing moves without "
                                  "allow_motion=True", hint="clear the room the step needs and have "
                                  "someone watch, then pass allow_motion=True")
         raise RefusedCommand("calibration drives the robot: nothing moves without --allow-motion",
                              hint="clear the room the step needs, then add --allow-motion")
-    for name, low, high, unit in (("distance", 100, MAX_DISTANCE, " mm"), ("turns", 1, 10, ""),
-                                  ("runs", 1, 20, "")):
-        value = getattr(settings, name)
-        if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
-            raise SettingError(f"{option(name, value)}: give {low}..{high}{unit}")
+    for name, (low, high, unit) in RANGES.items():
+        value = getattr(settings, name.replace("-", "_"))
+        whole = name != "track"
+        if name == "track" and value is None:
+            continue
+        number = not isinstance(value, bool) and isinstance(value, int if whole else numbers.Real)
+        if not number or not math.isfinite(value) or not low <= value <= high:
+            kind = "a whole number " if whole else ""
+            raise MotionSettingError(f"{option(name, value)}: give {kind}{low:g}..{high:g}{unit}",
+                                     hint="nothing was sent to the robot")
     if settings.drift_sign not in (1, -1) or isinstance(settings.drift_sign, bool):
-        raise SettingError(f"{option('drift-sign', settings.drift_sign) if api else '--drift-sign'}: "
-                           "give +1 or -1")
+        raise MotionSettingError(f"{option('drift-sign', settings.drift_sign) if api else '--drift-sign'}: "
+                                 "give +1 or -1")

@@ -7,7 +7,15 @@ from typing import Any
 
 import click
 
-from p2cfg.cli._context import echo_json, get_app, handle_errors, output_option
+from p2cfg.cli._context import echo_json, error_document, get_app, handle_errors, output_option
+
+
+def _stdin_is_terminal() -> bool:
+    return sys.stdin.isatty()
+
+
+def _stderr_is_terminal() -> bool:
+    return sys.stderr.isatty()
 
 
 def _ask(prompt: str) -> str:
@@ -25,22 +33,28 @@ def _ask(prompt: str) -> str:
 @click.option("--allow-motion", is_flag=True,
               help="Let the robot drive.  Nothing moves without it.")
 @click.option("--distance", type=int, default=None, metavar="MM",
-              help="Length of a straight run (ticks, drift, check); default 3000.")
+              help="Length of a straight run (ticks, drift, check), 100..32767; default 3000.")
 @click.option("--turns", type=int, default=None, metavar="N",
-              help="Whole turns in place (revcount, gyro; check turns instead of driving); default 1.")
+              help="Whole turns in place (revcount, gyro; check turns instead of driving), "
+                   "1..10; default 1.")
 @click.option("--runs", type=int, default=1, show_default=True, metavar="N",
-              help="Repeat each run N times and average the measurements.")
+              help="Repeat each run N times (1..20) and average the measurements.")
 @click.option("--max-speed", type=int, default=250, show_default=True, metavar="MM/S",
-              help="Cap the translational speed (TransVelMax) during runs.")
+              help="Cap the translational speed (TransVelMax) during runs; above the robot's "
+                   "TransVelMax, that stays the limit.")
 @click.option("--max-turn-speed", type=int, default=40, show_default=True, metavar="DEG/S",
-              help="Cap the rotational speed (RotVelMax) during turns.")
+              help="Cap the rotational speed (RotVelMax) during turns; above the robot's "
+                   "RotVelMax, that stays the limit.")
 @click.option("--image", "image", default=None, metavar="FILE", type=click.Path(dir_okay=False),
               help="FLASH image (YAML, or a vendor .rop file) holding the values calibrated "
                    "so far: they are pushed before the first run, and each new value is written "
                    "there (one-line diff; a .rop also gets the vendor step).")
 @click.option("--track", type=float, default=None, metavar="MM",
-              help="Wheel track for the drift formula; default 2 / DiffConvFactor of the "
-                   "robot's parameter file.")
+              help="Wheel track for the drift formula, 100..2000; default 2 / DiffConvFactor "
+                   "of the robot's parameter file.")
+@click.option("--yes", is_flag=True,
+              help="Do not wait for Enter before each drive (only a terminal waits; a pipe "
+                   "never does).")
 @click.option("--drift-sign", type=click.Choice(["+1", "-1"]), default="+1", show_default=True,
               help="Sign convention of DriftFactor: +1 when a larger value makes the left wheel "
                    "count more.  Not documented for real firmware: see docs/calibration.md.")
@@ -48,7 +62,7 @@ def _ask(prompt: str) -> str:
 @handle_errors
 def calibrate(steps: tuple[str, ...], allow_motion: bool, distance: int | None, turns: int | None,
               runs: int, max_speed: int, max_turn_speed: int, image: str | None,
-              track: float | None, drift_sign: str, output: str) -> None:
+              track: float | None, drift_sign: str, yes: bool, output: str) -> None:
     """Calibrate odometry by driving the robot and asking for tape-measure results.
 
     Steps, in the manual's order: drift (DriftFactor), ticks (TicksMM) and
@@ -58,8 +72,9 @@ def calibrate(steps: tuple[str, ...], allow_motion: bool, distance: int | None, 
     values and reports what the robot believes it did.  Several steps run in
     one connection, in the order given.
 
-    Each step says what it will do and the room it needs, drives slowly,
-    stops, reports the robot's odometry and asks on one line (containing
+    Each step says what it will do and the room it needs, waits for Enter
+    before each drive when standard input is a terminal (not with --yes),
+    drives slowly showing the distance and heading so far, stops, reports the robot's odometry and asks on one line (containing
     "measured", read from standard input, so a pipe works) for the distance
     travelled (mm), the lateral offset at the end (mm, left positive) or the
     angle turned (degrees).  The new value is a proportional update, an
@@ -68,11 +83,19 @@ def calibrate(steps: tuple[str, ...], allow_motion: bool, distance: int | None, 
     the wheel difference drives (docs/calibration.md).  It is pushed as a
     working value, verified by reading CONFIG back, and written to --image.
 
+    --distance, --turns, --runs, --max-speed, --max-turn-speed and --track are
+    checked before anything connects; a speed cap above the robot's own
+    TransVelMax or RotVelMax is said, and the robot's limit applies.  A
+    measurement is a number in the unit asked for (a unit typed after it must
+    be that one); a comma is read only as a thousands separator (2,043), so a
+    decimal comma (6,1) is refused: write 6.1.
+
     Working values do not survive a reset: the summary lists the new FLASH
     values, the vendor tool that saves them, and the parameter file's
     client-side factors that must agree.  Ctrl-C, a lost link, a stall or a
     bumper hit stops the robot at once (E_STOP, STOP) and restores the working
-    values from before the step.
+    values from before the step.  When a later step fails, the steps that
+    finished are reported (text and JSON): their values stay pushed and written.
 
     \b
     Examples:
@@ -83,38 +106,93 @@ def calibrate(steps: tuple[str, ...], allow_motion: bool, distance: int | None, 
       p2cfg --port /dev/ttyUSB0 calibrate check --allow-motion --turns 1
       echo 2043 | p2cfg --port /dev/ttyUSB0 calibrate ticks --allow-motion -o json
 
-    Exit codes: 0 calibrated, 1 refused (range, measurement) or not verified,
-    2 usage (no --allow-motion), 3 robot or link problem (no answer, lost
-    link, stall, bumper), 130 Ctrl-C.
+    Exit codes: 0 calibrated, 1 refused (the new value's range, a measurement)
+    or not verified, 2 usage (no --allow-motion; --distance, --turns, --runs,
+    --max-speed, --max-turn-speed or --track out of range, before anything
+    moves), 3 robot or link problem (no answer, lost link, stall, bumper),
+    130 Ctrl-C.
     """
-    from p2cfg.calibrate import Settings, check_request
+    from p2cfg.calibrate import Settings
 
     app = get_app()
-    settings = Settings(
-        distance=distance or 3000, turns=turns or 1, runs=runs, max_speed=max_speed,
-        max_turn_speed=max_turn_speed, drift_sign=int(drift_sign), track=track, image=image,
-        allow_motion=allow_motion, check_turn=turns is not None and distance is None,
-    )
     if not allow_motion:
         raise click.UsageError("calibration drives the robot: nothing moves without --allow-motion "
                                "(clear the room the step needs first)")
-    check_request(list(steps), settings)
-    report = _run(app, list(steps), settings)
+    settings = Settings.checked(
+        list(steps), distance=3000 if distance is None else distance,
+        turns=1 if turns is None else turns, runs=runs, max_speed=max_speed,
+        max_turn_speed=max_turn_speed, drift_sign=int(drift_sign), track=track, image=image,
+        allow_motion=allow_motion, check_turn=turns is not None and distance is None,
+    )
+    try:
+        report = _run(app, list(steps), settings, wait=not yes and _stdin_is_terminal(),
+                      show_progress=output != "json" and _stderr_is_terminal())
+    except BaseException as exc:
+        _partial(getattr(exc, "partial_report", None), exc, output)
+        raise
     if output == "json":
         echo_json({"ok": True, **report.as_dict()})
     else:
         _render(report)
 
 
-def _run(app: Any, steps: list[str], settings: Any) -> Any:
-    from p2cfg.calibrate import calibrate as run
-    from p2cfg.text import safe
+class _Terminal:
+    """stderr on a terminal: the narration, a progress line redrawn in place, Enter to go on."""
 
-    def say(text: str) -> None:
+    def __init__(self) -> None:
+        self.drawn = False
+
+    def say(self, text: str) -> None:
+        from p2cfg.text import safe
+
+        self.progress("")
         click.echo(safe(text), err=True)
 
-    return run(app.port_url, steps, settings, ask=_ask, say=say, baud_rates=app.baud_rates(),
-               timeout=app.timeout, trace=app.trace_writer())
+    def progress(self, line: str) -> None:
+        from p2cfg.text import safe
+
+        if line or self.drawn:
+            click.echo(f"\r{safe(line)}\x1b[K", err=True, nl=not line, color=True)
+        self.drawn = bool(line)
+
+    def ready(self, what: str) -> None:
+        from p2cfg.errors import SettingError
+
+        self.progress("")
+        click.echo(f"press Enter to {what} (Ctrl-C stops): ", err=True, nl=False)
+        if not sys.stdin.readline():
+            click.echo("", err=True)
+            raise SettingError(f"not started: standard input ended before Enter ({what})",
+                               hint="press Enter when the room is clear, or give --yes")
+
+
+def _run(app: Any, steps: list[str], settings: Any, *, wait: bool, show_progress: bool) -> Any:
+    from p2cfg.calibrate import calibrate as run
+
+    term = _Terminal()
+    return run(app.port_url, steps, settings, ask=_ask, say=term.say, baud_rates=app.baud_rates(),
+               timeout=app.timeout, trace=app.trace_writer(), ready=term.ready if wait else None,
+               progress=term.progress if show_progress else None)
+
+
+def _partial(report: Any, exc: BaseException, output: str) -> None:
+    """The steps that finished before ``exc``: rendered, or in the one JSON error document."""
+    from p2cfg.errors import P2cfgError
+    from p2cfg.text import safe
+
+    if report is None:
+        return
+    if output != "json":
+        _render(report)
+        return
+    if isinstance(exc, P2cfgError):
+        error = error_document(exc.code, safe(str(exc), keep_newlines=True), exc.exit_code,
+                               safe(exc.hint, keep_newlines=True) if exc.hint else "")
+    elif isinstance(exc, KeyboardInterrupt):
+        error = error_document("interrupted", "interrupted (Ctrl-C)", 130)
+    else:
+        return
+    echo_json({**error, **report.as_dict()})
 
 
 def _render(report: Any) -> None:

@@ -47,10 +47,11 @@ def test_drift_update_straightens_the_arc_and_keeps_the_sign_convention() -> Non
     assert drift_update(30, 0.0, 2000, 357.0) == 30
 
 
-@pytest.mark.parametrize(("text", "value"), [("2043", 2043.0), (" 2,043 mm", 2043.0), ("-12.5", -12.5),
-                                             ("361 deg", 361.0)])
-def test_measurements_people_type(text: str, value: float) -> None:
-    assert parse_measurement(text, "distance") == value
+@pytest.mark.parametrize(("text", "what", "value"), [
+    ("2043", "distance", 2043.0), (" 2,043 mm", "distance", 2043.0),
+    ("-12.5", "lateral offset", -12.5), ("361 deg", "turn", 361.0)])
+def test_measurements_people_type(text: str, what: str, value: float) -> None:
+    assert parse_measurement(text, what) == value
 
 
 @pytest.mark.parametrize("text", ["two metres", "nan", "inf", "1e999"])
