@@ -69,6 +69,7 @@ _LAZY = {
     "WriteRefused": "p2cfg.fileio",
     "FileBusy": "p2cfg.fileio",
     "MotionStopped": "p2cfg.calibrate",
+    "MotionSettingError": "p2cfg.calibrate",
 }
 
 # a literal list, so that type checkers see what is exported
@@ -119,6 +120,7 @@ __all__ = [
     "WriteRefused",
     "FileBusy",
     "MotionStopped",
+    "MotionSettingError",
 ]
 
 if TYPE_CHECKING:
@@ -143,7 +145,7 @@ if TYPE_CHECKING:
         lookup,
         validate,
     )
-    from p2cfg.calibrate import MeasurementRequest, MotionStopped
+    from p2cfg.calibrate import MeasurementRequest, MotionSettingError, MotionStopped
     from p2cfg.commandtable import ArgumentSyntaxError
     from p2cfg.errors import (
         ConnectionLost,

@@ -1038,7 +1038,7 @@ def check_request(steps: list[str], settings: Settings, *, api: bool = False) ->
             continue
         number = not isinstance(value, bool) and isinstance(value, int if whole else numbers.Real)
         if not number or not math.isfinite(value) or not low <= value <= high:
-            kind = "a whole number " if whole else ""
+            kind = "a whole number " if whole and isinstance(value, float) else ""
             raise MotionSettingError(f"{option(name, value)}: give {kind}{low:g}..{high:g}{unit}",
                                      hint="nothing was sent to the robot")
     if settings.drift_sign not in (1, -1) or isinstance(settings.drift_sign, bool):

@@ -42,17 +42,17 @@ def _motion(robot: SimRobot) -> list[tuple[int, Any]]:
 
 
 @pytest.mark.parametrize(("step", "args", "shown"), [
-    ("ticks", ["--distance", "0"], "--distance 0: give a whole number 100..32767 mm"),
-    ("ticks", ["--distance", "-3000"], "--distance -3000: give a whole number 100..32767 mm"),
-    ("revcount", ["--turns", "0"], "--turns 0: give a whole number 1..10"),
+    ("ticks", ["--distance", "0"], "--distance 0: give 100..32767 mm"),
+    ("ticks", ["--distance", "-3000"], "--distance -3000: give 100..32767 mm"),
+    ("revcount", ["--turns", "0"], "--turns 0: give 1..10"),
     ("drift", ["--track", "0"], "--track 0: give 100..2000 mm"),
     ("drift", ["--track", "-357"], "--track -357: give 100..2000 mm"),
     ("drift", ["--track", "nan"], "--track nan: give 100..2000 mm"),
     ("drift", ["--track", "inf"], "--track inf: give 100..2000 mm"),
     ("drift", ["--track", "1e9"], "--track 1e+09: give 100..2000 mm"),
-    ("ticks", ["--max-speed", "0"], "--max-speed 0: give a whole number 1..32767 mm/s"),
-    ("revcount", ["--max-turn-speed", "-5"], "--max-turn-speed -5: give a whole number 1..32767 deg/s"),
-    ("ticks", ["--runs", "0"], "--runs 0: give a whole number 1..20"),
+    ("ticks", ["--max-speed", "0"], "--max-speed 0: give 1..32767 mm/s"),
+    ("revcount", ["--max-turn-speed", "-5"], "--max-turn-speed -5: give 1..32767 deg/s"),
+    ("ticks", ["--runs", "0"], "--runs 0: give 1..20"),
 ])
 def test_review_06_07_23_39_motion_settings_are_usage_errors_before_anything_moves(
         step: str, args: list[str], shown: str) -> None:
@@ -81,8 +81,8 @@ def test_review_39_help_lists_the_settings_as_usage_errors() -> None:
     ({"track": -357.0}, "track=-357.0: give 100..2000 mm"),
     ({"track": float("nan")}, "track=nan: give 100..2000 mm"),
     ({"track": 0.0}, "track=0.0: give 100..2000 mm"),
-    ({"distance": 0}, "distance=0: give a whole number 100..32767 mm"),
-    ({"max_speed": 0}, "max_speed=0: give a whole number 1..32767 mm/s"),
+    ({"distance": 0}, "distance=0: give 100..32767 mm"),
+    ({"max_speed": 0}, "max_speed=0: give 1..32767 mm/s"),
     ({"allow_motion": "no"}, "allow_motion='no': give True to let the robot drive, or False"),
     ({"allow_motion": 1}, "allow_motion=1: give True to let the robot drive, or False"),
 ])
