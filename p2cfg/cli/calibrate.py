@@ -140,7 +140,7 @@ class _Terminal:
     """stderr on a terminal: the narration, a progress line redrawn in place, Enter to go on."""
 
     def __init__(self) -> None:
-        self.drawn = False
+        self.drawn = ""
 
     def say(self, text: str) -> None:
         from p2cfg.text import safe
@@ -151,9 +151,9 @@ class _Terminal:
     def progress(self, line: str) -> None:
         from p2cfg.text import safe
 
-        if line or self.drawn:
+        if line != self.drawn:  # redrawn only when it changes; "" ends the line
             click.echo(f"\r{safe(line)}\x1b[K", err=True, nl=not line, color=True)
-        self.drawn = bool(line)
+        self.drawn = line
 
     def ready(self, what: str) -> None:
         from p2cfg.errors import SettingError
