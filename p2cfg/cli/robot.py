@@ -297,8 +297,6 @@ def _pull_image(app: AppContext, file: str | None, force: bool, output: str) -> 
 
 def _pull_rop(app: AppContext, file: str, base: str | None, force: bool, output: str) -> None:
     """``robot pull FILE.rop [--base BASE.rop]``: the keys CONFIG carries, the rest from BASE."""
-    import textwrap
-
     from p2cfg.flash.pull import rop_pull
     from p2cfg.flash.rop import parse, read_valid
     from p2cfg.text import safe
@@ -313,7 +311,7 @@ def _pull_rop(app: AppContext, file: str, base: str | None, force: bool, output:
         echo_json({**outcome(True), "file": file, "robot": info.as_dict(), "base": base,
                    "keys": len(pull.sources),
                    "partial": pull.partial, "sources": pull.sources, "values": values,
-                   "missing": pull.missing, "vendor_step": step})
+                   "missing": pull.missing, "not_written": pull.not_written, "vendor_step": step})
         return
     counts = {src: sum(1 for s in pull.sources.values() if s == src) for src in ("robot", "base")}
     text = f"wrote {safe(file)}: {counts['robot']} keys from {_robot_line(info)}"
@@ -321,16 +319,31 @@ def _pull_rop(app: AppContext, file: str, base: str | None, force: bool, output:
         text += f", {counts['base']} from {safe(base)}"
     click.echo(text)
     for key, src in pull.sources.items():
-        click.echo(f"  {key:<17} {_val(values[key]):<12} {src}")
+        note = ": the robot's value cannot be written" if key in pull.not_written else ""
+        click.echo(f"  {key:<17} {_val(values[key]):<12} {src}{note}")
+    if pull.not_written:
+        _echo_by_reason(f"not the robot's values ({len(pull.not_written)} keys: a .rop cannot hold "
+                        "what the robot reported, so the file keeps the base's; robot show --diff "
+                        "shows them):", pull.not_written)
     if pull.missing:
-        click.echo(f"missing ({len(pull.missing)} keys, not written; p2cfg never invents a value):")
-        by_reason: dict[str, list[str]] = {}
-        for key, why in pull.missing.items():
-            by_reason.setdefault(why, []).append(key)
-        for why, keys in by_reason.items():
-            click.echo(textwrap.fill(f"{', '.join(keys)}: {safe(why)}", width=100,
-                                     initial_indent="  ", subsequent_indent="    "))
+        _echo_by_reason(f"missing ({len(pull.missing)} keys, not written; p2cfg never invents a value):",
+                        pull.missing)
     click.echo(step)
+
+
+def _echo_by_reason(title: str, reasons: dict[str, str]) -> None:
+    """``title``, then the keys grouped by their reason, wrapped."""
+    import textwrap
+
+    from p2cfg.text import safe
+
+    click.echo(title)
+    by_reason: dict[str, list[str]] = {}
+    for key, why in reasons.items():
+        by_reason.setdefault(why, []).append(key)
+    for why, keys in by_reason.items():
+        click.echo(textwrap.fill(f"{', '.join(keys)}: {safe(why)}", width=100,
+                                 initial_indent="  ", subsequent_indent="    "))
 
 
 @robot.command()
@@ -357,16 +370,20 @@ def convert(source: str, target: str, force: bool, output: str) -> None:
     do not say a direction.
     """
     from p2cfg.flash import vendor_step
-    from p2cfg.flash.convert import convert_file
+    from p2cfg.flash.convert import convert as convert_file
     from p2cfg.flash.rop import is_rop
     from p2cfg.text import safe
 
-    keys = convert_file(source, target, force=force)
+    keys, left_out = convert_file(source, target, force=force)
     step = vendor_step(target, port=get_app().port, have=keys) if is_rop(target) else None
     if output == "json":
-        echo_json({**outcome(True), "in": source, "out": target, "keys": keys, "vendor_step": step})
+        echo_json({**outcome(True), "in": source, "out": target, "keys": keys, "left_out": left_out,
+                   "vendor_step": step})
         return
     click.echo(f"wrote {safe(target)} ({keys} {'keys' if is_rop(target) else 'values'} from {safe(source)})")
+    if left_out:
+        _echo_by_reason(f"left out ({len(left_out)} keys, not written; p2cfg never invents a value):",
+                        left_out)
     if step:
         click.echo(step)
 

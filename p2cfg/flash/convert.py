@@ -29,6 +29,8 @@ class RopPull:
     text: str
     sources: dict[str, str] = field(default_factory=dict)  # key -> robot | base
     missing: dict[str, str] = field(default_factory=dict)  # key -> why it is not in the file
+    #: key -> why the robot's value is not in the file, though the base's is (show --diff differs)
+    not_written: dict[str, str] = field(default_factory=dict)
 
     @property
     def partial(self) -> bool:
@@ -45,30 +47,42 @@ def _config_fits(name: str, value: Any) -> bool:
         spec.maximum is None or value <= spec.maximum)
 
 
+def _why_not(spec: Any, got: Any, bad: str | None) -> str:
+    """Why the robot's value for ``spec`` is not in the file (it sent none, or a bad one)."""
+    if spec.config is None:
+        return "CONFIG does not carry it (give --base with a backup .rop)"
+    if got is None:
+        return f"the robot did not report {spec.config}"
+    return f"the robot reported {spec.config} {got!r}: {bad}"
+
+
 def rop_from_config(config: dict[str, Any], *, base: RopFile | None = None) -> RopPull:
-    """The ``.rop`` for CONFIG values: the keys CONFIG carries from the robot, the rest from
-    ``base`` (kept as it is written there), none invented."""
+    """The ``.rop`` for CONFIG values over ``base``: the keys CONFIG carries from the robot, the
+    rest kept from ``base`` as it is written there (its bytes, comments, line ends), none invented.
+
+    ``base`` is a ``.rop`` without errors (the file being replaced, or a backup); only the
+    values' bytes of the keys the robot sets change (:func:`p2cfg.flash.rop.apply`).
+    """
+    from .rop import apply, build
+
     old = {e.canonical: e for e in base.entries} if base is not None else {}
-    entries: list[RopEntry] = []
+    values: dict[str, Any] = {}
     pull = RopPull("")
     for key, spec in rop_keys().items():
         prev = old.get(key)
         got = config.get(spec.config) if spec.config else None
         bad = spec.check(got) if got is not None else None
         if got is not None and bad is None:
-            entries.append(RopEntry(prev.key if prev else key, str(got),
-                                    prev.comment if prev else default_comment(key)))
+            values[key] = got
             pull.sources[key] = ROBOT
-        elif prev is not None:
-            entries.append(RopEntry(prev.key, prev.value, prev.comment))
-            pull.sources[key] = BASE
-        elif spec.config is None:
-            pull.missing[key] = "CONFIG does not carry it (give --base with a backup .rop)"
-        elif got is None:
-            pull.missing[key] = f"the robot did not report {spec.config}"
-        else:
-            pull.missing[key] = f"the robot reported {spec.config} {got!r}: {bad}"
-    pull.text = render(entries)
+            continue
+        if prev is None:
+            pull.missing[key] = _why_not(spec, got, bad)
+            continue
+        pull.sources[key] = BASE
+        if got is not None:
+            pull.not_written[key] = f"{_why_not(spec, got, bad)}; the file keeps {prev.value}"
+    pull.text = apply(base, values) if base is not None else build(values)
     return pull
 
 
@@ -114,11 +128,21 @@ def image_text_from_rop(rop: RopFile) -> str:
 
 def rop_text_from_image(image: Image) -> str:
     """The ``.rop`` for an image: its CONFIG values with a ``.rop`` key, and its ``rop:`` section."""
+    return rop_from_image(image)[0]
+
+
+def rop_from_image(image: Image) -> tuple[str, dict[str, str]]:
+    """``(.rop text, {key: why it was left out})`` for an image.
+
+    A value the ``.rop`` cannot hold (GyroCW 0 from a robot without a gyro) is left
+    out with the reason, as ``robot pull FILE.rop`` does.
+    """
     section = image.rop or {}
     extra = section.get("values", {})
     comments = section.get("comments", {})
     mapped = by_config()
     entries = []
+    left_out: dict[str, str] = {}
     for key, spec in rop_keys().items():
         if key in extra:
             value = extra[key]
@@ -128,13 +152,13 @@ def rop_text_from_image(image: Image) -> str:
             continue
         bad = spec.check(value)
         if bad is not None:
-            raise ParamFileError(f"{spec.config or key}: {bad}; it cannot be written to a .rop as {key}",
-                                 path=image.path)
+            left_out[key] = f"the image has {spec.config or key} {value!r}: {bad}"
+            continue
         comment = tuple(comments[key].split("\n")) if key in comments else default_comment(key)
         entries.append(RopEntry(key, str(value), comment))
     if not entries:
         raise ParamFileError("no value that a .rop file holds", path=image.path)
-    return render(entries)
+    return render(entries), left_out
 
 
 def wanted_from_rop(rop: RopFile) -> tuple[dict[str, Any], list[str]]:
@@ -155,20 +179,21 @@ def wanted_from_rop(rop: RopFile) -> tuple[dict[str, Any], list[str]]:
 _YAML = (".yaml", ".yml")
 
 
-def convert_file(source: str, target: str, *, force: bool = False) -> int:
-    """Convert ``source`` (.rop or FLASH image) to ``target`` (the other); the number of
-    keys (to a .rop) or values (to an image) written.  Refuses an existing target unless
-    ``force``."""
+def convert(source: str, target: str, *, force: bool = False) -> tuple[int, dict[str, str]]:
+    """Convert ``source`` (.rop or FLASH image) to ``target`` (the other): the number of keys
+    (to a .rop) or values (to an image) written, and the keys left out with the reason.
+    Refuses an existing target unless ``force``."""
     from p2cfg.errors import SettingError
 
     from .image import read_image, write_new
     from .rop import is_rop, parse, read_valid
 
+    left_out: dict[str, str] = {}
     if is_rop(source) and target.lower().endswith(_YAML):
         rop = read_valid(source)
         text, count = image_text_from_rop(rop), len(rop.entries)
     elif is_rop(target) and source.lower().endswith(_YAML):
-        text = rop_text_from_image(read_image(source))
+        text, left_out = rop_from_image(read_image(source))
         count = len(parse(text).entries)
     else:
         raise SettingError(
@@ -177,4 +202,4 @@ def convert_file(source: str, target: str, *, force: bool = False) -> int:
             hint="p2cfg robot convert IN.rop OUT.flash.yaml, or IN.flash.yaml OUT.rop",
         )
     write_new(target, text, force=force)
-    return count
+    return count, left_out

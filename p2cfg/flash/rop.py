@@ -365,12 +365,13 @@ def apply(rop: RopFile, values: dict[str, Any]) -> str:
     """The file's text with ``values`` set (by any key spelling); only the values' bytes change.
 
     A key the file does not have is added in the vendor's key order with
-    p2cfg's comment.
+    p2cfg's comment, and the file's own line end (a CRLF file stays CRLF).
     """
     if rop.errors:
         first = rop.errors[0]
         raise ParamFileError(f"cannot edit: {first.line}:{first.column}: {first.message}", path=rop.source)
     lines = rop.text.split("\n")
+    eol = "\r" if lines and lines[0].endswith("\r") else ""
     order = list(rop_keys())
     inserts: list[tuple[int, int, str]] = []
     for name, value in values.items():
@@ -383,7 +384,8 @@ def apply(rop: RopFile, values: dict[str, Any]) -> str:
         after = [e for e in rop.entries if order.index(e.canonical or "") < order.index(spec.key)]
         at = _end_of(rop, after[-1]) if after else 0
         inserts.append((at, order.index(spec.key),
-                        render_line(spec.key, text, default_comment(spec.key)).rstrip("\n")))
+                        render_line(spec.key, text, default_comment(spec.key)).rstrip("\n")
+                        .replace("\n", eol + "\n") + eol))
     for at, _rank, new in sorted(inserts, reverse=True):
         lines.insert(at, new)
     return "\n".join(lines)

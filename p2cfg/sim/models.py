@@ -373,8 +373,13 @@ def load_flash_image(path: str | os.PathLike[str]) -> FlashImage:
         image.name = _opt_str(identity.get("name"), "identity.name", where)
         image.robot_class = _opt_str(identity.get("class"), "identity.class", where)
         image.subclass = _opt_str(identity.get("subclass"), "identity.subclass", where)
+        # rop: holds what a .rop has beyond CONFIG (robot convert writes it); the simulator,
+        # like a controller's CONFIG, has no use for it, as for a .rop file's FLASH-only keys
         extra = set(data) - {"kind", "flash", "identity", "format", "version", "source",
-                             "comment"}
+                             "comment", "rop"}
+        if not isinstance(data.get("rop", {}), dict):
+            raise ParamFileError("'rop' must be a mapping (values, comments), as robot convert "
+                                 "writes it", path=where)
         if extra:
             raise ParamFileError(f"unknown top-level keys: {', '.join(sorted(extra))}", path=where)
     else:
