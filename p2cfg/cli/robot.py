@@ -16,21 +16,19 @@ from p2cfg.cli._context import AppContext, echo_json, get_app, handle_errors, ou
 def robot_session(app: AppContext) -> Iterator[tuple[Any, Any, Any]]:
     """A connected link, its RobotInfo and the robot's CONFIG; CLOSE on the way out."""
     from p2cfg.errors import LinkTimeout
-    from p2cfg.flash import read_config
+    from p2cfg.flash.push import with_config
     from p2cfg.link import Link
 
     with Link(app.port_url, **app.link_options()) as link:
         info = link.connect()
-        config = info.config
-        if config is None:
-            try:
-                config = read_config(link, min(app.timeout, 2.0))
-            except LinkTimeout as exc:
-                raise LinkTimeout(
-                    f"{exc}; the robot answered the handshake but sends no CONFIG packet",
-                    hint="very old PSOS firmware has no CONFIG packet; p2cfg needs it to read "
-                    "the robot's settings",
-                ) from exc
+        try:
+            info, config = with_config(link, info, min(app.timeout, 2.0))
+        except LinkTimeout as exc:
+            raise LinkTimeout(
+                f"{exc}; the robot answered the handshake but sends no CONFIG packet",
+                hint="very old PSOS firmware has no CONFIG packet; p2cfg needs it to read "
+                "the robot's settings",
+            ) from exc
         yield link, info, config
 
 

@@ -361,6 +361,18 @@ def read_config(link: Any, timeout: float) -> Any:
     return link.request_config(timeout=timeout)
 
 
+def with_config(link: Any, info: Any, timeout: float) -> tuple[Any, Any]:
+    """``(info, CONFIG)`` for a connected link: CONFIG asked for when the handshake brought
+    none, and then put in the RobotInfo too (its serial and firmware come from CONFIG).
+    LinkTimeout when no CONFIG comes."""
+    import dataclasses
+
+    if info.config is not None:
+        return info, info.config
+    config = read_config(link, timeout)
+    return dataclasses.replace(info, config=config), config
+
+
 def _refused_note(step: Step) -> str:
     """What a read-back that differs from the wanted value says (and no more)."""
     if step.readback is None:

@@ -229,20 +229,19 @@ class FleetResult(Generic[RR]):
 @contextmanager
 def session(robot: FleetRobot, settings: Settings, clock: StopClock) -> Iterator[tuple[Any, Any, Any]]:
     """A connected link to ``robot``, its RobotInfo and CONFIG; CLOSE on the way out."""
-    from p2cfg.flash import read_config
+    from p2cfg.flash.push import with_config
     from p2cfg.link import Link
 
     timeout = robot.timeout or settings.timeout
     with Link(robot.port, baud_rates=robot.baud_rates(settings.baud_rates), timeout=timeout,
               clock=clock) as link:
         info = link.connect()
-        config = info.config
-        if config is None:
-            try:
-                config = read_config(link, min(timeout, 2.0))
-            except LinkTimeout as exc:
-                raise LinkTimeout(f"{exc}; the robot answered the handshake but sends no CONFIG "
-                                  "packet") from exc
+        try:
+            # a late CONFIG goes into info too: identity_state compares its serial
+            info, config = with_config(link, info, min(timeout, 2.0))
+        except LinkTimeout as exc:
+            raise LinkTimeout(f"{exc}; the robot answered the handshake but sends no CONFIG "
+                              "packet") from exc
         yield link, info, config
 
 
@@ -335,14 +334,8 @@ def write_file(path: Path, text: str, *, force: bool = False, new_only: bool = F
     write_text(path, text, force=force, new_only=new_only)
 
 
-def _keep_or_replace(res: PullResult, old_text: str | None, image: Any, *, force: bool) -> bool:
-    """Whether the pulled image replaces the one in ``old_text`` (sets ``res.state`` if not)."""
-    if old_text is None:
-        return True
-    old, _doc, _problems = image_of_text(old_text, str(res.robot.image))
-    if old is None:
-        res.problems.append("replaced an image that did not read as a valid FLASH image")
-        return True
+def _keep_or_replace(res: PullResult, old: Any, image: Any, *, force: bool) -> bool:
+    """Whether the pulled image replaces ``old`` (the image there; sets ``res.state`` if not)."""
     lost = [n for n in old.values if n not in image.values]
     if lost and not force:
         res.state = PARTIAL
@@ -357,33 +350,35 @@ def _keep_or_replace(res: PullResult, old_text: str | None, image: Any, *, force
 
 
 def _store_pull(res: PullResult, text: str, image: Any, *, force: bool) -> None:
-    """Write a pulled image unless it would lose fields or change nothing."""
+    """Write a pulled image over the one there, keeping what it holds beyond the robot's values
+    (:mod:`p2cfg.flash.merge`), unless it would lose fields or change nothing; an image that
+    does not read is refused and left as it is."""
+    from p2cfg.flash.merge import existing_image, image_onto
 
     def transform(old_text: str | None) -> str:
-        if _keep_or_replace(res, old_text, image, force=force):
+        if old_text is None:
             return text
-        assert old_text is not None
-        return old_text
+        old = existing_image(old_text, res.image)
+        if not _keep_or_replace(res, old, image, force=force):
+            return old_text
+        merged, notes = image_onto(image, old)
+        res.problems += notes
+        return merged
 
     _update(res, transform, force=force)
 
 
 def _store_rop_pull(res: PullResult, config: dict[str, Any], *, force: bool) -> None:
-    """Write a pulled ``.rop``: the keys CONFIG carries, the others kept from the file there."""
+    """Write a pulled ``.rop``: the robot's values spliced onto the file there, which keeps
+    everything else (:mod:`p2cfg.flash.merge`); a file that does not read is left as it is."""
     from p2cfg.flash.convert import rop_from_config
-    from p2cfg.flash.rop import parse
+    from p2cfg.flash.merge import existing_rop, rop_notes
 
     def transform(old_text: str | None) -> str:
-        base = parse(old_text, res.image) if old_text is not None else None
-        if base is not None and base.errors:
-            res.problems.append(f"replaced a .rop file with errors ({base.errors[0].message})")
-            base = None
-        # every key the old file has is kept from it (base): the new file never has fewer
+        base = existing_rop(old_text, res.image) if old_text is not None else None
         made = rop_from_config(config, base=base)
         res.fields = len(made.sources)
-        if made.partial:
-            res.problems.append(f"{len(made.missing)} keys not written: CONFIG does not carry them "
-                                "and p2cfg never invents a value")
+        res.problems += rop_notes(made, kept_from="the file there")
         if made.text == old_text:
             res.state = UNCHANGED
         return made.text
@@ -610,13 +605,6 @@ def load_image(path: Path) -> tuple[Any, Any, list[FileProblem]]:
     return _image_of_doc(doc, where)
 
 
-def image_of_text(text: str, where: str) -> tuple[Any, Any, list[FileProblem]]:
-    """:func:`load_image` for the text of a file."""
-    from p2cfg.yamlio import load_yaml
-
-    return _image_of_doc(load_yaml(text, where), where)
-
-
 def _image_of_doc(doc: Any, where: str) -> tuple[Any, Any, list[FileProblem]]:
     from p2cfg.flash import IMAGE_KIND, Image
     from p2cfg.text import safe
@@ -704,8 +692,7 @@ def _locate_params(res: AuditResult, image: Any, pdir: Path) -> Any:
 
     robot_class, subclass = _ident_for_params(res, image)
     if not subclass:
-        res.problems.append("the robot's subclass is unknown (no answer, no image): its parameter "
-                            "files were not checked")
+        res.problems.append(f"{_no_subclass(res, image)}: the parameter files were not checked")
         return None
     try:
         found = locate(robot_class, subclass, res.robot.name, pdir)
@@ -722,6 +709,13 @@ def _locate_params(res: AuditResult, image: Any, pdir: Path) -> Any:
     res.files += [FileProblem(named.get(w.split(":", 1)[0], str(pdir)), 1, 1, w, severity="warning")
                   for w in found.warnings]
     return found
+
+
+def _no_subclass(res: AuditResult, image: Any) -> str:
+    """Why the robot's subclass is unknown: what answered (nothing, another robot), and the image."""
+    robot = ("the robot that answered is another one" if res.info is not None
+             else "the robot did not answer")
+    return robot + (" and there is no valid image" if image is None else " and its image names no subclass")
 
 
 def _no_name_file(res: AuditResult, pdir: Path, where: str, pos: tuple[int, int]) -> FileProblem:

@@ -46,7 +46,7 @@ def test_review_17_convert_an_image_with_gyrocw_0_leaves_the_key_out_with_a_reas
     assert result.exit_code == 0, result.output
     lines = result.output.splitlines()
     assert lines[0] == f"wrote {out} (44 keys from {image})"
-    assert f"left out (2 keys, not written; p2cfg never invents a value):" in lines
+    assert "left out (2 keys, not written; p2cfg never invents a value):" in lines
     assert "  gyroCW: the image has GyroCW 0: 0 is outside range [1, 2000]" in lines
     assert "gyroCW" not in out.read_text()
     assert run("validate", str(out)).exit_code == 0

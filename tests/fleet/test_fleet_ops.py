@@ -106,7 +106,8 @@ def test_a_pull_never_replaces_an_image_with_fewer_fields(tmp_path: Path) -> Non
     assert path.read_text().startswith("kind: flash-image")
     res = PullResult(FleetRobot("R", "p", path))
     _store_pull(res, "new text\n", Image({"Name": "R", "TransVelMax": 750}), force=True)
-    assert res.state == "updated" and path.read_text() == "new text\n"
+    text = path.read_text()  # the pulled values, rendered over what the old image held
+    assert res.state == "updated" and "TransVelMax: 750" in text and "RotVelMax" not in text
 
 
 def _healthy_lab(tmp_path: Path, lab_factory, run, spec: dict) -> tuple:

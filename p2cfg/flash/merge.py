@@ -1,0 +1,127 @@
+"""Writing a robot's values over a file that is there: keep what it holds, or refuse.
+
+``fleet pull`` writes each robot's CONFIG over the image the fleet file names,
+and ``robot pull FILE.rop --base BASE.rop`` over a backup.  The file there is
+read strictly (:func:`existing_rop`, :func:`existing_image`): one bad byte or
+parse error refuses the write and leaves the file as it is, since p2cfg cannot
+tell what it would drop.  A readable file keeps everything the robot's values
+do not replace:
+
+* a ``.rop``: every key CONFIG does not carry, the file's comments, layout and
+  line ends (only the values' bytes change: :func:`p2cfg.flash.convert.rop_from_config`);
+  a robot value the ``.rop`` cannot hold (GyroCW 0) leaves the old value, and
+  the report says so;
+* a FLASH image: its ``rop:`` section (what ``robot convert`` kept of a
+  ``.rop``) and its ``comment`` (:func:`image_onto`).
+
+The functions return notes (what was kept, what is not the robot's) for the report.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from p2cfg.errors import ParamFileError
+
+from .image import Image
+
+LEFT_ALONE = "the file was left as it is (nothing written)"
+FIX_HINT = ("fix it (p2cfg validate FILE lists its problems) or move it away, then pull again; "
+            "p2cfg does not replace a file it cannot read, as it cannot tell what would be lost")
+
+
+def _refuse(message: str, where: str, line: int | None = None, column: int | None = None) -> ParamFileError:
+    return ParamFileError(f"{message}; {LEFT_ALONE}", path=where, line=line, column=column,
+                          hint=FIX_HINT)
+
+
+def existing_rop(text: str, where: str) -> Any:
+    """The ``.rop`` file there (its text as :func:`p2cfg.fileio.update_text` hands it over),
+    parsed; any error refuses (ParamFileError)."""
+    from .rop import decode, parse
+
+    rop = parse(decode(text.encode("utf-8", "surrogateescape")), where)
+    if rop.errors:
+        first = rop.errors[0]
+        key = f"{first.path[0]}: " if first.path else ""
+        raise _refuse(f"{key}{first.message}: the .rop there does not read", where, first.line,
+                      first.column)
+    return rop
+
+
+def existing_image(text: str, where: str) -> Image:
+    """The FLASH image there, judged as ``p2cfg validate`` judges it; any error, or another
+    kind of file, refuses (ParamFileError)."""
+    from p2cfg.text import safe
+    from p2cfg.validation.runner import check_doc
+    from p2cfg.yamlio import load_yaml
+
+    from .fields import IMAGE_KIND
+
+    doc = load_yaml(text.encode("utf-8", "surrogateescape"), where)
+    errors = [p for p in check_doc(doc) if p.severity == "error"]
+    if errors:
+        first = errors[0]
+        key = f"{first.dotted}: " if first.path else ""
+        raise _refuse(f"{key}{first.message}: the image there does not read as a valid FLASH image",
+                      where, first.line, first.column)
+    if doc.kind != IMAGE_KIND:
+        raise _refuse(f"kind {safe(str(doc.kind))!r}: not a FLASH image (kind: {IMAGE_KIND})", where)
+    data = doc.data
+    return Image(dict(data.get("flash", {})), dict(data.get("identity", {})),
+                 dict(data.get("source", {})), where, data.get("comment"), dict(data.get("rop") or {}))
+
+
+def image_onto(new: Image, old: Image) -> tuple[str, list[str]]:
+    """The text of ``new`` (a pulled image) with what ``old`` holds beyond the robot's values:
+    its ``rop:`` section and comment.  Returns ``(text, notes)``.
+
+    A ``rop:`` value whose key the robot's CONFIG now gives (a value that did not fit
+    CONFIG when the ``.rop`` was converted) is replaced by the robot's.
+    """
+    from .image import render_image
+    from .keys import rop_keys
+
+    table = rop_keys()
+    old_values = dict(old.rop.get("values") or {})
+    replaced = [k for k in old_values if _robot_gives(table.get(k), new.values)]
+    values = {k: v for k, v in old_values.items() if k not in replaced}
+    comments = dict(old.rop.get("comments") or {})
+    rop = {part: body for part, body in (("values", values), ("comments", comments)) if body}
+    notes = []
+    if rop:
+        notes.append(f"kept from the image there: its rop: section ({len(values)} .rop values "
+                     f"CONFIG does not carry, {len(comments)} comments)")
+    if replaced:
+        notes.append(f"rop: {', '.join(replaced)} replaced by the robot's values")
+    if old.comment is not None:
+        notes.append("kept from the image there: its comment")
+    text = render_image(new.values, identity=new.identity, source=new.source, comment=old.comment,
+                        rop=rop or None)
+    return text, notes
+
+
+def _robot_gives(spec: Any, values: dict[str, Any]) -> bool:
+    """Whether the robot's ``values`` hold a value for the ``.rop`` key ``spec`` that fits it."""
+    if spec is None or spec.config is None or spec.config not in values:
+        return False
+    return spec.check(values[spec.config]) is None
+
+
+def rop_notes(made: Any, *, kept_from: str) -> list[str]:
+    """What a ``.rop`` pull (:class:`p2cfg.flash.convert.RopPull`) kept, could not write and
+    left out, for a report; ``kept_from`` names the old file ("the file there")."""
+    from .convert import BASE
+
+    notes = []
+    kept = [k for k, src in made.sources.items() if src == BASE and k not in made.not_written]
+    if kept:
+        notes.append(f"kept from {kept_from}: {len(kept)} keys the robot's CONFIG does not give")
+    notes += [f"not the robot's values: {key}: {why} (fleet audit will report it)"
+              for key, why in made.not_written.items()]
+    uncarried = [k for k, why in made.missing.items() if why.startswith("CONFIG does not carry")]
+    if uncarried:
+        notes.append(f"{len(uncarried)} keys not written: CONFIG does not carry them and p2cfg "
+                     "never invents a value")
+    notes += [f"not written: {key}: {why}" for key, why in made.missing.items() if key not in uncarried]
+    return notes
