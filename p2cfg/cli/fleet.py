@@ -324,7 +324,10 @@ def pull_cmd(fleet_file: str, force: bool, output: str, jobs: int) -> None:
     names: a different robot or a simulator on the port, a failed link, or a
     CONFIG with fewer fields than the existing image leaves the image as it
     is.  An image whose values are unchanged is not rewritten (so only real
-    changes show up in version control).  Writes are atomic.
+    changes show up in version control).  What the image there holds beyond
+    the robot's values is kept (a .rop's other keys, comments and line ends;
+    an image's rop: section and comment); an image there that does not read
+    (a bad byte, a parse error) is left as it is.  Writes are atomic.
 
     \b
     Examples:

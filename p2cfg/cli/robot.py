@@ -227,9 +227,11 @@ def pull(file: str | None, base: str | None, force: bool, output: str) -> None:
     robot did not send are left out and listed under source.absent.
 
     FILE.rop writes the vendor tool's file (ARCOScf's layout).  CONFIG carries
-    only some of its keys: with --base, the others are kept from BASE.rop;
-    without it, only what the robot reported is written and the missing keys
-    are listed with the reason (p2cfg never invents a value).  The report
+    only some of its keys: with --base, the others are kept from BASE.rop
+    (its comments and line ends too; so is BASE's value where the robot's
+    cannot go in a .rop, e.g. GyroCW 0, and the report says so); without it,
+    only what the robot reported is written and the missing keys are listed
+    with the reason (p2cfg never invents a value).  The report
     says, key by key, where each value came from, and ends with the vendor
     step that applies the file.
 
@@ -357,7 +359,8 @@ def convert(source: str, target: str, force: bool, output: str) -> None:
     IN.flash.yaml -> OUT.rop).  Nothing is lost: the keys CONFIG does not
     carry and the file's own comments go to the image's rop: section, so a
     .rop in the vendor layout converted to YAML and back is byte-identical.
-    No robot is needed.
+    A value a .rop cannot hold (GyroCW 0 from a robot without a gyro) is
+    left out of OUT.rop, with the reason.  No robot is needed.
 
     \b
     Examples:

@@ -49,7 +49,9 @@ def validate(
     (schemas/<kind>.schema.json), unless --schema is given.  Besides the
     schema, it reports YAML syntax errors, duplicate keys, ambiguous unquoted
     scalars (yes/no/on/off, 017, 1_000 ...), empty, binary and non-UTF-8
-    files, aliases, and two override files or FLASH images for the same robot.
+    files, aliases, and two override files for the same robot.  Two FLASH
+    images (.flash.yaml or .rop) for one robot are a warning: a dated backup
+    is normal, and the fleet file says which image a robot uses.
 
     Every problem is printed once, as FILE:LINE:COL: KEY: message.
 

@@ -223,9 +223,11 @@ def _check_rop(path: str) -> FileResult:
         rop = read_rop(path)
     except ParamFileError as exc:
         return FileResult(path, [Problem(1, 1, (), "unreadable", exc.bare_message)])
-    # two .rop files for one robot (a factory backup and a tuned file) are normal:
-    # no robot name, so no duplicate-name check
-    return FileResult(path, sorted(rop.problems, key=lambda p: (p.line, p.column)), "rop")
+    # its Name, for the same check as an image's (two for one robot: a warning)
+    entry = rop.entry("Name")
+    pos = (entry.line, entry.column) if entry is not None else (1, 1)
+    return FileResult(path, sorted(rop.problems, key=lambda p: (p.line, p.column)), "rop",
+                      rop.name, pos)
 
 
 def iter_targets(paths: Iterable[str]) -> Iterator[tuple[str, Problem | None]]:
@@ -335,20 +337,7 @@ def validate_paths(
     for result in _results(files, schema, schema_dir, jobs):
         report.files_checked += 1
         if result.robot_name is not None and result.kind is not None:
-            key = (result.kind, result.robot_name)
-            first = names.get(key)
-            if first is None:
-                names[key] = (result.path, *result.name_pos)
-            else:
-                from p2cfg.text import safe
-
-                what = "override file" if result.kind == "robot-name" else "FLASH image"
-                line, col = result.name_pos
-                result.problems.append(
-                    Problem(line, col, ("name",), "duplicate-name",
-                            f"a second {what} for robot {safe(result.robot_name)!r}; "
-                            f"the first is {first[0]}:{first[1]}")
-                )
+            _check_second(result, names)
         if result.problems:
             report.results.append(result)
         if result.kind in ("robot-name", "robot-type"):
@@ -358,6 +347,37 @@ def validate_paths(
     if params_seen:
         _flag_images_without_name_file(report, images, names)
     return report
+
+
+#: the kinds that are a robot's FLASH image: a .rop and a FLASH image count alike
+IMAGE_KINDS = ("flash-image", "rop")
+
+
+def _check_second(result: FileResult, names: dict[tuple[str, str], tuple[str, int, int]]) -> None:
+    """A second override file for one robot is an error (ARIA loads one); a second FLASH image
+    (YAML or .rop) is a warning: a dated backup beside the image is normal, and which image a
+    robot uses is the fleet file's to say (one per robot)."""
+    from p2cfg.text import safe
+
+    assert result.robot_name is not None and result.kind is not None
+    image = result.kind in IMAGE_KINDS
+    key = ("image" if image else result.kind, result.robot_name)
+    first = names.get(key)
+    if first is None:
+        names[key] = (result.path, *result.name_pos)
+        return
+    line, col = result.name_pos
+    where = ("Name",) if result.kind == "rop" else ("name",)
+    if image:
+        result.problems.append(Problem(
+            line, col, where, "second-image",
+            f"another FLASH image for robot {safe(result.robot_name)!r} (the first is "
+            f"{first[0]}:{first[1]}): fine for a backup; a fleet file names the one it uses",
+            severity="warning"))
+        return
+    result.problems.append(Problem(
+        line, col, where, "duplicate-name",
+        f"a second override file for robot {safe(result.robot_name)!r}; the first is {first[0]}:{first[1]}"))
 
 
 def _flag_images_without_name_file(

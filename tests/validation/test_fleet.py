@@ -40,9 +40,18 @@ def test_images_alone_are_not_flagged(tmp_path: Path) -> None:
     assert result.exit_code == 0 and result.output == "ok: 1 file valid\n"
 
 
-def test_two_images_with_one_name_are_an_error(tmp_path: Path) -> None:
+def test_review_19_a_dated_backup_image_is_a_warning_and_a_rop_is_treated_the_same(tmp_path: Path) -> None:
+    """Two images for one robot (a dated backup) warn, not fail; a .rop with that Name counts too."""
     image = _pull(tmp_path, "Twin")
-    shutil.copy(image, tmp_path / "Twin-copy.flash.yaml")
+    backup = tmp_path / "twin-2024.flash.yaml"
+    shutil.copy(image, backup)
+    rop = tmp_path / "twin.rop"
+    convert = CliRunner().invoke(cli, ["robot", "convert", str(image), str(rop)])
+    assert convert.exit_code == 0, convert.output
     result = CliRunner().invoke(cli, ["validate", str(tmp_path)])
-    assert result.exit_code == 1
-    assert "a second FLASH image for robot 'Twin'" in result.output
+    assert result.exit_code == 0, result.output
+    lines = result.output.splitlines()
+    assert sum("warning: name: another FLASH image for robot 'Twin'" in x for x in lines) == 1
+    assert any(x.startswith(f"{rop}:3:6: warning: Name: another FLASH image for robot 'Twin'")
+               for x in lines), lines
+    assert lines[-1] == "ok: 3 files valid (3 warnings)"  # the third: the .rop is partial
