@@ -12,7 +12,8 @@ do not replace:
   a robot value the ``.rop`` cannot hold (GyroCW 0) leaves the old value, and
   the report says so;
 * a FLASH image: its ``rop:`` section (what ``robot convert`` kept of a
-  ``.rop``) and its ``comment`` (:func:`image_onto`).
+  ``.rop``), its ``comment`` and line ends (:func:`image_onto`); it is written
+  anew, so one with ``#`` comments p2cfg did not write is refused unless ``force``.
 
 The functions return notes (what was kept, what is not the robot's) for the report.
 """
@@ -72,15 +73,28 @@ def existing_image(text: str, where: str) -> Image:
                  dict(data.get("source", {})), where, data.get("comment"), dict(data.get("rop") or {}))
 
 
-def image_onto(new: Image, old: Image) -> tuple[str, list[str]]:
-    """The text of ``new`` (a pulled image) with what ``old`` holds beyond the robot's values:
-    its ``rop:`` section and comment.  Returns ``(text, notes)``.
+def image_onto(new: Image, old: Image, old_text: str, *, force: bool = False) -> tuple[str, list[str]]:
+    """The text of ``new`` (a pulled image) with what ``old`` (read from ``old_text``) holds
+    beyond the robot's values: its ``rop:`` section, ``comment`` and line ends.  Returns
+    ``(text, notes)``.
 
     A ``rop:`` value whose key the robot's CONFIG now gives (a value that did not fit
-    CONFIG when the ``.rop`` was converted) is replaced by the robot's.
+    CONFIG when the ``.rop`` was converted) is replaced by the robot's.  The image is
+    rendered anew, so ``#`` comments p2cfg did not write would be lost: such an image is
+    refused (ParamFileError) unless ``force``.
     """
     from .image import render_image
     from .keys import rop_keys
+
+    foreign = _foreign_comments(old_text, old)
+    if foreign and not force:
+        line, text = foreign[0]
+        more = f" (and {len(foreign) - 1} more)" if len(foreign) > 1 else ""
+        raise ParamFileError(
+            f"has comments p2cfg did not write ({text[:40]!r}{more}); a pull writes the image "
+            f"anew and would drop them; {LEFT_ALONE}", path=old.path, line=line,
+            hint="move the notes to the image's comment: key (a pull keeps it), or give --force "
+            "to drop them")
 
     table = rop_keys()
     old_values = dict(old.rop.get("values") or {})
@@ -96,9 +110,35 @@ def image_onto(new: Image, old: Image) -> tuple[str, list[str]]:
         notes.append(f"rop: {', '.join(replaced)} replaced by the robot's values")
     if old.comment is not None:
         notes.append("kept from the image there: its comment")
+    if foreign:
+        notes.append(f"dropped {len(foreign)} comment lines p2cfg did not write (--force)")
     text = render_image(new.values, identity=new.identity, source=new.source, comment=old.comment,
                         rop=rop or None)
+    if old_text.split("\n", 1)[0].endswith("\r"):  # a CRLF image stays CRLF
+        text = text.replace("\n", "\r\n")
     return text, notes
+
+
+def _comment_of(line: str) -> str:
+    """The ``#`` comment of a YAML line, stripped ("" for none); a ``" #"`` inside a quoted
+    value is taken for one too, which is harmless: p2cfg's own rendering has the same."""
+    body = line.strip()
+    if body.startswith("#"):
+        return body
+    at = body.find(" #")
+    return body[at + 1:].strip() if at >= 0 else ""
+
+
+def _foreign_comments(old_text: str, old: Image) -> list[tuple[int, str]]:
+    """``(line, comment)`` of the comments in ``old_text`` that p2cfg's own rendering of
+    ``old`` does not have (a user's notes)."""
+    from .image import render_image
+
+    ours = {_comment_of(x) for x in render_image(
+        old.values, identity=old.identity, source=old.source, comment=old.comment,
+        rop=old.rop or None).splitlines()}
+    found = ((n, _comment_of(x)) for n, x in enumerate(old_text.splitlines(), 1))
+    return [(n, c) for n, c in found if c and c not in ours]
 
 
 def _robot_gives(spec: Any, values: dict[str, Any]) -> bool:

@@ -361,7 +361,7 @@ def _store_pull(res: PullResult, text: str, image: Any, *, force: bool) -> None:
         old = existing_image(old_text, res.image)
         if not _keep_or_replace(res, old, image, force=force):
             return old_text
-        merged, notes = image_onto(image, old)
+        merged, notes = image_onto(image, old, old_text, force=force)
         res.problems += notes
         return merged
 

@@ -128,3 +128,28 @@ def test_review_31_a_late_config_gives_the_serial_to_the_identity_check(tmp_path
     robot = json.loads(result.output)["robots"][0]
     assert result.exit_code == 0 and robot["state"] == "ok", robot["problems"]
     assert robot["actual"]["serial"] == "SIM0001"
+
+
+def test_review_04_an_image_with_a_users_comments_is_kept_unless_forced(tmp_path):
+    """A pull writes an image anew: comments p2cfg did not write refuse it (--force drops them);
+    a CRLF image stays CRLF."""
+    image = tmp_path / "images" / "Rover.flash.yaml"
+    image.parent.mkdir()
+    pulled = run("--port", "sim://p3at-sh?name=Rover&pace=0", "robot", "pull", str(image))
+    assert pulled.exit_code == 0, pulled.output
+    text = image.read_text().replace("  TicksMM: 128", "  TicksMM: 120").replace("\n", "\r\n")
+    image.write_bytes(("# tuned by Bob\r\n" + text).encode())
+    before = image.read_bytes()
+    fleet = _fleet(tmp_path, "images/Rover.flash.yaml")
+    code, robot = _pull(fleet)
+    assert code == 1 and robot["state"] == "invalid"
+    assert robot["error"]["message"] == (
+        f"{image}:1: has comments p2cfg did not write ('# tuned by Bob'); a pull writes the image "
+        "anew and would drop them; the file was left as it is (nothing written)")
+    assert image.read_bytes() == before
+    forced = json.loads(run("fleet", "pull", str(fleet), "--force", "-o", "json").output)["robots"][0]
+    assert forced["state"] == "updated"
+    assert "dropped 1 comment lines p2cfg did not write (--force)" in forced["problems"]
+    after = image.read_bytes()
+    assert b"Bob" not in after and b"  TicksMM: 128" in after
+    assert after.count(b"\n") == after.count(b"\r\n")
