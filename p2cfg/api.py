@@ -177,6 +177,9 @@ class PullResult:
     sources: dict[str, str] = field(default_factory=dict)
     #: for a ``.rop``: how to apply it with the vendor tool (empty for a YAML image)
     vendor_step: str = ""
+    #: for a ``.rop`` with a base: keys where the robot's value cannot go in a ``.rop``
+    #: (GyroCW 0), so the base's stays, and why
+    not_written: dict[str, str] = field(default_factory=dict)
 
     @property
     def ok(self) -> bool:
@@ -304,7 +307,7 @@ class Robot:
         saved = rop_pull(self._read_config(), target, base=base_rop, port=self.identity.port,
                          force=force)
         return PullResult(target, len(saved.pull.sources), tuple(saved.pull.missing), (),
-                          dict(saved.pull.sources), saved.vendor_step)
+                          dict(saved.pull.sources), saved.vendor_step, dict(saved.pull.not_written))
 
     def command(self, name: str | int, payload: CommandPayload = None, *,
                 raw: bool = False) -> Sent:

@@ -313,7 +313,8 @@ def _render_pull(result: Any) -> None:
 @fleet.command("pull")
 @click.argument("fleet_file", metavar="FLEET", type=click.Path(dir_okay=False))
 @click.option("--force", is_flag=True,
-              help="Replace an image even if the robot sent fewer fields than it has, or it is read-only.")
+              help="Replace an image even if the robot sent fewer fields than it has, it has "
+              "comments p2cfg did not write (they are dropped), or it is read-only.")
 @output_option
 @jobs_option
 @handle_errors

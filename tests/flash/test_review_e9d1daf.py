@@ -24,6 +24,11 @@ def test_review_16_pull_with_a_base_says_which_robot_values_could_not_be_written
                          port=P3AT).output)
     assert set(doc["not_written"]) == {"gyroCW", "GyroCCW"}
     assert doc["not_written"]["gyroCW"].startswith("the robot reported GyroCW 0: 0 is outside range")
+    import p2cfg
+
+    with p2cfg.connect(P3AT) as robot:  # the API says it too
+        saved = robot.pull(tmp_path / "api.rop", base=base)
+    assert saved.not_written == doc["not_written"]
 
 
 def test_review_03_pull_with_a_crlf_base_keeps_its_line_ends(tmp_path):
