@@ -72,3 +72,14 @@ def test_review_18_the_simulator_boots_from_an_image_made_by_convert(tmp_path):
     bad.write_text("kind: flash-image\nflash: {}\nrop: 3\n")
     refused = run("identify", port=f"sim://p3at-sh?flash={bad}&pace=0")
     assert refused.exit_code == 2 and "'rop' must be a mapping" in refused.output
+
+
+def test_review_03_a_key_inserted_into_a_crlf_rop_gets_its_line_end():
+    from p2cfg.flash.rop import apply, parse
+
+    text = (DATA / "p3at-partial.rop").read_text().replace("\n", "\r\n")
+    rop = parse(text, "partial.rop")
+    missing = rop.missing[0]
+    new = apply(rop, {missing: parse((DATA / "p3at-factory.rop").read_text()).values[missing]})
+    assert new.count("\n") == new.count("\r\n") == text.count("\n") + 1
+    assert parse(new).entry(missing) is not None

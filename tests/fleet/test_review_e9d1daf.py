@@ -49,7 +49,8 @@ def test_review_03_a_rop_with_one_bad_byte_is_refused_and_left_alone(tmp_path):
 
 def test_review_03_a_rop_keeps_its_flash_only_keys_and_crlf(tmp_path):
     rop = _rover_rop(tmp_path)
-    rop.write_bytes(rop.read_bytes().replace(b"\n", b"\r\n").replace(b"Ticks/mm 164 ", b"Ticks/mm 99  "))
+    raw = rop.read_bytes().replace(b"\n", b"\r\n").replace(b"Ticks/mm 164 ", b"Ticks/mm 99  ")
+    rop.write_bytes(b"; our lab's P3-AT\r\n" + raw)  # a comment line (a warning, kept)
     before = rop.read_bytes()
     code, robot = _pull(_fleet(tmp_path, "images/Rover.rop"))
     assert code == 0 and robot["state"] == "updated", robot
@@ -59,6 +60,7 @@ def test_review_03_a_rop_keeps_its_flash_only_keys_and_crlf(tmp_path):
     tail = b"; range [0, 200],  Ticks/mm (max 200)\r"  # the ';' stays in column 26
     assert (b"Ticks/mm 99".ljust(25) + tail, b"Ticks/mm 128".ljust(25) + tail) in changed
     assert all(not a.startswith((b"Home1", b"Sonar1", b"BattConv")) for a, _b in changed)
+    assert after.startswith(b"; our lab's P3-AT\r\n")
 
 
 def test_review_16_fleet_pull_says_which_robot_values_a_rop_cannot_hold(tmp_path):
