@@ -23,8 +23,8 @@ Modules: :mod:`.fields` (the CONFIG field table from the schema), :mod:`.image`
 (FLASH image files), :mod:`.push` (wanted values, differences, push planning and
 running), :mod:`.rename` (naming), :mod:`.vendor` (the vendor's tools).  The names
 below are re-exported so callers import them from ``p2cfg.flash``; :mod:`.pull` (the
-files ``robot pull`` and :meth:`p2cfg.Robot.pull` write) and :mod:`.convert` are imported
-by name.
+files ``robot pull`` and :meth:`p2cfg.Robot.pull` write), :mod:`.convert` and :mod:`.merge`
+(what a pull over an existing file keeps, or why it refuses) are imported by name.
 """
 
 from __future__ import annotations

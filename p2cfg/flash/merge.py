@@ -78,13 +78,10 @@ def image_onto(new: Image, old: Image, old_text: str, *, force: bool = False) ->
     beyond the robot's values: its ``rop:`` section, ``comment`` and line ends.  Returns
     ``(text, notes)``.
 
-    A ``rop:`` value whose key the robot's CONFIG now gives (a value that did not fit
-    CONFIG when the ``.rop`` was converted) is replaced by the robot's.  The image is
-    rendered anew, so ``#`` comments p2cfg did not write would be lost: such an image is
-    refused (ParamFileError) unless ``force``.
+    The image is rendered anew, so ``#`` comments p2cfg did not write would be lost:
+    such an image is refused (ParamFileError) unless ``force``.
     """
     from .image import render_image
-    from .keys import rop_keys
 
     foreign = _foreign_comments(old_text, old)
     if foreign and not force:
@@ -95,19 +92,7 @@ def image_onto(new: Image, old: Image, old_text: str, *, force: bool = False) ->
             f"anew and would drop them; {LEFT_ALONE}", path=old.path, line=line,
             hint="move the notes to the image's comment: key (a pull keeps it), or give --force "
             "to drop them")
-
-    table = rop_keys()
-    old_values = dict(old.rop.get("values") or {})
-    replaced = [k for k in old_values if _robot_gives(table.get(k), new.values)]
-    values = {k: v for k, v in old_values.items() if k not in replaced}
-    comments = dict(old.rop.get("comments") or {})
-    rop = {part: body for part, body in (("values", values), ("comments", comments)) if body}
-    notes = []
-    if rop:
-        notes.append(f"kept from the image there: its rop: section ({len(values)} .rop values "
-                     f"CONFIG does not carry, {len(comments)} comments)")
-    if replaced:
-        notes.append(f"rop: {', '.join(replaced)} replaced by the robot's values")
+    rop, notes = _kept_rop(old.rop, new.values)
     if old.comment is not None:
         notes.append("kept from the image there: its comment")
     if foreign:
@@ -117,6 +102,29 @@ def image_onto(new: Image, old: Image, old_text: str, *, force: bool = False) ->
     if old_text.split("\n", 1)[0].endswith("\r"):  # a CRLF image stays CRLF
         text = text.replace("\n", "\r\n")
     return text, notes
+
+
+def _kept_rop(section: dict[str, Any], values: dict[str, Any]) -> tuple[dict[str, Any], list[str]]:
+    """The ``rop:`` section to keep under the robot's ``values``, and notes.
+
+    A ``rop:`` value whose key the robot's CONFIG now gives (a value that did not fit
+    CONFIG when the ``.rop`` was converted) is replaced by the robot's.
+    """
+    from .keys import rop_keys
+
+    table = rop_keys()
+    old_values = dict(section.get("values") or {})
+    replaced = [k for k in old_values if _robot_gives(table.get(k), values)]
+    kept = {k: v for k, v in old_values.items() if k not in replaced}
+    comments = dict(section.get("comments") or {})
+    rop = {part: body for part, body in (("values", kept), ("comments", comments)) if body}
+    notes = []
+    if rop:
+        notes.append(f"kept from the image there: its rop: section ({len(kept)} .rop values "
+                     f"CONFIG does not carry, {len(comments)} comments)")
+    if replaced:
+        notes.append(f"rop: {', '.join(replaced)} replaced by the robot's values")
+    return rop, notes
 
 
 def _comment_of(line: str) -> str:

@@ -83,3 +83,16 @@ def test_review_03_a_key_inserted_into_a_crlf_rop_gets_its_line_end():
     new = apply(rop, {missing: parse((DATA / "p3at-factory.rop").read_text()).values[missing]})
     assert new.count("\n") == new.count("\r\n") == text.count("\n") + 1
     assert parse(new).entry(missing) is not None
+
+
+def test_review_04_a_rop_value_the_robot_now_gives_is_replaced_the_others_kept():
+    from p2cfg.flash import Image
+    from p2cfg.flash.merge import image_onto
+
+    old = Image({"Name": "Rover"}, rop={"values": {"gyroCW": 1500, "Sonar1": "1234"},
+                                        "comments": {"Name": "ours"}}, comment="lab notes")
+    text, notes = image_onto(Image({"Name": "Rover", "GyroCW": 900}), old, "kind: flash-image\n")
+    assert "    Sonar1: \"1234\"" in text and "gyroCW" not in text and 'comment: "lab notes"' in text
+    assert notes == ["kept from the image there: its rop: section (1 .rop values CONFIG does not "
+                     "carry, 1 comments)", "rop: gyroCW replaced by the robot's values",
+                     "kept from the image there: its comment"]
