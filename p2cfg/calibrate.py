@@ -926,7 +926,7 @@ def calibrate(url: str, steps: list[str], settings: Settings, *, ask: Ask | None
     a callback's own) carries the report of the finished steps, whose values stay
     pushed and written, as ``partial_report`` (its message names them too).
     """
-    from p2cfg.flash import read_config
+    from p2cfg.flash.push import with_config
     from p2cfg.link import Link
 
     if (ask is None) == (measure is None):
@@ -939,8 +939,8 @@ def calibrate(url: str, steps: list[str], settings: Settings, *, ask: Ask | None
     def connect() -> tuple[Any, Any, dict[str, Any]]:
         link = Link(url, baud_rates=baud_rates, timeout=timeout, trace=trace)
         try:
-            info = link.connect()
-            config = info.config or read_config(link, min(timeout, 2.0))
+            # a late CONFIG goes into the RobotInfo too: its serial and firmware come from it
+            info, config = with_config(link, link.connect(), min(timeout, 2.0))
         except BaseException:
             link.close()
             raise

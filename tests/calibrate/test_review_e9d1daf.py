@@ -314,3 +314,22 @@ def test_on_a_terminal_progress_is_shown_while_driving(monkeypatch: pytest.Monke
                                input="1000\n")
     assert quiet.exit_code == 0 and "so far" not in quiet.stderr
     json.loads(quiet.stdout)
+
+
+def test_review_31_a_late_config_gives_calibrate_the_robots_serial(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A handshake without CONFIG: the CONFIG calibrate reads afterwards fills in the identity
+    (the serial the --image identity check compares), as fleet and robot sessions do."""
+    import dataclasses
+
+    from p2cfg.link import Link
+
+    connect = Link.connect
+
+    def no_config(self: Link, *args: Any, **kwargs: Any) -> Any:
+        return dataclasses.replace(connect(self, *args, **kwargs), config=None)
+
+    monkeypatch.setattr(Link, "connect", no_config)
+    _robot_, url = _robot()
+    report = p2cfg.calibrate_robot(url, "ticks", measure=lambda request: request.commanded,
+                                   allow_motion=True)
+    assert report.identity.serial == "SIM0001"
