@@ -1067,9 +1067,16 @@ def _write_target(target: Path, data: bytes, *, force: bool) -> str:
 
 
 def _check_dir(to_dir: str | os.PathLike[str]) -> Path:
+    """The --to directory, made (with its parents) when it does not exist yet."""
     d = Path(to_dir)
-    if not d.is_dir():
-        raise ParamFileError("no such directory", path=str(d))
+    if d.is_dir():
+        return d
+    if d.exists() or d.is_symlink():
+        raise ParamFileError("not a directory", path=str(d))
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ParamFileError(f"cannot make the directory: {exc.strerror or exc}", path=str(d)) from exc
     return d
 
 
