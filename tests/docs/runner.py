@@ -304,7 +304,8 @@ class Session:
     def _server(self, args: list[str]) -> Outcome:
         """``p2cfg sim``: passes when it prints its address; then stopped with SIGINT."""
         if "--pty" not in args:
-            args = [a if not re.fullmatch(r"[\w.]+:\d+", a) else "127.0.0.1:0" for a in args]
+            args = [("127.0.0.1:0" if i and args[i - 1] == "--listen" else a)
+                    for i, a in enumerate(args)]
             if "--listen" not in args:
                 args += ["--listen", "127.0.0.1:0"]
         proc = subprocess.Popen([sys.executable, "-m", "p2cfg", *args], cwd=self.directory,
