@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.docs.examples import ROOT, Example, all_examples, markdown_examples
+from tests.docs.examples import ROOT, Example, all_examples, command_paths, markdown_examples
 from tests.docs.runner import (
     Outcome,
     Servers,
@@ -107,10 +107,10 @@ def test_known_failures_name_real_examples() -> None:
     assert set(KNOWN_FAILURES) <= {e.id for e in EXAMPLES}
 
 
-def test_every_document_and_help_text_has_examples() -> None:
+def test_every_command_s_help_has_examples_that_are_collected() -> None:
     sources = {e.source for e in EXAMPLES}
-    assert "README.md" in sources
-    assert {"docs/calibration.md", "p2cfg --help", "p2cfg params set --help"} <= sources
+    assert {" ".join(["p2cfg", *p, "--help"]) for p in command_paths()} <= sources
+    assert {"README.md", "docs/calibration.md", "docs/fuzzing.md"} <= sources
 
 
 def test_a_broken_example_fails(docs: Docs, tmp_path: Path) -> None:
