@@ -99,11 +99,13 @@ def calibrate(steps: tuple[str, ...], allow_motion: bool, distance: int | None, 
 
     \b
     Examples:
-      p2cfg --port /dev/ttyUSB0 calibrate drift --allow-motion --distance 3000
-      p2cfg --port /dev/ttyUSB0 calibrate ticks --allow-motion --image Rover.flash.yaml
-      p2cfg --port /dev/ttyUSB0 calibrate gyro --allow-motion --image rover.rop
-      p2cfg --port /dev/ttyUSB0 calibrate revcount --allow-motion --turns 2 --runs 3
-      p2cfg --port /dev/ttyUSB0 calibrate check --allow-motion --turns 1
+      p2cfg --port /dev/ttyUSB0 calibrate drift ticks --allow-motion   # asks for each measurement (not run in the doc tests: asks for a measurement)
+      echo -12 | p2cfg --port /dev/ttyUSB0 calibrate drift --allow-motion --distance 3000
+      p2cfg --port /dev/ttyUSB0 robot pull Rover.flash.yaml
+      echo 2043 | p2cfg --port /dev/ttyUSB0 calibrate ticks --allow-motion --image Rover.flash.yaml
+      p2cfg --port /dev/ttyUSB0 calibrate gyro --allow-motion --image rover.rop   # not run in the doc tests: needs a robot with a firmware gyro
+      printf '720\\n720\\n720\\n' | p2cfg --port /dev/ttyUSB0 calibrate revcount --allow-motion --turns 2 --runs 3
+      echo 360 | p2cfg --port /dev/ttyUSB0 calibrate check --allow-motion --turns 1
       echo 2043 | p2cfg --port /dev/ttyUSB0 calibrate ticks --allow-motion -o json
 
     Exit codes: 0 calibrated, 1 refused (the new value's range, a measurement)
