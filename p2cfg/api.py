@@ -304,8 +304,9 @@ class Robot:
         from p2cfg.flash.rop import read_valid
 
         base_rop = read_valid(base) if base is not None else None
+        sim = self.identity.subclass if self._info.p2cfg_simulator else None
         saved = rop_pull(self._read_config(), target, base=base_rop, port=self.identity.port,
-                         force=force)
+                         force=force, p2cfg_sim=sim)
         return PullResult(target, len(saved.pull.sources), tuple(saved.pull.missing), (),
                           dict(saved.pull.sources), saved.vendor_step, dict(saved.pull.not_written))
 

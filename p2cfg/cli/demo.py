@@ -112,7 +112,7 @@ def demo(keep: bool, no_pty: bool) -> None:
         rop = str(scratch / "DemoBot.rop")
         _run(10, "Write the vendor tool's .rop file, to make the values permanent with ARCOScf",
              ["robot", "pull", rop], env=env,
-             grep=("wrote", "missing (", "ARCOScf", "verify", "This file"))
+             grep=("wrote", "simulator", "real robot", "ARCOScf", "verify", "This file"))
         _run(10, "", ["validate", rop], env=env)
     finally:
         if sim is not None:

@@ -304,7 +304,8 @@ def _pull_rop(app: AppContext, file: str, base: str | None, force: bool, output:
     base_rop = read_valid(base) if base else None  # a bad base is refused before connecting
     with robot_session(app) as (_link, info, config):
         pass
-    saved = rop_pull(config, file, base=base_rop, port=info.port, force=force)
+    saved = rop_pull(config, file, base=base_rop, port=info.port, force=force,
+                     p2cfg_sim=info.identity.subclass if info.p2cfg_simulator else None)
     pull, step = saved.pull, saved.vendor_step
     values = parse(pull.text).values
     if output == "json":

@@ -61,12 +61,14 @@ class RopSave:
 
 
 def rop_pull(config: Any, path: str, *, base: RopFile | None, port: str | None,
-             force: bool = False) -> RopSave:
+             force: bool = False, p2cfg_sim: str | None = None) -> RopSave:
     """Write ``path``: the keys CONFIG carries from the robot, the others from ``base``.
 
     ``base`` is an already read, valid ``.rop`` (or ``None``: those keys are left out,
-    never invented); ``port`` is the robot's, for the vendor step.
+    never invented); ``port`` is the robot's, for the vendor step; ``p2cfg_sim`` its
+    subclass when it is p2cfg's own simulator (:func:`~p2cfg.flash.vendor.vendor_step`).
     """
     pull = rop_from_config(dict(config.values), base=base)
     write_new(path, pull.text, force=force)
-    return RopSave(path, pull, vendor_step(path, port=port, have=len(pull.sources)))
+    step = vendor_step(path, port=port, have=len(pull.sources), p2cfg_sim=p2cfg_sim)
+    return RopSave(path, pull, step)

@@ -54,19 +54,28 @@ def _serial_port(port: str | None) -> str | None:
 
 
 def vendor_step(path: str, *, port: str | None = None, have: int | None = None,
-                total: int = 109) -> str:
+                total: int = 109, p2cfg_sim: str | None = None) -> str:
     """The documented way to apply a ``.rop`` file with ARCOScf, and how to verify it took.
 
     ``port`` fills in the serial port where it is one (``-rp``); ``have`` < ``total``
-    adds the partial-file caveat.
+    adds the partial-file caveat.  ``p2cfg_sim`` is the subclass when the robot is p2cfg's
+    own simulator: no vendor tool writes its FLASH (its pty is no controller's port), so
+    the step says how to boot it from the file, and gives ARCOScf's for a real robot.
     """
     import shlex
 
     from p2cfg.text import safe
 
-    dev = shlex.quote(safe(_serial_port(port) or "PORT"))
     name = shlex.quote(safe(path))
-    lines = [
+    lines = []
+    if p2cfg_sim is not None:
+        model = shlex.quote(safe(p2cfg_sim))
+        lines.append(f"This robot is p2cfg's simulator: no vendor tool writes its FLASH. Boot it "
+                     f"with these values: p2cfg sim --model {model} --flash {name}")
+        lines.append("On a real robot:")
+        port = None
+    dev = shlex.quote(safe(_serial_port(port) or "PORT"))
+    lines += [
         f"Vendor step (p2cfg never writes FLASH): apply {name} with ARCOScf:",
         f"  ARCOScf -rp {dev}    then, in its menu:  r {name}  and  save",
         f"  or in batch mode:  ARCOScf -rp {dev} -r {name} -b",

@@ -156,6 +156,36 @@ def test_demo_runs_the_main_job(extra: list[str]) -> None:
     assert "keys from DemoBot (Pioneer p3dx-sh)" in out and "ARCOScf -rp" in out
     assert "partial .rop: 65 of 109 keys missing" in out
     assert "Traceback" not in result.stderr
+    # issue 22: no dangling "missing (65 keys, ...):" heading without its reasons, and the
+    # vendor step is not aimed at the simulator's pty: ARCOScf writes no simulator's FLASH
+    assert "missing (65 keys" not in out
+    assert "ARCOScf -rp /dev/" not in out and "ARCOScf -rp PORT" in out
+    assert "This robot is p2cfg's simulator: no vendor tool writes its FLASH. Boot it with " \
+           "these values: p2cfg sim --model p3dx-sh --flash " in out
+
+
+@pytest.mark.parametrize("port", ["sim://p3dx-sh?name=Rover&pace=0", "tcp"])
+def test_rop_pull_from_p2cfg_sim_names_no_vendor_step_on_its_port(port: str, tmp_path: Path) -> None:
+    """The simulator's pty or TCP port is no controller's: the step says how to boot it from
+    the file, and gives ARCOScf's with PORT for a real robot."""
+    server = None
+    if port == "tcp":
+        server = subprocess.Popen([sys.executable, "-m", "p2cfg", "sim", "--listen", "127.0.0.1:0"],
+                                  stdout=subprocess.PIPE, text=True)
+        assert server.stdout is not None
+        port = "socket://" + server.stdout.readline().strip()
+    try:
+        result = run_cli("--port", port, "robot", "pull", str(tmp_path / "r.rop"))
+    finally:
+        if server is not None:
+            server.terminate()
+            server.communicate(timeout=10)
+    assert result.returncode == 0, result.stderr
+    lines = result.stdout.splitlines()
+    at = lines.index("On a real robot:")
+    assert lines[at - 1].startswith("This robot is p2cfg's simulator: no vendor tool writes its FLASH.")
+    assert lines[at + 2].startswith("  ARCOScf -rp PORT    then")
+    assert "Then verify: p2cfg --port URL robot show --diff" in result.stdout
 
 
 def test_params_show_robot_merges_the_files_lookup_finds(tmp_path: Path) -> None:
