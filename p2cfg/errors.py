@@ -40,10 +40,12 @@ class P2cfgError(Exception):
 
     @property
     def code(self) -> str:
-        """A stable name for scripts: the class name in kebab case (``link-timeout``)."""
-        name = type(self).__name__
-        return "".join("-" + c.lower() if c.isupper() and i else c.lower()
-                       for i, c in enumerate(name))
+        """A stable name for scripts: the class name in kebab case (``link-timeout``); an
+        acronym is one word (``PortURLError``: ``port-url-error``)."""
+        import re
+
+        words = re.findall(r"[A-Z]+(?![a-z0-9])|[A-Z]?[a-z0-9]+", type(self).__name__)
+        return "-".join(w.lower() for w in words)
 
 
 # -- protocol -----------------------------------------------------------------

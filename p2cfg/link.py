@@ -568,6 +568,11 @@ class Link:
         if a.corrupt:
             return ("packets arrived with bad checksums: a noisy line or a flaky USB-serial "
                     "adapter; try a shorter cable, another adapter, or a lower --baud")
+        if a.late:
+            own = (" (so the SIPs came from this handshake's own earlier tries, not another "
+                   "client)" if a.sips else "")
+            return (f"the robot answers late (up to {a.latency:.2g} s){own}: give a longer "
+                    "--timeout; check the line or bridge for what delays it")
         if a.sips:
             return ("the robot kept streaming SIPs after CLOSE: another client may still be "
                     "connected; stop it, or power-cycle the controller")

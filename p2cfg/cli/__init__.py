@@ -182,6 +182,8 @@ def cli(
         timeout=timeout,
         trace=trace,
         verbosity=-1 if quiet else verbose,
+        typed=frozenset(name for name in ("timeout", "baud")
+                        if ctx.get_parameter_source(name) is not click.core.ParameterSource.DEFAULT),
     )
 
 

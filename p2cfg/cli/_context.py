@@ -6,10 +6,11 @@ message on stderr and their exit code in :func:`handle_errors`.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import json
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
@@ -29,6 +30,8 @@ class AppContext:
     timeout: float = 5.0
     trace: bool = False
     verbosity: int = 0
+    #: the global options the user gave (``timeout``, ``baud``): they beat a fleet file's values
+    typed: frozenset[str] = frozenset()
     _closers: list[Callable[[], None]] = field(default_factory=list)
 
     _default_noted: bool = False
@@ -101,9 +104,9 @@ def handle_errors(func: F) -> F:
 
     @functools.wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
-        fmt = kwargs.get("output") or kwargs.get("fmt")
-        if fmt is not None:
-            _root_meta()[_JSON_WANTED] = fmt == "json"
+        formats = {kwargs.get("output"), kwargs.get("fmt")} - {None}
+        if formats:
+            _root_meta()[_JSON_WANTED] = "json" in formats
         try:
             return func(*args, **kwargs)
         except P2cfgError as exc:
@@ -119,6 +122,19 @@ def handle_errors(func: F) -> F:
             sys.exit(130)
 
     return wrapper  # type: ignore[return-value]
+
+
+@contextlib.contextmanager
+def usage_errors() -> Iterator[None]:
+    """The errors raised inside are about an argument the user typed (an input file that
+    is not valid, a missing or malformed option): usage errors, exit 2 (as the help says)."""
+    from p2cfg.errors import EXIT_USAGE
+
+    try:
+        yield
+    except P2cfgError as exc:
+        exc.exit_code = EXIT_USAGE
+        raise
 
 
 def fail(exc: P2cfgError) -> None:

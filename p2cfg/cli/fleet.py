@@ -8,12 +8,30 @@ from typing import Any, TypeVar
 
 import click
 
-from p2cfg.cli._context import AppContext, echo_json, get_app, handle_errors, outcome
+from p2cfg.cli._context import (
+    AppContext,
+    echo_json,
+    get_app,
+    handle_errors,
+    outcome,
+    usage_errors,
+)
 
 F = TypeVar("F", bound=Callable[..., Any])
 
-INTERRUPTED_NOTE = ("interrupted: every open link was closed (CLOSE sent where connected); "
-                    "robots not reached are listed as not-started")
+INTERRUPTED_NOTE = "interrupted: every open link was closed (CLOSE sent where connected)"
+
+
+def interrupted_note(robots: list[Any]) -> str:
+    """What a Ctrl-C left undone: the robots not reached are named (not-started), if any."""
+    from p2cfg.fleet.ops import NOT_STARTED
+
+    left = [r for r in robots if r.state == NOT_STARTED]
+    if not left:
+        return f"{INTERRUPTED_NOTE}; every robot had been reached"
+    n = len(left)
+    return (f"{INTERRUPTED_NOTE}; {n} robot{'s' if n != 1 else ''} not reached "
+            f"({'listed as ' if n > 1 else 'is '}not-started)")
 
 
 def jobs_option(func: F) -> F:
@@ -55,7 +73,32 @@ class Progress:
 def _settings(app: AppContext, jobs: int, progress: Progress) -> Any:
     from p2cfg.fleet.ops import Settings
 
-    return Settings(timeout=app.timeout, baud_rates=app.baud_rates(), jobs=jobs, progress=progress)
+    return Settings(timeout=app.timeout, baud_rates=app.baud_rates(), jobs=jobs, progress=progress,
+                    typed=app.typed)
+
+
+def _init_target(fleet_file: str | None, out: str | None, output: str | None,
+                 fmt: str | None) -> tuple[str, str]:
+    """FLEET and the output format of ``fleet init``; ``-o FILE`` (and ``--out FILE``), the old
+    way to name FLEET, still work, with a warning."""
+    from p2cfg.text import safe
+
+    if output is not None and output not in ("text", "json"):
+        if fleet_file is not None or out is not None:
+            raise click.BadParameter(f"{output!r}: -o is the output format, text or json",
+                                     param_hint="'-o'")
+        out, output = output, None
+        get_app().info(f"p2cfg: warning: -o FILE is deprecated for the fleet file; give it as the "
+                       f"argument: p2cfg fleet init {safe(out)} --port ...")
+    elif out is not None:
+        get_app().info("p2cfg: warning: --out FILE is deprecated; give the fleet file as the "
+                       "argument: p2cfg fleet init FLEET --port ...")
+    if fleet_file is not None and out is not None:
+        raise click.UsageError("give the fleet file once: p2cfg fleet init FLEET --port ...")
+    target = fleet_file or out
+    if target is None:
+        raise click.UsageError("give the fleet file to write: p2cfg fleet init FLEET --port URL")
+    return target, output or fmt or "text"
 
 
 def _run(what: str, jobs: int, call: Callable[[Any], Any]) -> Any:
@@ -83,7 +126,7 @@ def json_document(result: Any) -> dict[str, Any]:
     doc = result.as_dict()
     code = result.exit_code()
     if code == 130:
-        head = outcome(False, "interrupted", INTERRUPTED_NOTE, code)
+        head = outcome(False, "interrupted", interrupted_note(result.robots), code)
     elif code:
         bad = [r for r in result.robots if r.state not in result.ok_states]
         what = "unreachable" if code == 3 else "not-as-expected"
@@ -101,7 +144,7 @@ def _finish(result: Any, output: str, render: Callable[[Any], None]) -> None:
     else:
         render(result)
         if result.interrupted:
-            click.echo(f"p2cfg: {INTERRUPTED_NOTE}", err=True)
+            click.echo(f"p2cfg: {interrupted_note(result.robots)}", err=True)
     code = result.exit_code()
     if code:
         sys.exit(code)
@@ -183,67 +226,71 @@ def fleet() -> None:
 
     \b
     Examples:
-      p2cfg fleet init --port-range socket://10.0.0.5:8101-8132 -o fleet.yaml
+      p2cfg fleet init fleet.yaml --port-range socket://10.0.0.5:8101-8132
       p2cfg fleet status fleet.yaml
       p2cfg fleet pull fleet.yaml                   # back up every robot's FLASH values
       p2cfg fleet audit fleet.yaml --format github  # in a scheduled CI job
       p2cfg fleet push fleet.yaml --only Rover --dry-run
 
     Exit codes: 0 every robot as expected, 1 a robot differs, drifted or a
-    file is invalid, 3 a robot could not be reached (the others are still
-    handled and reported), 130 interrupted.
+    file (or a robot's port URL) is invalid, 2 usage, 3 a robot could not be
+    reached (the others are still handled and reported), 130 interrupted.
+    An option typed on the command line (--timeout, --baud) beats the fleet
+    file's timeout: and baud:.
     """
 
 
 @fleet.command("init")
+@click.argument("fleet_file", metavar="FLEET", required=False, type=click.Path(dir_okay=False))
 @click.option("--port", "ports", multiple=True, metavar="URL",
               help="A port to look for a robot on (repeatable).")
 @click.option("--port-range", "ranges", multiple=True, metavar="socket://HOST:P1-P2",
               help="TCP ports P1..P2 on HOST, one robot each (repeatable).")
-@click.option("-o", "--out", "out", required=True, metavar="FILE", type=click.Path(dir_okay=False),
-              help="The fleet file to write.")
 @click.option("--images", metavar="DIR", type=click.Path(file_okay=False),
-              help="Where the robots' images go (default: images/ beside FILE).")
+              help="Where the robots' images go (default: images/ beside FLEET).")
 @click.option("--params", metavar="DIR", type=click.Path(file_okay=False),
-              help="The parameter directory for every robot (defaults.params).")
-@click.option("--force", is_flag=True, help="Replace FILE if it exists.")
-@click.option("--format", "output", type=click.Choice(["text", "json"]), default="text",
-              show_default=True, help="Report format: text for people, json for scripts.")
+              help="The parameter directory for every robot (defaults.params); it must exist.")
+@click.option("--force", is_flag=True, help="Replace FLEET if it exists.")
+@click.option("-o", "--output", "output", default=None, metavar="[text|json]",
+              help="Output format: text for people, json for scripts.  [default: text]")
+@click.option("--format", "fmt", type=click.Choice(["text", "json"]), default=None, hidden=True)
+@click.option("--out", "out", default=None, hidden=True, type=click.Path(dir_okay=False))
 @jobs_option
 @handle_errors
-def init_cmd(ports: tuple[str, ...], ranges: tuple[str, ...], out: str, images: str | None,
-             params: str | None, force: bool, output: str, jobs: int) -> None:
-    """Find the robots on the given ports and write a fleet file.
+def init_cmd(fleet_file: str | None, ports: tuple[str, ...], ranges: tuple[str, ...],
+             images: str | None, params: str | None, force: bool, output: str | None,
+             fmt: str | None, out: str | None, jobs: int) -> None:
+    """Find the robots on the given ports and write the fleet file FLEET.
 
     Each robot's name, class and subclass come from its SYNC2 reply, its
     serial number from CONFIG; its image is images/<name>.flash.yaml beside
-    FILE (or in --images DIR).  Ports where no robot answers are reported and
+    FLEET (or in --images DIR).  Ports where no robot answers are reported and
     left out.  Nothing is written when two robots report the same name.
+    (-o FILE, the old way to name FLEET, still works for now, with a warning.)
 
     \b
     Examples:
-      p2cfg fleet init --port /dev/ttyUSB0 --port /dev/ttyUSB1 -o fleet.yaml
-      p2cfg fleet init --port-range socket://10.0.0.5:8101-8132 -o lab/fleet.yaml
-      p2cfg fleet init --port 127.0.0.1:8101 --images backups/ -o fleet.yaml
+      p2cfg fleet init fleet.yaml --port /dev/ttyUSB0 --port /dev/ttyUSB1
+      p2cfg fleet init lab/fleet.yaml --port-range socket://10.0.0.5:8101-8132
+      p2cfg fleet init fleet.yaml --port 127.0.0.1:8101 --images backups/ -o json
 
-    Exit codes: 0 written, 1 not written (name clash, FILE exists), 3 a port
-    did not answer (the file holds the robots that did).
+    Exit codes: 0 written, 1 not written (name clash, FLEET exists), 2 usage
+    (no FLEET, no --port, a bad port URL or range, a --params DIR that does
+    not exist), 3 a port did not answer (the file holds the robots that did).
     """
-    from p2cfg.errors import SettingError
-    from p2cfg.fleet.ops import check_init_target, discover, expand_ports, init
+    out, output = _init_target(fleet_file, out, output, fmt)
+    from p2cfg.fleet.ops import check_init_args, check_init_target, discover, init
     from p2cfg.text import safe
 
     check_init_target(out, force=force)
-    urls = expand_ports(ports, ranges)
-    if not urls:
-        raise SettingError("no ports given", hint="give --port URL (repeatable) or --port-range "
-                           "socket://HOST:P1-P2")
+    with usage_errors():
+        urls = check_init_args(ports, ranges, params)
     found = _run("init", jobs, lambda settings: discover(urls, settings))
     result = init(out, found, images=images, params=params, force=force)
     code = result.exit_code()
     if output == "json":
         why = "; ".join(result.problems) or (
-            "a port did not answer" if code == 3 else INTERRUPTED_NOTE if code == 130 else
+            "a port did not answer" if code == 3 else interrupted_note(found.robots) if code == 130 else
             f"{out} not written")
         head = outcome(code == 0, {3: "unreachable", 130: "interrupted"}.get(code, "not-written"),
                        why, code)
@@ -264,7 +311,7 @@ def init_cmd(ports: tuple[str, ...], ranges: tuple[str, ...], out: str, images: 
         else:
             click.echo(f"p2cfg: error: {safe(out)} not written", err=True)
         if found.interrupted:
-            click.echo(f"p2cfg: {INTERRUPTED_NOTE}", err=True)
+            click.echo(f"p2cfg: {interrupted_note(found.robots)}", err=True)
     if code:
         sys.exit(code)
 
@@ -280,15 +327,16 @@ def status_cmd(fleet_file: str, output: str, jobs: int) -> None:
     States: ok; unreachable; different (another robot answered: name, class,
     subclass or serial not as the fleet file says); simulator (a simulator
     answered where a robot was expected; say simulator: true in the fleet
-    file if that is intended).
+    file if that is intended); invalid (the fleet file gives a port URL that
+    names no port, as p2cfg validate reports).
 
     \b
     Examples:
       p2cfg fleet status fleet.yaml
       p2cfg --timeout 2 fleet status fleet.yaml -o json
 
-    Exit codes: 0 all ok, 1 a robot is different or a simulator, 3 a robot is
-    unreachable, 130 interrupted.
+    Exit codes: 0 all ok, 1 a robot is different, a simulator or invalid, 3 a
+    robot is unreachable, 130 interrupted.
     """
     from p2cfg.fleet.ops import status
 
@@ -388,12 +436,21 @@ def _github_audit(result: Any) -> None:
             key = f"{f.key}: " if f.key else ""
             click.echo(f"::{f.severity} file={_gh(f.path, True)},line={f.line},col={f.column}::"
                        + _gh(f"{name}: {key}{f.message}"))
-        messages = res.problems + ([res.error] if res.error else [])
         level = "error" if res.state not in ("ok", "drift", "invalid") else "warning"
-        for message in messages:
-            click.echo(f"::{level} file={_gh(result.fleet, True)},line={res.robot.line}::"
+        messages = [(level, p) for p in res.problems] + ([("error", res.error)] if res.error else [])
+        for severity, message in messages:
+            click.echo(f"::{severity} file={_gh(result.fleet, True)},line={res.robot.line}::"
                        + _gh(f"{name}: {res.state}: {message}"))
     click.echo(_summary(result))
+
+
+def _github_file_error(exc: Any, path: str) -> None:
+    """An unreadable or invalid fleet file as one GitHub annotation on its line."""
+    where = f"file={_gh(getattr(exc, 'path', None) or path, True)}"
+    if getattr(exc, "line", None):
+        where += f",line={exc.line}" + (f",col={exc.column}" if exc.column else "")
+    message = getattr(exc, "bare_message", None) or str(exc)
+    click.echo(f"::error {where}::" + _gh(message + (f" (hint: {exc.hint})" if exc.hint else "")))
 
 
 @fleet.command("audit")
@@ -422,11 +479,17 @@ def audit_cmd(fleet_file: str, fmt: str, output: str | None, jobs: int) -> None:
     Exit codes: 0 every robot agrees, 1 drift, a different robot or an invalid
     file, 3 a robot unreachable (the others still audited), 130 interrupted.
     """
+    from p2cfg.errors import P2cfgError
     from p2cfg.fleet.ops import audit
 
     if output is not None:
         fmt = output
-    fleet_obj = _load(fleet_file)
+    try:
+        fleet_obj = _load(fleet_file)
+    except P2cfgError as exc:
+        if fmt == "github":  # the CI job shows the annotation, not stderr
+            _github_file_error(exc, fleet_file)
+        raise
     result = _run("audit", jobs, lambda settings: audit(fleet_obj, settings))
     _finish(result, "json" if fmt == "json" else "text",
             _github_audit if fmt == "github" else _render_audit)
@@ -482,9 +545,14 @@ def push_cmd(fleet_file: str, only: tuple[str, ...], dry_run: bool, force: bool,
       p2cfg fleet push fleet.yaml --only Rover --only Scout
       p2cfg fleet push fleet.yaml -o json
 
-    Exit codes: 0 every robot verified or unchanged, 1 refused, not verified,
-    link lost mid-push or an invalid image, 3 a robot unreachable, 130
-    interrupted.
+    States: verified, unchanged, would-send (--dry-run); refused (nothing
+    sent: another robot, subclass or a value out of range; or the robot
+    refused a value: its read-back differs); read-only, flash-only, absent (a
+    field that differs and that no push can set); lost (the link, mid-push);
+    invalid (the image, or the robot's port URL).
+
+    Exit codes: 0 every robot verified, unchanged or would-send, 1 any other
+    state, 3 a robot unreachable, 130 interrupted.
     """
     from p2cfg.fleet.ops import push
 

@@ -9,7 +9,15 @@ from typing import Any
 
 import click
 
-from p2cfg.cli._context import AppContext, echo_json, get_app, handle_errors, outcome, output_option
+from p2cfg.cli._context import (
+    AppContext,
+    echo_json,
+    get_app,
+    handle_errors,
+    outcome,
+    output_option,
+    usage_errors,
+)
 
 
 @contextmanager
@@ -303,7 +311,8 @@ def _pull_rop(app: AppContext, file: str, base: str | None, force: bool, output:
     from p2cfg.flash.rop import parse, read_valid
     from p2cfg.text import safe
 
-    base_rop = read_valid(base) if base else None  # a bad base is refused before connecting
+    with usage_errors():  # a bad base is refused before connecting
+        base_rop = read_valid(base) if base else None
     with robot_session(app) as (_link, info, config):
         pass
     saved = rop_pull(config, file, base=base_rop, port=info.port, force=force)
@@ -357,11 +366,14 @@ def convert(source: str, target: str, force: bool, output: str) -> None:
     do not say a direction.
     """
     from p2cfg.flash import vendor_step
-    from p2cfg.flash.convert import convert_file
+    from p2cfg.flash.convert import converted
+    from p2cfg.flash.image import write_new
     from p2cfg.flash.rop import is_rop
     from p2cfg.text import safe
 
-    keys = convert_file(source, target, force=force)
+    with usage_errors():
+        text, keys = converted(source, target)
+    write_new(target, text, force=force)
     step = vendor_step(target, port=get_app().port, have=keys) if is_rop(target) else None
     if output == "json":
         echo_json({**outcome(True), "in": source, "out": target, "keys": keys, "vendor_step": step})
@@ -429,13 +441,13 @@ def _run_push(app: AppContext, wanted: Any, *, dry_run: bool, force: bool) -> tu
     return info, report
 
 
-def _push_json(info: Any, wanted: Any, report: Any, tool: str, dry_run: bool, why: str) -> None:
+def _push_json(info: Any, wanted: Any, report: Any, tool: str, dry_run: bool) -> None:
     from p2cfg.flash import WORKING_NOTE
 
+    state, why = report.verdict()
     echo_json({
         "robot": info.as_dict(), "file": wanted.path, "kind": wanted.kind, "dry_run": dry_run,
-        **outcome(report.ok, "link-lost" if report.error else "not-verified",
-                  f"push incomplete; {why}"),
+        **outcome(report.ok, state, why),
         "fields": [s.as_dict() for s in report.steps],
         "sent": report.sent, "counts": report.counts(), "notes": wanted.notes,
         "flash_only": wanted.flash_only,
@@ -565,8 +577,10 @@ def push(file: str, dry_run: bool, force: bool, output: str) -> None:
       p2cfg --port /dev/ttyUSB0 robot push rover.rop
       p2cfg --port /dev/ttyUSB0 robot push params/Rover.yaml
 
-    Exit codes: 0 every value verified, 1 refused before sending, not
-    verified, not settable or link lost mid-push, 3 no robot answered.
+    Exit codes: 0 every value verified, 1 refused before sending, refused by
+    the robot, a read-only, flash-only or absent field that differs, or the
+    link lost mid-push (a --dry-run exits as the push would), 3 no robot
+    answered.
     """
     from p2cfg.flash import cf_tool, read_wanted
     from p2cfg.text import safe
@@ -577,12 +591,10 @@ def push(file: str, dry_run: bool, force: bool, output: str) -> None:
     sim, _why = info.simulator
     own_sim = sim and info.p2cfg_simulator
     tool = cf_tool(info.identity.subclass, info.firmware, simulator=sim, p2cfg_sim=own_sim)
-    bad = [s.name for s in report.steps if s.status not in ("changed", "unchanged", "would-send")]
-    why = report.error or f"not verified: {', '.join(bad)}"
     if output == "json":
-        _push_json(info, wanted, report, tool, dry_run, why)
+        _push_json(info, wanted, report, tool, dry_run)
     else:
         _push_text(app, info, wanted, report, tool, dry_run)
     if not report.ok:
-        click.echo(f"p2cfg: error: push incomplete; {safe(why)}", err=True)
+        click.echo(f"p2cfg: error: {safe(report.verdict()[1])}", err=True)
         sys.exit(1)

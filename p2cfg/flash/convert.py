@@ -159,9 +159,19 @@ def convert_file(source: str, target: str, *, force: bool = False) -> int:
     """Convert ``source`` (.rop or FLASH image) to ``target`` (the other); the number of
     keys (to a .rop) or values (to an image) written.  Refuses an existing target unless
     ``force``."""
+    from .image import write_new
+
+    text, count = converted(source, target)
+    write_new(target, text, force=force)
+    return count
+
+
+def converted(source: str, target: str) -> tuple[str, int]:
+    """What :func:`convert_file` writes to ``target``, and its number of keys or values; an
+    invalid ``source``, or extensions that say no direction, raise."""
     from p2cfg.errors import SettingError
 
-    from .image import read_image, write_new
+    from .image import read_image
     from .rop import is_rop, parse, read_valid
 
     if is_rop(source) and target.lower().endswith(_YAML):
@@ -176,5 +186,4 @@ def convert_file(source: str, target: str, *, force: bool = False) -> int:
             f"cannot tell a direction from {source!r} -> {target!r}",
             hint="p2cfg robot convert IN.rop OUT.flash.yaml, or IN.flash.yaml OUT.rop",
         )
-    write_new(target, text, force=force)
-    return count
+    return text, count

@@ -181,6 +181,18 @@ STATUS_WOULD_SEND = "would-send"  # --dry-run
 STATUS_ORDER = (STATUS_CHANGED, STATUS_UNCHANGED, STATUS_REFUSED, STATUS_NOT_SETTABLE, STATUS_ABSENT,
                 STATUS_UNVERIFIED, STATUS_NOT_SENT, STATUS_WOULD_SEND)
 OK_STATUSES = (STATUS_CHANGED, STATUS_UNCHANGED, STATUS_WOULD_SEND)
+#: PushReport.verdict's states: the link was lost, or fields the robot does not have as wanted
+VERDICT_LOST = "link-lost"
+VERDICT_READ_ONLY = "read-only"
+VERDICT_FLASH_ONLY = "flash-only"
+VERDICTS = {
+    STATUS_REFUSED: "refused by the robot (the read-back differs)",
+    VERDICT_READ_ONLY: "read-only (fixed at the factory or by the firmware)",
+    VERDICT_FLASH_ONLY: "flash-only (no client command sets it; the vendor's cf tool does)",
+    STATUS_ABSENT: "absent (the robot does not report it)",
+    STATUS_UNVERIFIED: "sent, not verified",
+    STATUS_NOT_SENT: "not sent",
+}
 #: CONFIG read-backs before a value that differs counts as refused
 READBACKS = 3
 
@@ -339,6 +351,30 @@ class PushReport:
         for s in self.steps:
             out[s.status] = out.get(s.status, 0) + 1
         return out
+
+    def verdict(self) -> tuple[str, str]:
+        """What kept the robot from the wanted values, named for what happened: ``("", "")``
+        when nothing did, else a state (``link-lost``, ``refused``, ``read-only``,
+        ``flash-only``, ``absent``: the first that applies) and a message naming the fields of
+        each.  A dry run says what a push would leave different."""
+        if self.error:
+            return VERDICT_LOST, f"push incomplete: {self.error}"
+        specs = field_specs()
+        found: dict[str, list[str]] = {}
+        for s in self.steps:
+            state = s.status
+            if state == STATUS_NOT_SETTABLE:
+                state = VERDICT_READ_ONLY if s.name in specs and specs[s.name].read_only else \
+                    VERDICT_FLASH_ONLY
+            if state in VERDICTS:
+                found.setdefault(state, []).append(s.name)
+        if not found:
+            return "", ""
+        parts = "; ".join(f"{VERDICTS[k]}: {', '.join(found[k])}" for k in VERDICTS if k in found)
+        first = next(k for k in VERDICTS if k in found)
+        if self.dry_run:
+            return first, f"dry run, nothing sent; a push would leave values different: {parts}"
+        return first, f"push incomplete: {parts}"
 
     def cf_values(self) -> list[Step]:
         """Fields whose wanted value is only a working value (or not set at all).

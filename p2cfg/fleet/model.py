@@ -45,6 +45,13 @@ class FleetRobot:
     baud: int | str | None = None  # None: the command line's --baud
     timeout: float | None = None  # None: the command line's --timeout
     line: int = 1  # where the robot's entry starts in the fleet file
+    #: ``port`` with its file options (sim://...?flash=) relative to the fleet file ("": same)
+    resolved_port: str = ""
+
+    @property
+    def url(self) -> str:
+        """The URL to open: :attr:`port` as the fleet file's directory resolves it."""
+        return self.resolved_port or self.port
 
     def baud_rates(self, default: list[int] | None) -> list[int] | None:
         """The rates to try: the robot's own (``auto``: None), else the command line's."""
@@ -78,8 +85,16 @@ class Fleet:
         return [r for r in self.robots if r.name in names]
 
 
+#: the Problem code of a port URL that cannot be opened as written (a robot's own failure at
+#: run time: :func:`load_fleet` lets it through, the fleet commands report that robot)
+BAD_PORT = "bad-port"
+#: sim:// options that name a file (relative to the fleet file)
+SIM_FILE_OPTIONS = ("flash", "truth")
+
+
 def fleet_problems(doc: Any) -> list[Any]:
-    """What the schema cannot say: two robots with one name, or one port for two robots."""
+    """What the schema cannot say: two robots with one name, one port for two robots, a port
+    URL that names no port p2cfg can open."""
     from p2cfg.text import safe
     from p2cfg.yamlio import Problem
 
@@ -87,7 +102,7 @@ def fleet_problems(doc: Any) -> list[Any]:
     robots = data.get("robots")
     if not isinstance(robots, list):
         return []
-    out: list[Problem] = []
+    out: list[Problem] = _port_problems(doc, robots)
     for key, what in (("name", "name"), ("port", "port")):
         first: dict[str, int] = {}
         for i, entry in enumerate(robots):
@@ -112,6 +127,88 @@ def _port_key(url: str) -> str:
     return normalize_url(url)
 
 
+def _port_problems(doc: Any, robots: list[Any]) -> list[Any]:
+    from p2cfg.errors import PortURLError
+    from p2cfg.text import safe
+    from p2cfg.yamlio import Problem
+
+    base = Path(doc.source).parent
+    out = []
+    for i, entry in enumerate(robots):
+        port = entry.get("port") if isinstance(entry, dict) else None
+        if not isinstance(port, str):
+            continue
+        try:
+            check_port(resolve_port(port, base))
+        except PortURLError as exc:
+            line, col = doc.position(("robots", i, "port"))
+            out.append(Problem(line, col, ("robots", i, "port"), BAD_PORT, safe(str(exc))))
+    return out
+
+
+def check_port(url: str) -> None:
+    """Raise :class:`p2cfg.errors.PortURLError` for a port URL that names no port p2cfg can
+    open (the checks :class:`p2cfg.link.Link` makes on opening), without opening anything."""
+    import serial
+
+    from p2cfg.errors import PortURLError
+    from p2cfg.link import _check_address, normalize_url, scheme_of
+
+    url = normalize_url(url)
+    if scheme_of(url) == "serial":
+        return  # a device: whether it exists depends on the machine
+    if scheme_of(url) == "sim":
+        _check_sim(url)
+        return
+    _check_address(url)
+    from p2cfg.sim import install
+
+    install()
+    try:
+        serial.serial_for_url(url, do_not_open=True)
+    except ValueError as exc:
+        raise PortURLError(f"cannot open {url!r}: {exc}") from exc
+    except serial.SerialException:  # pragma: no cover - only opening fails this way
+        pass
+
+
+def _check_sim(url: str) -> None:
+    from urllib.parse import parse_qsl, urlsplit
+
+    import serial
+
+    from p2cfg.errors import PortURLError
+    from p2cfg.sim.protocol_sim import robot_from_url
+
+    if any(k.lower() == "robot" for k, _ in parse_qsl(urlsplit(url).query)):
+        return  # a robot shared in this process: only the running program knows it
+    try:
+        robot_from_url(url)
+    except serial.SerialException as exc:
+        raise PortURLError(f"cannot open {url}: {exc}",
+                           hint="check the sim:// URL ('p2cfg sim --help' lists models, options "
+                           "and faults)") from exc
+
+
+def resolve_port(url: str, base: Path) -> str:
+    """``url`` with the files a sim:// URL names (``flash=``, ``truth=``) relative to ``base``
+    (the fleet file's directory), as the fleet file's other paths are."""
+    from urllib.parse import quote, unquote_plus
+
+    from p2cfg.link import scheme_of
+
+    if scheme_of(url) != "sim" or "?" not in url:
+        return url
+    head, query = url.split("?", 1)
+    pieces = []
+    for piece in query.split("&"):
+        key, eq, value = piece.partition("=")
+        if eq and value and key.lower() in SIM_FILE_OPTIONS:
+            piece = f"{key}={quote(str(_resolve(base, unquote_plus(value))), safe='/:~')}"
+        pieces.append(piece)
+    return head + "?" + "&".join(pieces)
+
+
 def _resolve(base: Path, value: str) -> Path:
     path = Path(os.path.expanduser(value))
     return path if path.is_absolute() else base / path
@@ -125,9 +222,10 @@ def load_fleet(path: str | os.PathLike[str]) -> Fleet:
     where = str(path)
     if not os.path.exists(where):
         raise ParamFileError("no such fleet file", path=where,
-                             hint="write one with 'p2cfg fleet init --port URL... -o FILE'")
+                             hint="write one with 'p2cfg fleet init FILE --port URL...'")
     result = check_file(where)
-    errors = [p for p in result.problems if p.severity == "error"]
+    # a bad port is that robot's failure, reported by the fleet command (validate: an error)
+    errors = [p for p in result.problems if p.severity == "error" and p.code != BAD_PORT]
     if result.kind != KIND and not errors:
         raise ParamFileError(f"not a fleet file (kind: {result.kind}); expected kind: {KIND}",
                              path=where)
@@ -163,6 +261,7 @@ def load_fleet(path: str | os.PathLike[str]) -> Fleet:
             baud=pick("baud"),
             timeout=pick("timeout"),
             line=doc.position(("robots", i))[0],
+            resolved_port=resolve_port(entry["port"], base),
         ))
     warnings = [f"{where}:{p.line}:{p.column}: {p.message}" for p in result.problems
                 if p.severity == "warning"]

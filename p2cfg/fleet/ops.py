@@ -28,6 +28,7 @@ from p2cfg.errors import (
     LinkError,
     LinkTimeout,
     P2cfgError,
+    PortURLError,
 )
 from p2cfg.fleet.model import DEFAULT_JOBS, Fleet, FleetRobot
 from p2cfg.fleet.run import ProgressFn, StopClock, run_all
@@ -49,9 +50,9 @@ PARTIAL = "partial"  # the robot sent fewer fields than the image has: kept
 # push
 VERIFIED = "verified"
 WOULD_SEND = "would-send"
-REFUSED = "refused"
-NOT_VERIFIED = "not-verified"
+REFUSED = "refused"  # nothing sent (another robot, subclass, range), or the robot refused a value
 LOST = "lost"
+# and PushReport.verdict's read-only, flash-only and absent: a field the push cannot set differs
 
 OK_STATES = {
     "status": (OK,),
@@ -66,12 +67,27 @@ UNREACHABLE_STATES = (UNREACHABLE,)
 
 @dataclass
 class Settings:
-    """The command line's link settings (a fleet file's own values win) and the concurrency."""
+    """The command line's link settings and the concurrency.
+
+    A fleet file's ``timeout:`` and ``baud:`` replace the defaults, not what the
+    user typed: an option named in ``typed`` (``"timeout"``, ``"baud"``) wins.
+    """
 
     timeout: float = 5.0
     baud_rates: list[int] | None = None
     jobs: int = DEFAULT_JOBS
     progress: ProgressFn | None = None
+    typed: frozenset[str] = frozenset()
+
+    def timeout_for(self, robot: FleetRobot) -> float:
+        if "timeout" in self.typed or robot.timeout is None:
+            return self.timeout
+        return float(robot.timeout)
+
+    def baud_rates_for(self, robot: FleetRobot) -> list[int] | None:
+        if "baud" in self.typed:
+            return self.baud_rates
+        return robot.baud_rates(self.baud_rates)
 
 
 # ---------------------------------------------------------------- results
@@ -232,8 +248,8 @@ def session(robot: FleetRobot, settings: Settings, clock: StopClock) -> Iterator
     from p2cfg.flash import read_config
     from p2cfg.link import Link
 
-    timeout = robot.timeout or settings.timeout
-    with Link(robot.port, baud_rates=robot.baud_rates(settings.baud_rates), timeout=timeout,
+    timeout = settings.timeout_for(robot)
+    with Link(robot.url, baud_rates=settings.baud_rates_for(robot), timeout=timeout,
               clock=clock) as link:
         info = link.connect()
         config = info.config
@@ -271,8 +287,15 @@ def identity_state(robot: FleetRobot, info: Any) -> tuple[str, list[str]]:
     return OK, []
 
 
-def _link_failed(res: RobotResult, exc: LinkError) -> None:
-    res.state = INTERRUPTED if isinstance(exc, Interrupted) else UNREACHABLE
+#: what a robot's session can fail with: that robot's result, never the run's
+ROBOT_FAILURES = (LinkError, PortURLError)
+
+
+def _link_failed(res: RobotResult, exc: LinkError | PortURLError) -> None:
+    """The robot's state when its session failed: interrupted, unreachable, or invalid (a port
+    URL that names no port: the fleet file's own error, which p2cfg validate reports)."""
+    res.state = (INTERRUPTED if isinstance(exc, Interrupted) else
+                 INVALID if isinstance(exc, PortURLError) else UNREACHABLE)
     res.error = str(exc)
     res.hint = exc.hint
 
@@ -303,7 +326,7 @@ def _identify(settings: Settings, judge: Any) -> Any:
         try:
             with session(robot, settings, clock) as (_link, info, _config):
                 res.info = info
-        except LinkError as exc:
+        except ROBOT_FAILURES as exc:
             _link_failed(res, exc)
             return res
         res.state, res.problems = judge(robot, res.info)
@@ -437,7 +460,7 @@ def pull(fleet: Fleet, settings: Settings | None = None, *, force: bool = False,
         try:
             with session(robot, settings, clock) as (_link, info, config):
                 res.info = info
-        except LinkError as exc:
+        except ROBOT_FAILURES as exc:
             _link_failed(res, exc)
             return res
         res.state, res.problems = identity_state(robot, info)
@@ -485,7 +508,7 @@ def push(fleet: Fleet, settings: Settings | None = None, *, only: tuple[str, ...
             with session(robot, settings, clock) as (link, info, config):
                 res.info = info
                 _push_session(res, link, dict(config.values), wanted, settings, dry_run, force)
-        except LinkError as exc:
+        except ROBOT_FAILURES as exc:
             _link_failed(res, exc)
         if clock.stop.is_set() and res.state not in (VERIFIED, UNCHANGED, WOULD_SEND):
             res.state = INTERRUPTED
@@ -515,12 +538,13 @@ def _push_session(res: PushResult, link: Any, live: dict[str, Any], wanted: Any,
     except P2cfgError as exc:
         res.state, res.error, res.hint = REFUSED, str(exc), exc.hint
         return
-    timeout = res.robot.timeout or settings.timeout
+    timeout = settings.timeout_for(res.robot)
     res.report = report = run_push(link, plan, readback_timeout=min(timeout, 2.0), dry_run=dry_run)
     if report.error:
         res.state, res.error = LOST, report.error
     elif not report.ok:
-        res.state = NOT_VERIFIED
+        res.state, why = report.verdict()
+        res.problems.append(why)
     elif dry_run:
         res.state = WOULD_SEND if plan.to_send else UNCHANGED
     else:
@@ -692,7 +716,8 @@ def _audit_params(res: AuditResult, image: Any, doc: Any, cache: _FileCache) -> 
         if entry.exists:
             res.params_files.append(entry.path)
         if entry.role == "name" and not entry.exists and res.robot.params is not None:
-            res.files.append(_no_name_file(res, pdir, where, name_pos))
+            typed = any(e.exists for e in found.files if e.role == "subclass")
+            res.files.append(_no_name_file(res, pdir, where, name_pos, typed))
         if entry.exists and entry.format == "yaml":
             _judge_params_file(res, entry, cache)
 
@@ -724,12 +749,16 @@ def _locate_params(res: AuditResult, image: Any, pdir: Path) -> Any:
     return found
 
 
-def _no_name_file(res: AuditResult, pdir: Path, where: str, pos: tuple[int, int]) -> FileProblem:
+def _no_name_file(res: AuditResult, pdir: Path, where: str, pos: tuple[int, int],
+                  typed: bool) -> FileProblem:
+    """The warning for a robot without a name file; ARIA then uses the type file, or (none
+    there either) its built-in defaults, as ``p2cfg lookup`` says."""
     from p2cfg.text import safe
 
+    uses = "the type file alone" if typed else "its built-in defaults (there is no type file either)"
     return FileProblem(
         where, pos[0], pos[1], f"no name (override) file for robot {safe(res.robot.name)!r} in "
-        f"{safe(str(pdir))}; ARIA will use the type file alone (p2cfg name NEW --image FILE "
+        f"{safe(str(pdir))}; ARIA will use {uses} (p2cfg name NEW --image FILE "
         "--params-dir DIR creates one)", "name" if where != str(pdir) else "", severity="warning")
 
 
@@ -747,7 +776,7 @@ def _judge_params_file(res: AuditResult, entry: Any, cache: _FileCache) -> None:
 
 
 def _audit_state(res: AuditResult) -> str:
-    if res.state in (UNREACHABLE, INTERRUPTED, DIFFERENT, SIMULATOR):
+    if res.state in (UNREACHABLE, INTERRUPTED, DIFFERENT, SIMULATOR, INVALID):
         return res.state
     if any(f.severity == "error" for f in res.files):
         return INVALID
@@ -768,7 +797,7 @@ def audit(fleet: Fleet, settings: Settings | None = None) -> FleetResult[AuditRe
             res.state, res.problems = identity_state(robot, info)
             if image is not None and res.state != DIFFERENT:
                 _audit_drift(res, dict(config.values), image, doc)
-        except LinkError as exc:
+        except ROBOT_FAILURES as exc:
             _link_failed(res, exc)
         _audit_params(res, image, doc, cache)
         res.state = _audit_state(res)
@@ -799,6 +828,28 @@ def expand_ports(ports: tuple[str, ...] | list[str], ranges: tuple[str, ...] | l
                                "4096 ports")
         out += [f"{scheme}://{host}:{p}" for p in range(lo, hi + 1)]
     return list(dict.fromkeys(out))
+
+
+def check_init_args(ports: tuple[str, ...] | list[str], ranges: tuple[str, ...] | list[str],
+                    params: str | None) -> list[str]:
+    """The ports ``fleet init`` asks (:func:`expand_ports`), each a URL p2cfg can open;
+    refuses no ports at all and a ``params`` directory that does not exist."""
+    import os
+
+    from p2cfg.errors import ParamFileError, SettingError
+    from p2cfg.fleet.model import check_port
+
+    urls = expand_ports(ports, ranges)
+    if not urls:
+        raise SettingError("no ports given", hint="give --port URL (repeatable) or --port-range "
+                           "socket://HOST:P1-P2")
+    for url in urls:
+        check_port(url)
+    if params is not None and not os.path.isdir(params):
+        raise ParamFileError("the params directory does not exist", path=params,
+                             hint="give an existing directory (the robots' parameter files go "
+                             "there), or leave out --params for p2cfg's own")
+    return urls
 
 
 def discover(ports: list[str], settings: Settings | None = None) -> FleetResult[RobotResult]:

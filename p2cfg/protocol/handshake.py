@@ -53,6 +53,9 @@ CONFIG_TIMEOUT = 1.0
 CONFIG_RETRY = 0.35
 DRAIN_QUIET = 0.25
 MAX_TRIES = 50
+#: a robot seen answering late gets this much more than its latency to answer, at most the cap
+LATE_FACTOR = 1.5
+MAX_REPLY_TIMEOUT = 3.0
 
 
 @dataclass(frozen=True)
@@ -94,6 +97,9 @@ class Attempts:
     garbage_bytes: int = 0
     bauds_tried: list[int] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
+    #: replies that answered an earlier try (the robot answers slowly), and the slowest (s)
+    late: int = 0
+    latency: float = 0.0
 
     def summary(self) -> str:
         seen = []
@@ -107,6 +113,8 @@ class Attempts:
             seen.append(f"{self.sips} SIPs (robot still connected from an earlier client)")
         if self.wrong_replies:
             seen.append(f"{self.wrong_replies} wrong or unexpected replies")
+        if self.late:
+            seen.append(f"{self.late} late replies (up to {self.latency:.2g} s)")
         return ", ".join(seen) if seen else "nothing"
 
 
@@ -145,6 +153,8 @@ class ClientHandshake:
         self._config_deadline = 0.0
         self._config_next = 0.0
         self._sync_started = now
+        #: SYNC requests sent at this baud and not answered yet: [number, time sent], oldest first
+        self._unanswered: list[tuple[int, float]] = []
 
     # ------------------------------------------------------------ helpers
 
@@ -170,6 +180,7 @@ class ClientHandshake:
         if self.baud is not None:
             actions.append(SetBaud(self.baud))
             self.attempts.bauds_tried.append(self.baud)
+        self._new_baud()
         actions.append(FlushInput())
         self.conn.discard_input()
         return actions + self._sync(0, now)
@@ -183,7 +194,45 @@ class ClientHandshake:
         self._expect = number
         self._corrupt_this_try = 0
         self.wait_until = min(now + self.reply_timeout, self.deadline)
+        self._unanswered.append((number, now))
         return [self._send(number)]
+
+    def _answers_current(self, number: int, now: float) -> bool:
+        """Whether a reply to SYNC ``number`` is taken for the request now waited for.
+
+        Replies come in the order of the requests, so it answers the oldest
+        request of that number still unanswered.  While the current request is
+        one of those, the reply is taken for it (which one it answered, the next
+        reply tells).  Otherwise it answered an earlier try after that try had
+        timed out: the robot answers late, the wait for its replies grows to
+        match, and the reply is not acted on (that would put the handshake out
+        of step, as a reply counted as wrong would restart it).
+        """
+        waiting = [i for i, (n, _) in enumerate(self._unanswered) if n == number]
+        current = number == self._expect and waiting[-1] == len(self._unanswered) - 1
+        sent = self._unanswered[waiting[0]][1]
+        del self._unanswered[: waiting[0] + 1]
+        if not current:
+            self.attempts.late += 1
+            self.attempts.latency = max(self.attempts.latency, now - sent)
+            self._stretch(now - sent)
+        elif len(waiting) > 1:
+            self._stretch(now - sent)  # it may be the earlier try's: wait as long for the next
+        return current
+
+    def _stretch(self, latency: float) -> None:
+        """Wait long enough for a robot that answers after ``latency`` seconds."""
+        if latency * LATE_FACTOR > self.reply_timeout:
+            self.reply_timeout = min(latency * LATE_FACTOR, MAX_REPLY_TIMEOUT)
+            note = "the robot answers late: waited longer for its replies"
+            if note not in self.attempts.notes:
+                self.attempts.notes.append(note)
+        current = self._unanswered[-1][1] if self._unanswered else None
+        if current is not None:
+            self.wait_until = min(max(self.wait_until, current + self.reply_timeout), self.deadline)
+
+    def _new_baud(self) -> None:
+        self._unanswered.clear()  # replies at the old rate arrive garbled
 
     def _restart(self, now: float) -> list[Action]:
         self.conn.discard_input()
@@ -220,9 +269,14 @@ class ClientHandshake:
         return []
 
     def _on_sync_event(self, event: Event, now: float) -> list[Action]:
-        if isinstance(event, SyncEcho) and event.number == self._expect and self._expect < 2:
-            return self._sync(self._expect + 1, now)
-        if isinstance(event, IdentityReply) and self._expect == 2:
+        number = (event.number if isinstance(event, SyncEcho) and event.number < 2 else
+                  2 if isinstance(event, IdentityReply) else None)
+        if number is not None and any(n == number for n, _ in self._unanswered):
+            if not self._answers_current(number, now):
+                return []  # a late reply to an earlier try
+            if number < 2:
+                return self._sync(number + 1, now)
+            assert isinstance(event, IdentityReply)
             self.identity = event.identity
             return self._opened(now)
         if isinstance(event, SipReceived):
@@ -244,7 +298,8 @@ class ClientHandshake:
             self.phase = Phase.DONE
             return actions
         self.phase = Phase.CONFIG
-        self._config_deadline = min(now + self.config_timeout, self.deadline)
+        wait = max(self.config_timeout, 2 * self.reply_timeout)  # a late robot's CONFIG is late too
+        self._config_deadline = min(now + wait, self.deadline)
         self._config_next = now + CONFIG_RETRY
         self.wait_until = min(self._config_next, self._config_deadline)
         actions.append(self._send(Command.CONFIG, 1))
@@ -292,6 +347,7 @@ class ClientHandshake:
                 if rate not in self.attempts.bauds_tried:
                     self.attempts.bauds_tried.append(rate)
                 actions.append(SetBaud(rate))
+                self._new_baud()
         elif self.bauds:
             if self._silent_here == 2:
                 here = self.baud
@@ -304,4 +360,5 @@ class ClientHandshake:
             actions.append(self._send(Command.OPEN, 1))
             if "sent OPEN to dislodge a robot connected but not open" not in self.attempts.notes:
                 self.attempts.notes.append("sent OPEN to dislodge a robot connected but not open")
-        return actions + self._restart(now)
+        # no flush: nothing came, and a late reply starting to arrive now must not lose its head
+        return actions + self._sync(0, now)

@@ -74,13 +74,12 @@ def _failing(command: str, tmp: Path, image: Path) -> tuple[list[str], int, str]
         "robot show": ([*refused, "robot", "show"], 3, "port-open-error"),
         "robot pull": (["--port", SIM, "robot", "pull", str(image)], 1, "param-file-error"),
         "robot push": (["--port", SIM, "robot", "push", str(image)], 1, "refused-command"),
-        "robot convert": (["robot", "convert", str(image), str(tmp / "x.flash.yaml")], 1,
+        "robot convert": (["robot", "convert", str(image), str(tmp / "x.flash.yaml")], 2,
                           "setting-error"),
         "name": (["name", "x" * 25, "--image", str(image), "--params-dir", str(tmp)], 1,
                  "setting-error"),
         "command": (["--port", SIM, "command", "TICKSMM", "0"], 1, "refused-command"),
-        # fleet init's -o names the fleet file it writes (its report format is --format)
-        "fleet init": (["fleet", "init", "--format", "json"], 1, "setting-error"),
+        "fleet init": (["fleet", "init", str(tmp / "fleet.yaml")], 2, "setting-error"),
         "fleet status": (["fleet", "status", str(tmp / "missing.yaml")], 1, "param-file-error"),
         "fleet pull": (["fleet", "pull", str(tmp / "missing.yaml")], 1, "param-file-error"),
         "fleet audit": (["fleet", "audit", str(tmp / "missing.yaml")], 1, "param-file-error"),
@@ -141,8 +140,8 @@ def test_unverified_push_is_one_document_with_an_error_object(tmp_path: Path) ->
     assert r.exit_code == 1
     doc = _one_document(r.stdout)
     assert doc["ok"] is False
-    assert doc["error"] == {"code": "not-verified", "message": "push incomplete; not verified: TransVelMax",
-                            "exit": 1}
+    assert doc["error"] == {"code": "refused", "message": "push incomplete: refused by the robot "
+                            "(the read-back differs): TransVelMax", "exit": 1}
 
 
 def test_pull_to_stdout_with_json_is_a_usage_error() -> None:

@@ -78,8 +78,9 @@ def test_init_writes_the_fleet_file_and_reports_unreachable_ports(tmp_path: Path
     dead = "socket://127.0.0.1:9"  # discard port: nothing listens
     out = tmp_path / "lab" / "fleet.yaml"
     out.parent.mkdir()
-    result = run("fleet", "init", "--port", lab.ports["Rover"], "--port", lab.ports["Amy"],
-                 "--port", dead, "--params", str(tmp_path / "params"), "-o", str(out))
+    (tmp_path / "params").mkdir()
+    result = run("fleet", "init", str(out), "--port", lab.ports["Rover"], "--port", lab.ports["Amy"],
+                 "--port", dead, "--params", str(tmp_path / "params"))
     assert result.exit_code == 3, result.output
     lines = result.stdout.splitlines()
     assert lines[0] == f"{lab.ports['Rover']}: Rover (Pioneer p3dx-sh) simulator"
@@ -108,21 +109,21 @@ robots:
     image: images/Amy.flash.yaml
 """
     assert run("validate", str(out)).exit_code == 0
-    again = run("fleet", "init", "--port", lab.ports["Rover"], "-o", str(out))
+    again = run("fleet", "init", str(out), "--port", lab.ports["Rover"])
     assert again.exit_code == 1 and "already exists; not overwriting it" in again.stderr
 
 
 def test_init_port_range_and_name_clash(tmp_path: Path, lab_factory, run) -> None:
     lab = lab_factory({"A": ("p3dx-sh", "", "Twin"), "B": ("p3dx-sh", "", "Twin")})
     out = tmp_path / "fleet.yaml"
-    result = run("fleet", "init", "--port", lab.ports["A"], "--port", lab.ports["B"], "-o", str(out),
-                 "--format", "json")
+    result = run("fleet", "init", str(out), "--port", lab.ports["A"], "--port", lab.ports["B"],
+                 "-o", "json")
     assert result.exit_code == 1
     doc = json.loads(result.stdout)
     assert doc["written"] is False and "two robots call themselves 'Twin'" in doc["problems"][0]
     assert not out.exists()
-    bad = run("fleet", "init", "--port-range", "socket://h:9-3", "-o", str(out))
-    assert bad.exit_code == 1 and "is not a port range" not in bad.stderr and "low to high" in bad.stderr
+    bad = run("fleet", "init", str(out), "--port-range", "socket://h:9-3")
+    assert bad.exit_code == 2 and "is not a port range" not in bad.stderr and "low to high" in bad.stderr
 
 
 def test_expand_ports() -> None:
