@@ -97,7 +97,8 @@ def test_push_of_a_rop_is_verified_by_read_back(tmp_path):
     statuses = {s["name"]: s["status"] for s in data["fields"]}
     assert statuses["RevCount"] == "changed" and statuses["TransVelMax"] == "changed"
     assert statuses["SerialNumber"] == "not-settable"  # FLASH only: the vendor step sets it
-    assert result.exit_code == 1 and "not verified: SerialNumber" in result.stderr
+    assert result.exit_code == 1 and "read-only (fixed at the factory or by the firmware): SerialNumber" \
+        in result.stderr
     assert "FreeSpace" in data["flash_only"]
 
 

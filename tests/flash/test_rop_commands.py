@@ -53,7 +53,7 @@ def test_pull_refuses_an_existing_file_and_a_bad_base_before_connecting(tmp_path
     bad = tmp_path / "bad.rop"
     bad.write_text("Nope 1\n")
     result = run("robot", "pull", str(tmp_path / "new.rop"), "--base", str(bad), port="sim://p3at-sh?pace=0")
-    assert result.exit_code == 1 and "unknown key" in result.output
+    assert result.exit_code == 2 and "unknown key" in result.output
     assert not (tmp_path / "new.rop").exists()
     usage = run("robot", "pull", str(tmp_path / "x.flash.yaml"), "--base", str(bad), port="sim://p3at-sh?pace=0")
     assert usage.exit_code == 2
@@ -75,7 +75,7 @@ def test_convert_both_ways_is_byte_identical(tmp_path):
 def test_convert_refuses_an_unknown_direction_and_an_existing_target(tmp_path):
     target = copy(tmp_path)
     result = run("robot", "convert", str(DATA / "p3at-tuned.rop"), str(target))
-    assert result.exit_code == 1 and "cannot tell a direction" in result.output
+    assert result.exit_code == 2 and "cannot tell a direction" in result.output
     image = tmp_path / "x.flash.yaml"
     image.write_text("")
     result = run("robot", "convert", str(DATA / "p3at-tuned.rop"), str(image))

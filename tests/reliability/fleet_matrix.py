@@ -90,7 +90,7 @@ for _label, _cells in (
     ("disconnect:config", _row(ok=False)),
     # CONFIG is asked for in the handshake; the first command is a push's (robot push: exit 1)
     ("disconnect:command", _row(push=(Outcome("lost", 1), Outcome("unreachable", 3)))),
-    ("ignore:SETV", _row(push=(Outcome("not-verified", 1),))),
+    ("ignore:SETV", _row(push=(Outcome("refused", 1),))),
     ("another robot on the port", _DIFFERENT),
 ):
     EXPECTED.update({(_label, cmd): outs for cmd, outs in _cells.items()})

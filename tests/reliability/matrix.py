@@ -103,7 +103,7 @@ UNREACHABLE = Expect(3, "exit 3: no robot connection", r"no robot connection|han
 LOST = Expect(3, "exit 3: link lost", r"lost|closed|disconnect|failed while|went away|handshake|no robot connection")
 #: no (whole) CONFIG came back: nothing to show or pull
 NO_CONFIG = Expect(3, "exit 3: no CONFIG", r"CONFIG")
-NOT_VERIFIED = Expect(1, "exit 1: not verified", r"not verified|verif")
+NOT_VERIFIED = Expect(1, "exit 1: refused by the robot", r"refused by the robot")
 #: a push whose link went away part-way: `robot push` documents exit 1 (the values may be
 #: half applied, so it is an unverified push); the README's exit 3 also fits ("stopped answering")
 LOST_PUSH = Expect(1, "exit 1: link lost, not verified", r"lost|closed|disconnect|not verified|failed while")

@@ -193,7 +193,7 @@ def test_disconnect_mid_push_reports_what_was_sent(run, tmp_path):
     assert result.exit_code == 1
     out = result.output
     assert "link lost: sent " in out
-    assert "p2cfg: error: push incomplete; the link was lost during the push" in out
+    assert "p2cfg: error: push incomplete: the link was lost during the push" in out
     assert "unverified" in out or "not-sent" in out
     assert sha(wanted) == before
 
