@@ -161,9 +161,6 @@ def check_port(url: str) -> None:
         _check_sim(url)
         return
     _check_address(url)
-    from p2cfg.sim import install
-
-    install()
     try:
         serial.serial_for_url(url, do_not_open=True)
     except ValueError as exc:

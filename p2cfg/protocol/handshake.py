@@ -11,12 +11,17 @@ describe:
    send CLOSE (again for every further SIP), wait until it falls quiet, flush
    and start again.
 3. A wrong echo or an unexpected packet restarts the handshake at SYNC0.
-4. Silence: with several baud rates (``--baud auto``) move on to the next
+4. A reply that answers an earlier try (it came after that try timed out)
+   is late, not wrong: it is not acted on, and the wait for replies grows to
+   the robot's latency (at most MAX_REPLY_TIMEOUT).  A try that timed out in
+   silence is started again without flushing, so a late reply arriving at
+   that moment keeps its first bytes.
+5. Silence: with several baud rates (``--baud auto``) move on to the next
    rate after two silent tries; with one rate on a serial line, send CLOSE at
    every other rate after the second silent try (a robot left at another
    rate by HOSTBAUD), and OPEN after the fourth (a robot connected but not
    open, as ARIA does to "dislodge" it).
-5. After the SYNC2 reply: OPEN, then a CONFIG request, re-sent every
+6. After the SYNC2 reply: OPEN, then a CONFIG request, re-sent every
    ``config_retry`` seconds, for at most ``config_timeout`` seconds.  A
    robot without CONFIG (old PSOS firmware) is still identified.
 
@@ -215,6 +220,9 @@ class ClientHandshake:
         if not current:
             self.attempts.late += 1
             self.attempts.latency = max(self.attempts.latency, now - sent)
+            note = "the robot answers late: waited longer for its replies"
+            if note not in self.attempts.notes:
+                self.attempts.notes.append(note)
             self._stretch(now - sent)
         elif len(waiting) > 1:
             self._stretch(now - sent)  # it may be the earlier try's: wait as long for the next
@@ -224,9 +232,6 @@ class ClientHandshake:
         """Wait long enough for a robot that answers after ``latency`` seconds."""
         if latency * LATE_FACTOR > self.reply_timeout:
             self.reply_timeout = min(latency * LATE_FACTOR, MAX_REPLY_TIMEOUT)
-            note = "the robot answers late: waited longer for its replies"
-            if note not in self.attempts.notes:
-                self.attempts.notes.append(note)
         current = self._unanswered[-1][1] if self._unanswered else None
         if current is not None:
             self.wait_until = min(max(self.wait_until, current + self.reply_timeout), self.deadline)
