@@ -179,13 +179,24 @@ def wanted_from_rop(rop: RopFile) -> tuple[dict[str, Any], list[str]]:
 _YAML = (".yaml", ".yml")
 
 
-def convert(source: str, target: str, *, force: bool = False) -> tuple[int, dict[str, str]]:
+def convert_file(source: str, target: str, *, force: bool = False) -> tuple[int, dict[str, str]]:
     """Convert ``source`` (.rop or FLASH image) to ``target`` (the other): the number of keys
     (to a .rop) or values (to an image) written, and the keys left out with the reason.
     Refuses an existing target unless ``force``."""
+    from .image import write_new
+
+    text, count, left_out = converted(source, target)
+    write_new(target, text, force=force)
+    return count, left_out
+
+
+def converted(source: str, target: str) -> tuple[str, int, dict[str, str]]:
+    """What :func:`convert_file` writes to ``target``, its number of keys or values, and the
+    keys left out with the reason; an invalid ``source``, or extensions that say no
+    direction, raise."""
     from p2cfg.errors import SettingError
 
-    from .image import read_image, write_new
+    from .image import read_image
     from .rop import is_rop, parse, read_valid
 
     left_out: dict[str, str] = {}
@@ -201,5 +212,4 @@ def convert(source: str, target: str, *, force: bool = False) -> tuple[int, dict
             f"cannot tell a direction from {source!r} -> {target!r}",
             hint="p2cfg robot convert IN.rop OUT.flash.yaml, or IN.flash.yaml OUT.rop",
         )
-    write_new(target, text, force=force)
-    return count, left_out
+    return text, count, left_out
