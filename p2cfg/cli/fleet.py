@@ -272,7 +272,7 @@ def init_cmd(fleet_file: str | None, ports: tuple[str, ...], ranges: tuple[str, 
     Examples:
       p2cfg fleet init fleet.yaml --port /dev/ttyUSB0 --port /dev/ttyUSB1
       p2cfg fleet init lab/fleet.yaml --port-range socket://10.0.0.5:8101-8132
-      p2cfg fleet init fleet.yaml --port 127.0.0.1:8101 --images backups/ -o json
+      p2cfg fleet init sim-fleet.yaml --port 127.0.0.1:8101 --images backups/ -o json
 
     Exit codes: 0 written, 1 not written (name clash, FLEET exists), 2 usage
     (no FLEET, no --port, a bad port URL or range, a --params DIR that does

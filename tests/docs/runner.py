@@ -206,6 +206,7 @@ OPTIONAL_SEEDS = ("params/Rover.yaml",)
 #: files an example writes (so its session is not given a seed copy of them)
 WRITES = [re.compile(p) for p in (
     r"robot pull (?:--\S+ )*(\S+\.(?:yaml|rop))", r"robot convert \S+ (\S+)", r"(?:-o|--out) (\S+\.yaml)",
+    r"fleet init (?:--\S+ )*(\S+\.ya?ml)",
     r"> ?(\S+)", r"--svg (\S+)")]
 
 

@@ -32,8 +32,6 @@ KNOWN_FAILURES: dict[str, str] = {
     "p2cfg params set --help:14": "issue 22: SonarUnit[3].x=170 on a name file without SonarUnit "
                                   "entries (fixed on branch residue)",
     "p2cfg params set --help:15": "issue 22: LaserPort is in two sections (fixed on branch residue)",
-    "p2cfg fleet init --help:12": "writes fleet.yaml again, which the first example wrote: exit 1 "
-                                  "(fleet's help: another -o FILE)",
 }
 
 EXAMPLES = all_examples()
