@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from p2cfg import argcheck
 from p2cfg.errors import InvalidParams, RefusedCommand, SettingError
 
 if TYPE_CHECKING:
@@ -57,10 +58,6 @@ __all__ = [
 ConfigValue = int | str
 PathLike = str | os.PathLike[str]
 TraceFn = Callable[[str], None]
-
-#: seconds a CONFIG read-back may take at most (as ``robot show`` and ``robot push``)
-CONFIG_WAIT = 2.0
-
 
 # ---------------------------------------------------------------- the robot
 
@@ -187,12 +184,18 @@ class Robot:
     """A connected robot.  Made by :func:`connect`; a context manager that closes it.
 
     The link stays open between calls; :meth:`close` (or leaving the ``with``
-    block) sends CLOSE and closes the port.  Not safe to share between threads.
+    block) sends CLOSE and closes the port.  One robot may be used from several
+    threads: each call holds the robot's lock for its whole exchange with the
+    robot (a push with its read-back included), so calls from different threads
+    run one after another, never interleaved.
     """
 
     def __init__(self, link: Link, info: RobotInfo, *, allow_motion: bool = False) -> None:
+        import threading
+
         self._link = link
         self._info = info
+        self._lock = threading.RLock()
         self.allow_motion = allow_motion
         self.identity = _identity(info.as_dict())
         self.handshake = Handshake(
@@ -212,29 +215,44 @@ class Robot:
         return f"<p2cfg.Robot {self.identity.name!r} on {self.identity.port} ({state})>"
 
     @property
+    def allow_motion(self) -> bool:
+        """Whether commands that move the robot are sent: only ``True`` allows them
+        (any other value raises :class:`~p2cfg.errors.SettingError`)."""
+        return self._allow_motion
+
+    @allow_motion.setter
+    def allow_motion(self, value: bool) -> None:
+        self._allow_motion = argcheck.flag(value, "allow_motion")
+
+    @property
     def is_open(self) -> bool:
         return self._link.port is not None
 
     def close(self) -> None:
         """Send CLOSE and close the port.  Safe to call twice."""
-        self._link.close()
+        with self._lock:
+            self._link.close()
 
     def config(self) -> dict[str, ConfigValue]:
         """The robot's CONFIG values by field name, read from the robot on each call.
 
-        Fields this firmware does not send are absent from the mapping (not zero).
-        Raises :class:`~p2cfg.errors.LinkTimeout` when no CONFIG comes within the
-        connection's timeout (at most 2 s), :class:`~p2cfg.errors.ConnectionLost`
-        when the link is gone.
+        The values are the robot's answer to this call's request, never a reply
+        to an earlier one still on the line.  Fields this firmware does not send
+        are absent from the mapping (not zero).  Raises
+        :class:`~p2cfg.errors.LinkTimeout` when no CONFIG comes within the
+        connection's timeout (a 9600-baud line full of SIPs may take 2-3 s when
+        CONFIG is read in a loop), :class:`~p2cfg.errors.ConnectionLost` when the
+        link is gone.
         """
-        return dict(self._read_config().values)
+        with self._lock:
+            return dict(self._read_config().values)
 
     def _read_config(self) -> Any:
         from p2cfg.errors import LinkTimeout
         from p2cfg.flash import read_config
 
         try:
-            return read_config(self._link, min(self._link.timeout, CONFIG_WAIT))
+            return read_config(self._link, self._link.timeout)
         except LinkTimeout as exc:
             if self._info.config is None:
                 raise LinkTimeout(
@@ -257,10 +275,13 @@ class Robot:
         """
         from p2cfg.flash import plan_push, run_push
 
-        live = dict(self._read_config().values)
-        plan = plan_push(dict(values), live)
-        report = run_push(self._link, plan, readback_timeout=min(self._link.timeout, CONFIG_WAIT),
-                          dry_run=dry_run)
+        wanted = argcheck.config_values(values)
+        argcheck.flag(dry_run, "dry_run")
+        with self._lock:
+            live = dict(self._read_config().values)
+            plan = plan_push(wanted, live)
+            report = run_push(self._link, plan, readback_timeout=self._link.timeout,
+                              dry_run=dry_run)
         return _push_result(report)
 
     def pull(self, path: PathLike | None = None, *, base: PathLike | None = None,
@@ -280,28 +301,34 @@ class Robot:
         """
         from p2cfg.flash.rop import is_rop
 
-        if path is not None and is_rop(path):
-            return self._pull_rop(os.fspath(path), base, force)
-        if base is not None:
+        target = argcheck.optional_path(path)
+        base_path = argcheck.optional_path(base, "base")
+        argcheck.flag(force, "force")
+        if target is not None and is_rop(target):
+            return self._pull_rop(target, base_path, force)
+        if base_path is not None:
             raise SettingError("base= goes with a .rop path (robot.pull('FILE.rop', base='BASE.rop'))")
-        return self._pull_image(path, force)
+        return self._pull_image(target, force)
 
-    def _pull_image(self, path: PathLike | None, force: bool) -> PullResult:
+    def _read_locked(self) -> Any:
+        with self._lock:
+            return self._read_config()
+
+    def _pull_image(self, target: str | None, force: bool) -> PullResult:
         from p2cfg import __version__
         from p2cfg.flash.pull import image_pull
 
-        target = os.fspath(path) if path is not None else None
-        pulled = image_pull(self._info, self._read_config(), target, tool=f"p2cfg {__version__} API pull")
+        pulled = image_pull(self._info, self._read_locked(), target, tool=f"p2cfg {__version__} API pull")
         pulled.write(force=force)
         return PullResult(pulled.path, len(pulled.image.values), tuple(pulled.image.absent),
                           tuple(pulled.problems))
 
-    def _pull_rop(self, target: str, base: PathLike | None, force: bool) -> PullResult:
+    def _pull_rop(self, target: str, base: str | None, force: bool) -> PullResult:
         from p2cfg.flash.pull import rop_pull
         from p2cfg.flash.rop import read_valid
 
         base_rop = read_valid(base) if base is not None else None
-        saved = rop_pull(self._read_config(), target, base=base_rop, port=self.identity.port,
+        saved = rop_pull(self._read_locked(), target, base=base_rop, port=self.identity.port,
                          force=force)
         return PullResult(target, len(saved.pull.sources), tuple(saved.pull.missing), (),
                           dict(saved.pull.sources), saved.vendor_step)
@@ -320,19 +347,10 @@ class Robot:
         """
         from p2cfg.commandtable import prepare
 
-        text: str | None = None
-        data: bytes | None = None
-        if isinstance(payload, bool):
-            raise SettingError(f"a command argument must be a number or bytes, not {payload!r}")
-        if isinstance(payload, tuple):
-            hi, lo = payload
-            text = f"{int(hi)},{int(lo)}"
-        elif isinstance(payload, int):
-            text = str(payload)
-        elif isinstance(payload, (bytes, bytearray)):
-            data = bytes(payload)
-        elif isinstance(payload, str):
-            text = payload
+        if isinstance(name, bool) or not isinstance(name, (str, int)):
+            raise SettingError(f"a command is a name ('SAY') or a number, not {name!r}")
+        argcheck.flag(raw, "raw")
+        text, data = _payload(payload)
         try:
             prepared = prepare(str(name), text, data=data, allow_motion=self.allow_motion, raw=raw)
         except RefusedCommand as exc:
@@ -346,8 +364,26 @@ class Robot:
             raise RefusedCommand(str(exc), hint="connect with allow_motion=True if the robot has "
                                  "room to move and someone is watching; STOP and E_STOP are "
                                  "always allowed") from None
-        self._link.send(prepared.number, prepared.arg, nul=prepared.nul)
+        with self._lock:
+            self._link.send(prepared.number, prepared.arg, nul=prepared.nul)
         return Sent(prepared.name, prepared.number, prepared.arg, prepared.frame)
+
+
+def _payload(payload: object) -> tuple[str | None, bytes | None]:
+    """A command payload as ``prepare`` takes it: (text, data); a wrong type is a SettingError."""
+    if payload is None:
+        return None, None
+    if isinstance(payload, (bytes, bytearray)):
+        return None, bytes(payload)
+    if isinstance(payload, str):
+        return payload, None
+    if isinstance(payload, int) and not isinstance(payload, bool):
+        return str(payload), None
+    if (isinstance(payload, tuple) and len(payload) == 2
+            and all(isinstance(b, int) and not isinstance(b, bool) for b in payload)):
+        return f"{payload[0]},{payload[1]}", None
+    raise SettingError(f"a command argument must be an int, bytes, text, (hi, lo) or None, "
+                       f"not {payload!r}")
 
 
 def _push_result(report: PushReport) -> PushResult:
@@ -393,14 +429,22 @@ def connect(
 
     ``baud``: the rate, several rates to try in order, or ``None`` to scan
     9600, 38400, 19200, 57600, 115200 on serial lines (a TCP port has none).
-    ``timeout`` bounds the handshake.  ``trace`` gets one line per packet both
-    ways; ``log`` gets notes such as a refused TCP connection being retried.  Raises :class:`~p2cfg.errors.PortOpenError` or
-    :class:`~p2cfg.errors.HandshakeError` (both :class:`~p2cfg.errors.LinkError`,
-    exit code 3 on the CLI); the port is closed again when it does.
+    ``timeout`` (seconds, 0.1..600 as ``--timeout``) bounds the handshake and each
+    CONFIG read.  Only ``allow_motion=True`` lets motion commands through.
+    ``trace`` gets one line per packet both ways; ``log`` gets notes such as a
+    refused TCP connection being retried.  A wrong argument raises
+    :class:`~p2cfg.errors.SettingError` before anything is opened.  Raises
+    :class:`~p2cfg.errors.PortOpenError` or :class:`~p2cfg.errors.HandshakeError`
+    (both :class:`~p2cfg.errors.LinkError`, exit code 3 on the CLI); the port is
+    closed again when it does.
     """
     from p2cfg.link import Link
 
-    link = Link(url, baud_rates=_baud_rates(baud), timeout=timeout, trace=trace, log=log)
+    port = argcheck.url(url)
+    seconds = argcheck.timeout(timeout)
+    argcheck.flag(allow_motion, "allow_motion")
+    link = Link(port, baud_rates=_baud_rates(baud), timeout=seconds,
+                trace=argcheck.callback(trace, "trace"), log=argcheck.callback(log, "log"))
     try:
         info = link.connect()
     except BaseException:
@@ -429,7 +473,10 @@ def lookup(
     """
     from p2cfg.params.lookup import lookup as do_lookup
 
-    return do_lookup(robot_class, subclass, name, params_dir)
+    argcheck.text(subclass, "subclass")
+    argcheck.text(name, "name", optional=True)
+    argcheck.text(robot_class, "robot_class", optional=True)
+    return do_lookup(robot_class, subclass, name, argcheck.optional_path(params_dir, "params_dir"))
 
 
 @dataclass(frozen=True)
@@ -474,12 +521,6 @@ class Problems(list[Problem]):
         return not self.errors
 
 
-def _as_paths(paths: PathLike | Iterable[PathLike]) -> list[str]:
-    if isinstance(paths, (str, os.PathLike)):
-        return [os.fspath(paths)]
-    return [os.fspath(p) for p in paths]
-
-
 def validate(
     paths: PathLike | Iterable[PathLike],
     *,
@@ -495,8 +536,10 @@ def validate(
     """
     from p2cfg.validation.runner import validate_paths
 
-    report = validate_paths(_as_paths(paths), schema_file=os.fspath(schema) if schema else None,
-                            jobs=jobs)
+    names = argcheck.paths(paths)
+    schema_file = argcheck.optional_path(schema, "schema")
+    argcheck.positive_int(jobs, "jobs", optional=True)
+    report = validate_paths(names, schema_file=schema_file, jobs=jobs)
     problems = (
         Problem(r.path, p.line, p.column, p.dotted, p.code, p.severity, p.message)
         for r in report.results
@@ -530,8 +573,8 @@ def load_params(*files: PathLike, check: bool = True) -> Params:
 
     if not files:
         raise SettingError("load_params needs at least one file (a type file, then name files)")
-    names = [os.fspath(f) for f in files]
-    if check:
+    names = [argcheck.path(f, "each file") for f in files]
+    if argcheck.flag(check, "check"):
         problems = validate(names)
         if not problems.ok:
             first = problems.errors[0]

@@ -19,6 +19,7 @@ from __future__ import annotations
 import re
 import time
 import warnings
+from collections import deque
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
@@ -62,6 +63,11 @@ REFUSED_RETRY_SECONDS = 1.0
 #: the first pause between tries of a refused connection; it doubles up to REFUSED_RETRY_MAX_PAUSE
 REFUSED_RETRY_PAUSE = 0.01
 REFUSED_RETRY_MAX_PAUSE = 0.16
+#: a CONFIG request is re-sent after this long without its answer (then twice as long, ...)
+CONFIG_RETRY = 0.35
+#: a CONFIG request still unanswered after this long is taken as lost (its reply, or the
+#: request itself, was garbled); a 9600-baud line full of SIPs answers within ~2.5 s
+CONFIG_LOST_AFTER = 10.0
 
 
 _HOST_PORT = re.compile(r"(?:[A-Za-z0-9][A-Za-z0-9.-]*|\[[0-9A-Fa-f:.]+\]):[0-9]{1,5}")
@@ -237,6 +243,13 @@ class Link:
         self.info: RobotInfo | None = None
         self._last_send = 0.0
         self._pending: list[Event] = []
+        #: CONFIG requests written and not yet answered: (number, when), oldest first
+        self._config_asked: deque[tuple[int, float]] = deque()
+        self._config_count = 0
+        #: the count and type bytes of a good CONFIG reply (to know a garbled one)
+        self._config_header = b""
+        #: how long the last CONFIG reply took (a busy 9600-baud line: seconds)
+        self._config_lag = 0.0
         #: until when a refused or reset-before-reply TCP connection is tried again
         self._retry_until: float | None = None
         #: bytes written and read so far (for benchmarks and traces)
@@ -371,6 +384,9 @@ class Link:
         try:
             port.write(data)
             self.bytes_out += len(data)
+            if cmd.command == Command.CONFIG:
+                self._config_count += 1
+                self._config_asked.append((self._config_count, self.clock()))
         except serial.SerialTimeoutException as exc:
             raise LinkTimeout(f"writing to {self.url} timed out") from exc
         except (serial.SerialException, OSError) as exc:
@@ -441,8 +457,17 @@ class Link:
         return port.read(waiting) if waiting else b""
 
     def _events(self, data: bytes) -> list[Event]:
+        return [event for event, _ in self._numbered_events(data)]
+
+    def _numbered_events(self, data: bytes) -> list[tuple[Event, int]]:
+        """The events in ``data``; each CONFIG reply with the number of the request it answers.
+
+        The robot answers CONFIG requests in order, one reply each, so the n-th reply
+        answers the n-th request; a request older than CONFIG_LOST_AFTER when a reply
+        comes is taken as lost (skipped).  0: a reply to no known request.
+        """
         self.conn.receive_data(data)
-        out: list[Event] = []
+        out: list[tuple[Event, int]] = []
         while True:
             event = self.conn.next_event()
             if event is NEED_DATA:
@@ -457,7 +482,28 @@ class Link:
                     else self.conn.last_wire
                 )
                 self.trace(f"< {describe_event(event)}  [{_hex(wire)}]")
-            out.append(event)
+            out.append((event, self._answered() if self._answers_config(event) else 0))
+
+    def _answers_config(self, event: Event) -> bool:
+        """A CONFIG reply, or a frame the line garbled that had a CONFIG reply's header
+        (its count and type bytes): its request will not be answered again."""
+        if isinstance(event, ConfigReply):
+            self._config_header = self.conn.last_wire[2:4]
+            return True
+        return (isinstance(event, CorruptFrame) and bool(self._config_header)
+                and event.wire[2:4] == self._config_header)
+
+    def _answered(self) -> int:
+        """A CONFIG reply (or a garbled one) came: the number of the request it answers."""
+        asked = self._config_asked
+        lost = self.clock() - CONFIG_LOST_AFTER
+        while len(asked) > 1 and asked[0][1] < lost:
+            asked.popleft()
+        if not asked:
+            return 0
+        number, when = asked.popleft()
+        self._config_lag = self.clock() - when
+        return number
 
     # ------------------------------------------------------------ handshake
 
@@ -487,6 +533,7 @@ class Link:
         except Exception:  # noqa: BLE001 - opening a new one anyway
             pass
         self.conn = Connection(Role.HOST)
+        self._config_asked.clear()
         self.open()
 
     def _handshake(self) -> RobotInfo:
@@ -610,22 +657,33 @@ class Link:
                 return event
         raise LinkTimeout(f"no {what} from the robot within {timeout:g} s")
 
-    def request_config(self, timeout: float = 2.0, retry: float = 0.35) -> ConfigPacket:
-        """Ask for CONFIG (re-asking every ``retry`` s) and return the reply."""
+    def request_config(self, timeout: float = 2.0, retry: float = CONFIG_RETRY) -> ConfigPacket:
+        """Ask for CONFIG and return the robot's answer to this request.
+
+        Asked again when no answer came within ``retry`` s or twice the last reply's
+        delay, whichever is longer, then after twice as long, and so on: on a busy
+        line every extra request queues one more reply ahead of the next answer.
+        A reply to a request written before this call (a late answer to an earlier
+        call, or the extra answer to a request it re-sent) is discarded, never
+        returned: replies are matched to requests in order.  Other events are dropped.
+        """
+        first = self._config_count + 1
         end = self.clock() + timeout
+        resend = self.clock()
+        retry = max(retry, 2 * self._config_lag)
         while True:
             now = self.clock()
             if now >= end:
                 raise LinkTimeout(f"the robot did not send CONFIG within {timeout:g} s")
-            self.send(Command.CONFIG, 1)
-            try:
-                event = self.wait_for(
-                    lambda e: isinstance(e, ConfigReply), min(retry, end - now), "CONFIG"
-                )
-            except LinkTimeout:
-                continue
-            assert isinstance(event, ConfigReply)
-            return event.config
+            if now >= resend:
+                self.send(Command.CONFIG, 1)
+                resend, retry = now + retry, retry * 2
+            else:
+                self.keepalive()
+            data = self._read(min(end, resend, now + PULSE_INTERVAL / 2))
+            for event, answers in self._numbered_events(data):
+                if isinstance(event, ConfigReply) and answers >= first:
+                    return event.config
 
 
 def _close_port(port: Any) -> None:

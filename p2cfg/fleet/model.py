@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from p2cfg.errors import ParamFileError
+from p2cfg.errors import ParamFileError, SettingError
 
 KIND = "fleet"
 VERSION = 1
@@ -115,6 +115,22 @@ def _port_key(url: str) -> str:
 def _resolve(base: Path, value: str) -> Path:
     path = Path(os.path.expanduser(value))
     return path if path.is_absolute() else base / path
+
+
+#: what the fleet operations take: a Fleet, or the path of a fleet file
+FleetLike = Fleet | str | os.PathLike[str]
+
+
+def as_fleet(fleet: FleetLike) -> Fleet:
+    """A :class:`Fleet`, or the fleet file at a path, read with :func:`load_fleet`."""
+    if isinstance(fleet, Fleet):
+        return fleet
+    from p2cfg import argcheck
+
+    if not isinstance(fleet, (str, os.PathLike)):
+        raise SettingError(f"fleet must be a Fleet (load_fleet('fleet.yaml')) or a fleet file's "
+                           f"path, not {fleet!r}")
+    return load_fleet(argcheck.path(fleet, "fleet"))
 
 
 def load_fleet(path: str | os.PathLike[str]) -> Fleet:

@@ -29,7 +29,7 @@ from p2cfg.errors import (
     LinkTimeout,
     P2cfgError,
 )
-from p2cfg.fleet.model import DEFAULT_JOBS, Fleet, FleetRobot
+from p2cfg.fleet.model import DEFAULT_JOBS, Fleet, FleetLike, FleetRobot, as_fleet
 from p2cfg.fleet.run import ProgressFn, StopClock, run_all
 
 # robot states shared by every operation
@@ -312,9 +312,10 @@ def _identify(settings: Settings, judge: Any) -> Any:
     return work
 
 
-def status(fleet: Fleet, settings: Settings | None = None) -> FleetResult[RobotResult]:
+def status(fleet: FleetLike, settings: Settings | None = None) -> FleetResult[RobotResult]:
     """Identify every robot: is it there, and is it the one the fleet file names?"""
     settings = settings or Settings()
+    fleet = as_fleet(fleet)
     return _run("status", fleet, fleet.robots, RobotResult, _identify(settings, identity_state),
                 settings)
 
@@ -422,7 +423,7 @@ def _update(res: PullResult, transform: Any, *, force: bool) -> None:
         res.state = UPDATED if existed and existed[0] else WRITTEN
 
 
-def pull(fleet: Fleet, settings: Settings | None = None, *, force: bool = False,
+def pull(fleet: FleetLike, settings: Settings | None = None, *, force: bool = False,
          date: str = "", tool: str = "p2cfg fleet pull") -> FleetResult[PullResult]:
     """Back up every robot's CONFIG values to its image; never a partial or a wrong robot's."""
     from p2cfg.flash import pull_text
@@ -431,6 +432,7 @@ def pull(fleet: Fleet, settings: Settings | None = None, *, force: bool = False,
     from p2cfg.yamlio import load_yaml
 
     settings = settings or Settings()
+    fleet = as_fleet(fleet)
 
     def work(robot: FleetRobot, clock: StopClock) -> PullResult:
         res = PullResult(robot, image=str(robot.image))
@@ -464,10 +466,11 @@ def pull(fleet: Fleet, settings: Settings | None = None, *, force: bool = False,
 # ---------------------------------------------------------------- push
 
 
-def push(fleet: Fleet, settings: Settings | None = None, *, only: tuple[str, ...] = (),
+def push(fleet: FleetLike, settings: Settings | None = None, *, only: tuple[str, ...] = (),
          dry_run: bool = False, force: bool = False) -> FleetResult[PushResult]:
     """Push each robot's image as working values, verified per robot (see ``robot push``)."""
     settings = settings or Settings()
+    fleet = as_fleet(fleet)
     robots = fleet.select(only)
 
     def work(robot: FleetRobot, clock: StopClock) -> PushResult:
@@ -754,9 +757,10 @@ def _audit_state(res: AuditResult) -> str:
     return DRIFT if res.drift else OK
 
 
-def audit(fleet: Fleet, settings: Settings | None = None) -> FleetResult[AuditResult]:
+def audit(fleet: FleetLike, settings: Settings | None = None) -> FleetResult[AuditResult]:
     """Identity, CONFIG against the image key by key, parameter files, name file and image."""
     settings = settings or Settings()
+    fleet = as_fleet(fleet)
     cache = _FileCache()
 
     def work(robot: FleetRobot, clock: StopClock) -> AuditResult:
