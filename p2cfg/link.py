@@ -37,6 +37,7 @@ from p2cfg.protocol import (
     IdentityReply,
     MalformedPacket,
     OtherPacket,
+    PacketType,
     Role,
     SendCommand,
     SipReceived,
@@ -63,7 +64,7 @@ REFUSED_RETRY_SECONDS = 1.0
 #: the first pause between tries of a refused connection; it doubles up to REFUSED_RETRY_MAX_PAUSE
 REFUSED_RETRY_PAUSE = 0.01
 REFUSED_RETRY_MAX_PAUSE = 0.16
-#: a CONFIG request is re-sent after this long without its answer (then twice as long, ...)
+#: a CONFIG request is re-sent after this long without its answer (or twice the last delay)
 CONFIG_RETRY = 0.35
 #: a CONFIG request still unanswered after this long is taken as lost (its reply, or the
 #: request itself, was garbled); a 9600-baud line full of SIPs answers within ~2.5 s
@@ -485,13 +486,17 @@ class Link:
             out.append((event, self._answered() if self._answers_config(event) else 0))
 
     def _answers_config(self, event: Event) -> bool:
-        """A CONFIG reply, or a frame the line garbled that had a CONFIG reply's header
-        (its count and type bytes): its request will not be answered again."""
+        """A CONFIG reply, or a frame the line garbled that had a CONFIG reply's header:
+        its request will not be answered again.  The header is the count and type bytes
+        of the last good reply; before one came, the type byte (0x20) alone."""
         if isinstance(event, ConfigReply):
             self._config_header = self.conn.last_wire[2:4]
             return True
-        return (isinstance(event, CorruptFrame) and bool(self._config_header)
-                and event.wire[2:4] == self._config_header)
+        if not isinstance(event, CorruptFrame) or len(event.wire) < 4:
+            return False
+        if self._config_header:
+            return event.wire[2:4] == self._config_header
+        return event.wire[3] == PacketType.CONFIG
 
     def _answered(self) -> int:
         """A CONFIG reply (or a garbled one) came: the number of the request it answers."""
@@ -660,30 +665,34 @@ class Link:
     def request_config(self, timeout: float = 2.0, retry: float = CONFIG_RETRY) -> ConfigPacket:
         """Ask for CONFIG and return the robot's answer to this request.
 
-        Asked again when no answer came within ``retry`` s or twice the last reply's
-        delay, whichever is longer, then after twice as long, and so on: on a busy
-        line every extra request queues one more reply ahead of the next answer.
+        Asked again at once when the answer came garbled, and when none came within
+        ``retry`` s or twice the last reply's delay, whichever is longer (on a busy
+        line every extra request queues one more reply ahead of the next answer).
         A reply to a request written before this call (a late answer to an earlier
         call, or the extra answer to a request it re-sent) is discarded, never
         returned: replies are matched to requests in order.  Other events are dropped.
         """
         first = self._config_count + 1
         end = self.clock() + timeout
+        wait = max(retry, 2 * self._config_lag)
         resend = self.clock()
-        retry = max(retry, 2 * self._config_lag)
         while True:
             now = self.clock()
             if now >= end:
                 raise LinkTimeout(f"the robot did not send CONFIG within {timeout:g} s")
             if now >= resend:
                 self.send(Command.CONFIG, 1)
-                resend, retry = now + retry, retry * 2
+                resend = now + wait
             else:
                 self.keepalive()
             data = self._read(min(end, resend, now + PULSE_INTERVAL / 2))
             for event, answers in self._numbered_events(data):
-                if isinstance(event, ConfigReply) and answers >= first:
+                if answers < first:
+                    continue
+                if isinstance(event, ConfigReply):
                     return event.config
+                if all(number < first for number, _ in self._config_asked):
+                    resend = self.clock()  # the last answer awaited came garbled
 
 
 def _close_port(port: Any) -> None:

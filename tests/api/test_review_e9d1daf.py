@@ -57,6 +57,17 @@ def test_review_10_link_discards_replies_to_requests_sent_before_the_call() -> N
         assert link.request_config(timeout=5)["TransVelMax"] == 906
 
 
+def test_review_10_garbled_replies_are_counted_and_never_give_an_old_answer() -> None:
+    """A third of the robot's packets arrive with a bad checksum: a garbled CONFIG reply
+    still answers its request (so the next good one is not taken for it), and a request
+    whose answer came garbled is asked again."""
+    with p2cfg.connect(SLOW + "&fault=badchecksum:0.3") as robot:
+        for value in range(900, 910):
+            robot.command("SETV", value)
+            assert robot.config()["TransVelMax"] == value
+        assert robot._link.conn.corrupt_frames > 0
+
+
 # ---------------------------------------------------------------- #11 threads
 
 
