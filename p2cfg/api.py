@@ -17,6 +17,7 @@ use, inside the functions.
 from __future__ import annotations
 
 import os
+import threading
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -191,8 +192,6 @@ class Robot:
     """
 
     def __init__(self, link: Link, info: RobotInfo, *, allow_motion: bool = False) -> None:
-        import threading
-
         self._link = link
         self._info = info
         self._lock = threading.RLock()
@@ -244,15 +243,15 @@ class Robot:
         CONFIG is read in a loop), :class:`~p2cfg.errors.ConnectionLost` when the
         link is gone.
         """
-        with self._lock:
-            return dict(self._read_config().values)
+        return dict(self._read_config().values)
 
     def _read_config(self) -> Any:
         from p2cfg.errors import LinkTimeout
         from p2cfg.flash import read_config
 
         try:
-            return read_config(self._link, self._link.timeout)
+            with self._lock:
+                return read_config(self._link, self._link.timeout)
         except LinkTimeout as exc:
             if self._info.config is None:
                 raise LinkTimeout(
@@ -310,15 +309,11 @@ class Robot:
             raise SettingError("base= goes with a .rop path (robot.pull('FILE.rop', base='BASE.rop'))")
         return self._pull_image(target, force)
 
-    def _read_locked(self) -> Any:
-        with self._lock:
-            return self._read_config()
-
     def _pull_image(self, target: str | None, force: bool) -> PullResult:
         from p2cfg import __version__
         from p2cfg.flash.pull import image_pull
 
-        pulled = image_pull(self._info, self._read_locked(), target, tool=f"p2cfg {__version__} API pull")
+        pulled = image_pull(self._info, self._read_config(), target, tool=f"p2cfg {__version__} API pull")
         pulled.write(force=force)
         return PullResult(pulled.path, len(pulled.image.values), tuple(pulled.image.absent),
                           tuple(pulled.problems))
@@ -328,7 +323,7 @@ class Robot:
         from p2cfg.flash.rop import read_valid
 
         base_rop = read_valid(base) if base is not None else None
-        saved = rop_pull(self._read_locked(), target, base=base_rop, port=self.identity.port,
+        saved = rop_pull(self._read_config(), target, base=base_rop, port=self.identity.port,
                          force=force)
         return PullResult(target, len(saved.pull.sources), tuple(saved.pull.missing), (),
                           dict(saved.pull.sources), saved.vendor_step)
