@@ -59,6 +59,7 @@ _LAZY = {
     "LookupFailed": _ERRORS,
     "UnsafeName": _ERRORS,
     "SettingError": _ERRORS,
+    "ArgumentError": _ERRORS,
     "RefusedCommand": _ERRORS,
     "VerificationFailed": _ERRORS,
     "ProtocolError": _ERRORS,
@@ -109,6 +110,7 @@ __all__ = [
     "LookupFailed",
     "UnsafeName",
     "SettingError",
+    "ArgumentError",
     "RefusedCommand",
     "VerificationFailed",
     "ProtocolError",
@@ -146,6 +148,7 @@ if TYPE_CHECKING:
     from p2cfg.calibrate import MeasurementRequest, MotionStopped
     from p2cfg.commandtable import ArgumentSyntaxError
     from p2cfg.errors import (
+        ArgumentError,
         ConnectionLost,
         HandshakeError,
         Interrupted,

@@ -107,8 +107,10 @@ def _keys(data: Any, schema: Schema | None, section: str) -> list[str]:
     return names
 
 
-def resolve(data: Any, schema: Schema | None, addr: Address | str) -> YPath:
-    """The data path an address names, case-insensitively; SettingError if unknown or ambiguous."""
+def resolve(data: Any, schema: Schema | None, addr: Address | str, *, editing: bool = True) -> YPath:
+    """The data path an address names, case-insensitively; SettingError if unknown or ambiguous.
+
+    ``editing`` False (reading) words a missing list entry as missing, not as one to add."""
     if isinstance(addr, str):
         addr = parse_address(addr)
     top = data if isinstance(data, dict) else {}
@@ -122,7 +124,7 @@ def resolve(data: Any, schema: Schema | None, addr: Address | str) -> YPath:
     else:
         path = _in_some_section(data, schema, sections, addr.key)
     if addr.index is not None:
-        path = _entry_path(top, schema, path, addr)
+        path = _entry_path(top, schema, path, addr, editing)
     return path
 
 
@@ -174,15 +176,18 @@ def _in_some_section(data: Any, schema: Schema | None, sections: list[str], key:
     return candidates[0]
 
 
-def _entry_path(top: dict[Any, Any], schema: Schema | None, path: YPath, addr: Address) -> YPath:
+def _entry_path(top: dict[Any, Any], schema: Schema | None, path: YPath, addr: Address,
+                editing: bool = True) -> YPath:
     """``Key[index]`` (and ``.field``): the position of the list entry with that ``index``."""
     entries = top.get(path[0], {}).get(path[1]) if isinstance(top.get(path[0]), dict) else None
     if not isinstance(entries, list):
         raise SettingError(
             f"{dotted_path(path)} has no entries in this file, so there is no "
-            f"{addr.key}[{addr.index}] to change",
+            f"{addr.key}[{addr.index}]" + (" to change" if editing else ""),
             hint="p2cfg edits list entries that exist; add the whole entry to the file by hand "
-            "(e.g. '- {index: 3, x: 170, \"y\": 27, th: 10}'), then set its fields",
+            "(e.g. '- {index: 3, x: 170, \"y\": 27, th: 10}'), then set its fields" if editing else
+            "a name file holds only the entries it overrides; 'params show --effective TYPE NAME' "
+            "shows the merged list",
         )
     pos = next((i for i, e in enumerate(entries) if isinstance(e, dict) and e.get("index") == addr.index), None)
     if pos is None:
@@ -190,7 +195,7 @@ def _entry_path(top: dict[Any, Any], schema: Schema | None, path: YPath, addr: A
         raise SettingError(
             f"{dotted_path(path)} has no entry with index {addr.index} (indexes: {have or 'none'})",
             hint="p2cfg edits list entries that exist; add the whole entry to the file by hand, "
-            "then set its fields",
+            "then set its fields" if editing else "",
         )
     path = path + (pos,)
     if addr.field is None:
@@ -526,9 +531,11 @@ def _new_name_file(path: Path) -> str:
 
 
 def split_assignment(item: str, example: str) -> tuple[str, str]:
-    """``KEY=VALUE`` -> ``(KEY, VALUE)``; anything else raises SettingError."""
+    """``KEY=VALUE`` -> ``(KEY, VALUE)``; anything else raises ArgumentError (a usage error)."""
     if "=" not in item:
-        raise SettingError(f"{item!r}: write KEY=VALUE (e.g. {example})")
+        from p2cfg.errors import ArgumentError
+
+        raise ArgumentError(f"{item!r}: write KEY=VALUE (e.g. {example})")
     key_text, _, value_text = item.partition("=")
     return key_text, value_text
 
@@ -691,7 +698,7 @@ def _rop_values(path: str | Path, keys: list[str]) -> list[tuple[str, Any]]:
 def get_values(data: Any, schema: Schema | None, keys: list[str]) -> list[tuple[str, Any]]:
     out = []
     for key in keys:
-        ypath = resolve(data, schema, key)
+        ypath = resolve(data, schema, key, editing=False)
         out.append((display_path(data, ypath), get_path(data, ypath)))
     return out
 

@@ -167,6 +167,12 @@ class SettingError(P2cfgError, ValueError):
     """A setting cannot be applied: unknown key, bad value, out of range."""
 
 
+class ArgumentError(SettingError):
+    """The arguments are malformed or missing (a KEY without =VALUE, no FILE): a usage error."""
+
+    exit_code = EXIT_USAGE
+
+
 class RefusedCommand(P2cfgError):
     """A command was refused before anything was sent (safety, range)."""
 

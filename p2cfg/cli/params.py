@@ -81,21 +81,21 @@ def show(files: tuple[str, ...], from_robot: bool, params_dir: str | None, effec
       p2cfg --port /dev/ttyUSB0 params show --robot
       p2cfg params show rover.rop            # grouped, with units and meanings
     """
-    from p2cfg.errors import SettingError
+    from p2cfg.errors import ArgumentError
 
     if from_robot:
         if files:
-            raise SettingError("give FILE... or --robot, not both")
+            raise ArgumentError("give FILE... or --robot, not both")
         _show_robot(params_dir, output)
         return
     if not files:
-        raise SettingError("give a FILE (or several with --effective), or --robot")
+        raise ArgumentError("give a FILE (or several with --effective), or --robot")
 
     if len(files) > 1 and not effective:
-        raise SettingError("give one FILE, or several with --effective to merge them")
+        raise ArgumentError("give one FILE, or several with --effective to merge them")
     if files[0].lower().endswith(".rop"):
         if len(files) > 1:
-            raise SettingError(".rop files are not layered: give one")
+            raise ArgumentError(".rop files are not layered: give one")
         _show_rop(files[0], output)
         return
     _show_layered(files, output)
@@ -246,15 +246,19 @@ def set_(file: str, assignments: tuple[str, ...], dry_run: bool, force: bool) ->
     locked, so runs at the same time on one file all apply (each on top of
     the others' changes).  A read-only FILE is refused unless --force.  In
     a name (override) file a missing section or key is added; a missing
-    FILE is created as a robot-name file named after it.  In a vendor .rop
+    FILE is created as a robot-name file named after it (its directory must
+    exist).  A key in several sections (LaserPort) needs its section.  A
+    list field (SonarUnit[3].x) is set in an entry the file has: a name
+    file holds no SonarUnit entries until you add a whole one.  In a vendor .rop
     file only the value's bytes change (the ';' keeps its column); keys
     match in any case, and CONFIG names (TicksMM) are accepted.
 
     \b
     Examples:
       p2cfg params set my/Rover.yaml RobotRadius=260
-      p2cfg params set my/Rover.yaml 'Laser parameters.LaserX=20' SonarUnit[3].x=170
-      p2cfg params set my/Rover.yaml LaserPort=/dev/ttyUSB1 --dry-run
+      p2cfg params set my/Rover.yaml 'Laser parameters.LaserX=20' 'Laser parameters.LaserPort=/dev/ttyUSB1'
+      p2cfg params set my/Rover.yaml 'Laser 2 parameters.LaserPort=/dev/ttyUSB2' --dry-run
+      p2cfg params set params/p3dx-sh.yaml SonarUnit[3].x=170   # a list entry the file has
       p2cfg params set rover.rop Ticks/mm=150 gyroCW=935   # a vendor .rop file
     """
     from p2cfg import editing

@@ -68,6 +68,11 @@ def validate(
 
     if output is not None:
         fmt = output
+    if "-" in paths:
+        from p2cfg.errors import ArgumentError
+
+        raise ArgumentError("'-': validate checks files and directories, not standard input",
+                            hint="save the input to a file first (... > robot.yaml); a file named '-' is ./-")
     app = get_app()
     quiet = quiet or app.verbosity < 0
     problems = run_validate(paths, schema=schema_file, jobs=jobs)

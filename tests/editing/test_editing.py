@@ -130,7 +130,7 @@ def test_refused_edits_leave_the_file_untouched(tmp_path, assignment, message):
     f.write_text(HAND)
     before = os.stat(f)
     result = CliRunner().invoke(cli, ["params", "set", str(f), assignment])
-    assert result.exit_code == 1
+    assert result.exit_code == (1 if "=" in assignment else 2)  # no =VALUE: a usage error
     assert result.output.splitlines()[: message.count("\n") + 1] == \
         f"p2cfg: error: {message.format(f=f)}".splitlines()
     assert f.read_text() == HAND
