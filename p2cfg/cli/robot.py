@@ -143,10 +143,15 @@ def _show_differences(info: Any, config: Any, wanted: Any, output: str) -> None:
     from p2cfg.text import safe
 
     diffs = differences(dict(config.values), wanted.values)
+    warnings = [f"{wanted.path} is for a {d.wanted}, this robot is a {d.live}: its values may not "
+                "suit this robot (robot push refuses it without --force)"
+                for d in diffs if d.name == "SubType" and not d.absent]
+    for warning in warnings:
+        get_app().info(f"warning: {safe(warning)}")
     if output == "json":
         echo_json({"robot": info.as_dict(), "file": wanted.path, "kind": wanted.kind,
                    "differences": [d.as_dict() for d in diffs], "notes": wanted.notes,
-                   "flash_only": wanted.flash_only})
+                   "flash_only": wanted.flash_only, "warnings": warnings})
         return
     click.echo(f"robot: {_robot_line(info)}")
     _file_lines(wanted)

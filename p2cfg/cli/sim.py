@@ -32,9 +32,13 @@ def _parse_listen(value: str) -> tuple[str, int]:
                    "port 0 picks a free port).")
 @click.option("--pty", "use_pty", is_flag=True,
               help="Serve on a new pseudo-terminal instead of TCP (prints its device path).")
-@click.option("--model", default="p3dx-sh", show_default=True, metavar="SUBCLASS",
-              help="Robot subclass to simulate (p3dx-sh, p3at-sh, amigo-sh, powerbot-sh, seekur, ...).")
-@click.option("--name", default=None, metavar="NAME", help="Robot name (default p2cfg-sim).")
+@click.option("--model", default=None, metavar="SUBCLASS",
+              help="Robot subclass to simulate (p3dx-sh, p3at-sh, amigo-sh, powerbot-sh, seekur, ...). "
+                   "Default: the --flash file's SubType, else p3dx-sh; a --flash file of another "
+                   "model is refused.")
+@click.option("--name", default=None, metavar="NAME",
+              help="Robot name (default: the --flash file's Name, else p2cfg-sim); with --count N "
+                   "the robots are NAME-1 ... NAME-N.")
 @click.option("--flash", "flash", default=None, metavar="FILE",
               type=click.Path(dir_okay=False),
               help="FLASH to start from: an image (YAML of CONFIG field names and values) or a "
@@ -42,7 +46,8 @@ def _parse_listen(value: str) -> tuple[str, int]:
 @click.option("--fault", "faults", multiple=True, metavar="SPEC",
               help="Fault(s) to simulate, e.g. garbage:0.2,badchecksum:3,delay:0.45 (repeatable).")
 @click.option("--count", default=1, show_default=True, type=click.IntRange(1, 1000),
-              help="Number of robots, on consecutive TCP ports (one client at a time per port).")
+              help="Number of robots, on consecutive TCP ports (one client at a time per port; "
+                   "with port 0, a free block of consecutive ports).")
 @click.option("--seed", default=0, show_default=True, type=int, help="Seed for random faults.")
 @click.option("--trace", "trace_flag", is_flag=True,
               help="Print every packet, decoded and as hex, to stderr.")
@@ -69,7 +74,7 @@ def _parse_listen(value: str) -> tuple[str, int]:
               help="Append the true pose to FILE at every SIP cycle, one JSON line "
                    '{"t": s, "x": mm, "y": mm, "th": deg} (with --count N: FILE.1 ... FILE.N).')
 @handle_errors
-def sim(listen: str, use_pty: bool, model: str, name: str | None, flash: str | None,
+def sim(listen: str, use_pty: bool, model: str | None, name: str | None, flash: str | None,
         faults: tuple[str, ...], count: int, seed: int, trace_flag: bool, keep_working: bool,
         wheel_scale: float, wheel_diff: float, track_scale: float, gyro_scale: float,
         truth: str | None, next_free: bool, relisten_delay: float) -> None:
@@ -153,19 +158,20 @@ def _physics(wheel_scale: float, wheel_diff: float, track_scale: float, gyro_sca
         raise click.UsageError(f"physics: {exc}") from exc
 
 
-def _make_robots(model: str, count: int, *, name: str | None, flash: str | None,
+def _make_robots(model: str | None, count: int, *, name: str | None, flash: str | None,
                  faults: list[str], seed: int, trace: Callable[[str], None] | None,
                  keep_working: bool, physics: Any, truth: str | None) -> list[Any]:
-    """``count`` simulated robots; with several, numbered names, seeds, serials and truth files."""
+    """``count`` simulated robots; with several, numbered names (NAME-1 ..., NAME the --name,
+    else the --flash file's Name, else p2cfg-sim), seeds, serials and truth files."""
+    from p2cfg.sim.models import DEFAULT_NAME, load_flash_image
     from p2cfg.sim.robot import SimRobot
 
+    image = load_flash_image(flash) if flash is not None else None
+    base = name or (image and str(image.values.get("Name") or image.name or "")) or DEFAULT_NAME
     robots: list[Any] = []
     for i in range(count):
-        robot_name = name
-        if count > 1:
-            robot_name = f"{name or 'p2cfg-sim'}-{i + 1}"
         robots.append(SimRobot(
-            model, name=robot_name, flash=flash, faults=faults, seed=seed + i,
+            model, name=f"{base}-{i + 1}" if count > 1 else name, flash=image, faults=faults, seed=seed + i,
             serial=f"SIM{i + 1:04d}", trace=trace, keep_working=keep_working,
             physics=physics, truth=(f"{truth}.{i + 1}" if count > 1 else truth) if truth else None,
         ))

@@ -68,6 +68,20 @@ FAULTS: dict[str, str] = {
 DISCONNECT_PHASES = ("handshake", "config", "command", "motion")
 
 
+def _baud_rate(value: str) -> int:
+    """A ``baud:RATE`` value: one of the rates the controllers' HostBaud offers."""
+    from p2cfg.sim.models import BAUD_RATES
+
+    try:
+        rate = int(value)
+    except ValueError:
+        raise SettingError(f"fault baud: {value!r} is not a baud rate") from None
+    if rate not in BAUD_RATES:
+        raise SettingError(f"fault baud: {rate} is not a controller baud rate "
+                           f"({', '.join(map(str, BAUD_RATES))})")
+    return rate
+
+
 @dataclass
 class RateOrCount:
     """A probability per occurrence (``rate``) or the first ``count`` occurrences."""
@@ -219,12 +233,7 @@ def parse_faults(specs: str | Iterable[str] | None, into: FaultSet | None = None
                     raise SettingError(f"fault {name} takes no value")
                 setattr(faults, name, True)
             elif name == "baud":
-                try:
-                    faults.baud = int(value)
-                    if faults.baud <= 0:
-                        raise ValueError
-                except ValueError:
-                    raise SettingError(f"fault baud: {value!r} is not a baud rate") from None
+                faults.baud = _baud_rate(value)
             elif name == "disconnect":
                 phases = [p.strip().lower() for p in value.split("|") if p.strip()] or ["handshake"]
                 for phase in phases:

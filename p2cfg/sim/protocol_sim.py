@@ -4,7 +4,8 @@ URL grammar::
 
     sim://[MODEL][?OPTION=VALUE[&...]]
 
-    MODEL         robot subclass (p3dx-sh when empty), case-insensitive
+    MODEL         robot subclass, case-insensitive; when empty, the flash= image's
+                  SubType, else p3dx-sh.  A flash= image of another model is refused
     name=NAME     robot name (SYNC2 reply and CONFIG Name)
     flash=PATH    FLASH image file (YAML, or a vendor .rop file; see
                   p2cfg.sim.models.load_flash_image)
@@ -131,7 +132,7 @@ def _parse_url(url: str) -> tuple[SimRobot, bool, VirtualClock | None]:
     parts = urllib.parse.urlsplit(url)
     if parts.scheme.lower() != "sim":
         raise SerialException(f"expected a sim:// URL, not {url!r}")
-    model = urllib.parse.unquote(parts.netloc or parts.path.strip("/") or "p3dx-sh")
+    model = urllib.parse.unquote(parts.netloc or parts.path.strip("/")) or None
     if parts.netloc and parts.path.strip("/"):
         raise SerialException(f"sim:// URL {url!r}: unexpected path {parts.path!r}")
     pace = True

@@ -185,6 +185,33 @@ def garble(data: bytes, sent_baud: int, heard_baud: int) -> bytes:
     return bytes(((b * 73 + k + 11) % 0xF0) for b in data[::step])
 
 
+def _model_for(model: str | None, image: FlashImage | None) -> str:
+    """The model to simulate: the one asked for, else the image's subclass, else the default.
+
+    An image of another simulator model than the one asked for is refused: the
+    robot would report the image's SubType with the other model's geometry."""
+    own = None if image is None else str(image.values.get("SubType") or image.subclass or "")
+    if not own or own.strip().lower() not in _known_subclasses():
+        return model or DEFAULT_MODEL
+    if not model:
+        return own
+    if model_spec(model).subclass != model_spec(own).subclass:
+        from p2cfg.errors import ArgumentError
+
+        where = image.path if image is not None and image.path else "the FLASH image"
+        raise ArgumentError(
+            f"{where} is a {own} image (its SubType), but the model asked for is {model}",
+            hint=f"ask for model {own} (sim://{own}?flash=FILE, sim --model {own}), or leave the "
+            "model out to boot the image's own")
+    return model
+
+
+def _known_subclasses() -> set[str]:
+    from p2cfg.sim.models import ALIASES, MODELS
+
+    return {spec.subclass.lower() for spec in MODELS.values()} | set(ALIASES)
+
+
 def _check_truth(path: str) -> str:
     """A truth file must be a regular file (or new): never a FIFO, device, directory or link."""
     import os
@@ -193,12 +220,18 @@ def _check_truth(path: str) -> str:
     try:
         st = os.lstat(path)
     except FileNotFoundError:
-        return path
+        st = None
     except OSError as exc:
         raise SettingError(f"truth file {path}: {exc.strerror or exc}") from exc
-    if not stat.S_ISREG(st.st_mode):
+    if st is not None and not stat.S_ISREG(st.st_mode):
         raise SettingError(f"truth file {path} is not a regular file; the simulator only appends "
                            "to regular files", hint="give the path of a new or existing file")
+    try:  # find out now, not at the first SIP cycle, that it cannot be written (review #38)
+        with open(path, "a", encoding="utf-8"):
+            pass
+    except OSError as exc:
+        raise SettingError(f"truth file {path} cannot be written: {exc.strerror or exc}",
+                           hint="give a path in a directory that exists and that you may write") from exc
     return path
 
 
@@ -238,7 +271,7 @@ class SimRobot:
 
     def __init__(
         self,
-        model: str = DEFAULT_MODEL,
+        model: str | None = None,
         *,
         name: str | None = None,
         flash: str | FlashImage | None = None,
@@ -256,8 +289,8 @@ class SimRobot:
         #: keep working values across CLOSE (RESET still restores FLASH): whether real
         #: controllers do is not documented, so the simulator can do either
         self.keep_working = keep_working
-        self.spec = model_spec(model)
         image = flash if flash is None or isinstance(flash, FlashImage) else load_flash_image(flash)
+        self.spec = model_spec(_model_for(model, image))
         values = _boot_values(self.spec, image, serial=serial, overrides=overrides, name=name,
                               baud=baud)
         #: the FLASH values (read-only over the protocol)

@@ -40,6 +40,11 @@ MAX_BACKLOG = 64 * 1024
 
 
 def _termios_baud(fd: int) -> int | None:
+    """The rate the client set on the pty (``None``: none known, e.g. no termios).
+
+    A rate without a ``B`` constant (``--baud 12345``: pyserial sets it with
+    Linux's BOTHER) is read with TCGETS2; failing that it is 1, a rate no
+    robot listens at, so the bytes garble as they would on a real line."""
     try:
         import termios
 
@@ -51,7 +56,21 @@ def _termios_baud(fd: int) -> int | None:
         if name.startswith("B") and name[1:].isdigit() and getattr(termios, name) == speed:
             rate = int(name[1:])
             return rate or None
-    return None
+    return _custom_baud(fd) or 1
+
+
+def _custom_baud(fd: int) -> int | None:
+    """The output rate of a Linux termios2 (custom) speed, or ``None``."""
+    try:
+        import array
+        import fcntl
+
+        buf = array.array("I", [0] * 64)
+        fcntl.ioctl(fd, 0x802C542A, buf)  # TCGETS2
+    except (ImportError, OSError):
+        return None
+    # struct termios2: 4 flag words, c_line and c_cc[19] (5 words), c_ispeed, c_ospeed
+    return int(buf[10]) or None
 
 
 class _Endpoint:
@@ -376,7 +395,9 @@ class SimServer:
         block moves past it, so the ports stay consecutive.
         """
         if port == 0:
-            return [self.add_tcp(robot, host, 0) for robot in robots]
+            if len(robots) == 1:
+                return [self.add_tcp(robots[0], host, 0)]
+            return self._serve_block(robots, self._free_block(host, len(robots)))
         base = port
         while True:
             if base + len(robots) - 1 > 65535:
@@ -396,6 +417,31 @@ class SimServer:
                 base += len(socks) + 1
                 continue
             return [self._serve(robot, sock) for robot, sock in zip(robots, socks, strict=True)]
+
+    def _serve_block(self, robots: list[SimRobot], socks: list[socket.socket]) -> list[tuple[str, int]]:
+        return [self._serve(robot, sock) for robot, sock in zip(robots, socks, strict=True)]
+
+    @staticmethod
+    def _free_block(host: str, n: int, tries: int = 50) -> list[socket.socket]:
+        """Listening sockets on ``n`` consecutive free ports: the first one the system picks."""
+        for _ in range(tries):
+            socks = [_listen(host, 0)]
+            first = socks[0].getsockname()[1]
+            try:
+                if first + n - 1 > 65535:
+                    raise ListenError("no room above", in_use=True)
+                for i in range(1, n):
+                    socks.append(_listen(host, first + i))
+                return socks
+            except ListenError as exc:
+                if not exc.in_use:
+                    raise
+            finally:
+                if len(socks) < n:
+                    for sock in socks:
+                        sock.close()
+        raise PortOpenError(f"cannot find {n} consecutive free ports on {host}",
+                            hint="give a --listen port to start the block at")
 
     def _serve(self, robot: SimRobot, sock: socket.socket) -> tuple[str, int]:
         ep = TcpEndpoint(self, robot, sock)

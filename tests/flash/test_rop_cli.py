@@ -77,7 +77,7 @@ def test_name_renames_in_the_rop_name_line_only(tmp_path):
 
 def test_the_simulator_boots_from_a_rop(tmp_path):
     rop = copy(tmp_path, "p3at-tuned.rop")
-    port = f"sim://p3at-sh?flash={rop}&pace=0"
+    port = f"sim://p3atiw-sh?flash={rop}&pace=0"  # its SubType (another model is refused)
     assert run("name", port=port).output == "Pioneer3AT\n"
     shown = json.loads(run("robot", "show", "-o", "json", port=port).output)
     cfg = shown["config"]

@@ -118,7 +118,7 @@ def test_sim_flash_option_boots_from_a_rop(tmp_path):
 
     rop = copy(tmp_path, "p3at-tuned.rop")
     proc = subprocess.Popen([sys.executable, "-m", "p2cfg", "sim", "--listen", "127.0.0.1:0",
-                             "--model", "p3at-sh", "--flash", str(rop)],
+                             "--flash", str(rop)],  # the model: the file's SubType
                             stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
     try:
         assert proc.stdout is not None

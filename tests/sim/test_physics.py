@@ -179,8 +179,13 @@ def test_truth_file_must_be_a_regular_file(tmp_path: Path) -> None:
             SimRobot("p3dx-sh", truth=str(target))
 
 
-def test_unwritable_truth_file_is_dropped_not_fatal(tmp_path: Path) -> None:
-    robot = SimRobot("p3dx-sh", truth=str(tmp_path / "no-such-dir" / "truth.jsonl"))
+def test_truth_file_unwritable_later_is_dropped_not_fatal(tmp_path: Path) -> None:
+    """One that cannot be written at start is refused (review #38); one that goes away later
+    stops being written, and the robot runs on."""
+    (tmp_path / "dir").mkdir()
+    robot = SimRobot("p3dx-sh", truth=str(tmp_path / "dir" / "truth.jsonl"))
+    (tmp_path / "dir" / "truth.jsonl").unlink()
+    (tmp_path / "dir").rmdir()
     host = VirtualHost(robot)
     host.handshake()
     host.run(0.5)
