@@ -571,6 +571,10 @@ class Link:
         if a.sips:
             return ("the robot kept streaming SIPs after CLOSE: another client may still be "
                     "connected; stop it, or power-cycle the controller")
+        if a.echoes and a.echoes * 2 >= a.wrong_replies:
+            return ("the replies to SYNC2 were SYNC2 itself, as sent, with no name: the port is "
+                    "probably looped back (TX joined to RX, a loopback plug) or an echo server "
+                    "answers there; check the cable and the port")
         if a.wrong_replies:
             return "the robot answered with the wrong packets: is this a P2OS/AROS/ARCOS robot?"
         if self.serial_like:

@@ -92,6 +92,8 @@ class Attempts:
     wrong_replies: int = 0
     corrupt: int = 0
     garbage_bytes: int = 0
+    #: replies to SYNC2 that were SYNC2 itself: our own packet came back (a loopback or echo)
+    echoes: int = 0
     bauds_tried: list[int] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
 
@@ -106,8 +108,17 @@ class Attempts:
         if self.sips:
             seen.append(f"{self.sips} SIPs (robot still connected from an earlier client)")
         if self.wrong_replies:
-            seen.append(f"{self.wrong_replies} wrong or unexpected replies")
+            echoed = (f" ({'all' if self.echoes == self.wrong_replies else self.echoes} of them our own "
+                      "SYNC2 as sent: an echo?)") if self.echoes else ""
+            seen.append(f"{self.wrong_replies} wrong or unexpected replies{echoed}")
         return ", ".join(seen) if seen else "nothing"
+
+
+def _is_own_sync2(event: Event) -> bool:
+    """Whether a reply to SYNC2 is SYNC2 itself (type 2, no strings): our packet came back."""
+    if isinstance(event, SyncEcho):
+        return event.number == 2
+    return isinstance(event, MalformedPacket) and event.type == 2 and not event.data
 
 
 class ClientHandshake:
@@ -233,6 +244,8 @@ class ClientHandshake:
             return [self._send(Command.CLOSE, 1)]
         if isinstance(event, (SyncEcho, IdentityReply, MalformedPacket, OtherPacket, ConfigReply)):
             self.attempts.wrong_replies += 1
+            if self._expect == 2 and _is_own_sync2(event):
+                self.attempts.echoes += 1
             if isinstance(event, MalformedPacket):
                 self.attempts.notes.append(f"bad reply: {event.reason}")
             return self._restart(now)
@@ -265,6 +278,8 @@ class ClientHandshake:
             self.wait_until = min(self._config_next, self._config_deadline)
             return [self._send(Command.CONFIG, 1)]
         if now >= self.deadline:
+            if self.phase is Phase.SYNC and not self._corrupt_this_try:
+                self.attempts.silent += 1  # the last try went unanswered too
             where = f"during SYNC{self._expect}" if self.phase is Phase.SYNC else "while closing"
             return self._fail(f"timed out {where}")
         if self.phase is Phase.DRAIN:
