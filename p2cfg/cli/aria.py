@@ -30,7 +30,11 @@ def _run(convert, files: tuple[str, ...], to: str, output: str, suffix: str, **k
     from p2cfg.params.aria import convert_all, expand_sources
 
     sources, is_batch = expand_sources(files, suffix)
-    batch = convert_all(convert, sources, to, **kwargs)
+    batch = convert_all(convert, sources, to, create=True, **kwargs)
+    if batch.created and output != "json":
+        from p2cfg.text import safe
+
+        click.echo(f"created directory {safe(to)}")
     if output == "json":
         _render_json(batch)
     else:
@@ -61,7 +65,7 @@ def _render_json(batch) -> None:
                 item.code, safe(str(item)), item.exit_code, safe(item.hint))["error"]})
     failed = batch.failed
     last = failed[-1][1] if failed else None
-    echo_json({"files": files, "failed": len(failed), "summary": batch.summary(),
+    echo_json({"files": files, "failed": len(failed), "summary": batch.summary(), "created": batch.created,
                **outcome(not failed, last.code if last else "",
                          f"{len(failed)} of {len(batch.items)} files failed",
                          last.exit_code if last else 1)})
@@ -91,7 +95,8 @@ def _render_text(batch, *, detail: bool, summary: bool) -> None:
 
 @aria.command("import")
 @click.argument("files", nargs=-1, required=True, metavar="FILE.p|DIR...")
-@click.option("--to", "to", required=True, metavar="DIR", help="Directory to write FILE.yaml into.")
+@click.option("--to", "to", required=True, metavar="DIR",
+              help="Directory to write FILE.yaml into (created if missing; the output says so).")
 @click.option(
     "--kind",
     type=click.Choice(["auto", "robot-type", "robot-name"]),
@@ -112,7 +117,8 @@ def import_cmd(files: tuple[str, ...], to: str, kind: str, force: bool, output: 
     release's file) take ARIA's built-in defaults; any other file is a robot
     name's file.  Lines ARIA would ignore are reported as warnings on
     stderr; lines ARIA would reject stop that file with an error naming the
-    line.  Several files (or a directory) print one summary; p2cfg -v shows
+    line; a file with no parameter lines at all (empty, or only comments)
+    is refused.  Several files (or a directory) print one summary; p2cfg -v shows
     every file and warning.  Files are written atomically; an existing file
     with other content is left alone unless --force is given, and an
     identical one is reported "unchanged".
@@ -133,7 +139,8 @@ def import_cmd(files: tuple[str, ...], to: str, kind: str, force: bool, output: 
 
 @aria.command("export")
 @click.argument("files", nargs=-1, required=True, metavar="FILE.yaml|DIR...")
-@click.option("--to", "to", required=True, metavar="DIR", help="Directory to write FILE.p into.")
+@click.option("--to", "to", required=True, metavar="DIR",
+              help="Directory to write FILE.p into (created if missing; the output says so).")
 @click.option("--force", is_flag=True, help="Replace an existing .p file that differs, even a read-only one.")
 @output_option
 @handle_errors

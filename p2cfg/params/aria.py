@@ -109,6 +109,8 @@ class ImportResult:
     lost_comment_lines: int = 0
     #: ``Section/Key`` of each key a robot-type file lacked (taken from ARIA's defaults)
     defaulted: list[str] = field(default_factory=list)
+    #: lines that are neither blank nor a comment (0: the file holds nothing for ARIA)
+    code_lines: int = 0
 
 
 # -- value parsing (ARIA's rules) ------------------------------------------------------
@@ -459,6 +461,7 @@ class _Reader:
         if not code.strip(_WS):
             self.prev_kind = "comment" if commented else "blank"
             return
+        self.result.code_lines += 1
         if not code.isascii():
             raise ParamFileError(
                 "non-ASCII text outside a comment (ARIA parameter files are ASCII)",
@@ -1066,10 +1069,24 @@ def _write_target(target: Path, data: bytes, *, force: bool) -> str:
     return status[0]
 
 
+def _target_dir(to_dir: str | os.PathLike[str], create: bool) -> bool:
+    """Check (or with ``create`` make) the directory a batch writes into; whether it was made."""
+    d = Path(to_dir)
+    if d.is_dir():
+        return False
+    if not create or d.exists() or d.is_symlink():
+        _check_dir(d)
+    try:
+        d.mkdir(parents=True)
+    except OSError as exc:
+        raise ParamFileError(f"cannot create the directory: {exc.strerror or exc}", path=str(d)) from exc
+    return True
+
+
 def _check_dir(to_dir: str | os.PathLike[str]) -> Path:
     d = Path(to_dir)
     if not d.is_dir():
-        raise ParamFileError("no such directory", path=str(d))
+        raise ParamFileError("not a directory" if d.exists() else "no such directory", path=str(d))
     return d
 
 
@@ -1088,6 +1105,10 @@ def import_file(
     src = Path(source)
     stem = name_to_stem(src.stem) if src.suffix == ".p" else name_to_stem(src.name)
     result = read_p(src, kind=kind, name=src.stem)
+    if not result.code_lines:
+        raise ParamFileError("holds no parameters (it is empty, or only comments); nothing imported",
+                             path=str(src), hint="ARIA reads nothing from it: check it is the file you "
+                             "meant (a copy cut short?)")
     text = dump_yaml(result.data)
     target = d / f"{stem}.yaml"
     status = _write_target(target, text.encode("utf-8"), force=force)
@@ -1143,6 +1164,8 @@ class Batch:
 
     verb: str  # "imported" | "exported"
     to_dir: str
+    #: whether ``to_dir`` was created for this batch
+    created: bool = False
     #: per source file, in order: the conversion or the error
     items: list[tuple[str, Converted | P2cfgError]] = field(default_factory=list)
 
@@ -1211,14 +1234,18 @@ def expand_sources(paths: list[str] | tuple[str, ...], suffix: str) -> tuple[lis
 
 
 def convert_all(
-    convert: Any, sources: list[str], to_dir: str | os.PathLike[str], **kwargs: Any
+    convert: Any, sources: list[str], to_dir: str | os.PathLike[str], *, create: bool = False,
+    **kwargs: Any
 ) -> Batch:
     """Run ``convert`` (:func:`import_file` or :func:`export_file`) on each file.
 
-    A file that fails does not stop the others; its error is kept in the result.
+    A file that fails does not stop the others; its error is kept in the result.  A
+    ``to_dir`` that is missing is an error (once, before any file), unless ``create``:
+    then it is made (``Batch.created``).
     """
     verb = "exported" if convert is export_file else "imported"
     batch = Batch(verb, str(to_dir))
+    batch.created = _target_dir(to_dir, create)
     for src in sources:
         try:
             batch.items.append((src, convert(src, to_dir, **kwargs)))

@@ -210,6 +210,7 @@ def test_aria_import_json(tmp_path, aria_data):
             "failed": 0,
             "warnings": {},
         },
+        "created": False,
     }
 
 
