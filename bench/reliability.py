@@ -148,9 +148,9 @@ def hostile_tables() -> str:
               "| `lookup --name ''` | exit 0, warning `empty name`, no name file read |",
               "| `Rover.yaml` and `Rover.p` both in the params directory | exit 0, `Rover.yaml` used (documented: YAML, else .p) |",
               "| the name file is not a mapping / is binary | exit 1 |",
-              "| `aria import` onto a target that is a symlink | exit 1 `symbolic link`, the link's target untouched |",
+              "| `aria import` onto a target that is a symlink | exit 2 `symbolic link`, the link's target untouched |",
               "| `aria import` of a file whose stem has ESC | exit 1 `control character`, nothing written |",
-              "| `params set` on a file that is a symlink | exit 1 `symbolic link`, the link and its target untouched |"]
+              "| `params set` on a file that is a symlink | exit 2 `symbolic link`, the link and its target untouched |"]
     return "\n".join(lines)
 
 

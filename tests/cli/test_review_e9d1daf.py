@@ -102,3 +102,17 @@ def test_review_old27_params_get_missing_index_gives_no_editing_hint(scratch: Pa
     r = run("params", "get", "my/Rover.yaml", "SonarUnit[3].x")
     assert "edit" not in r.stderr and "to change" not in r.stderr
     assert r.stderr.startswith("p2cfg: error: Sonar parameters.SonarUnit has no entries in this file")
+
+
+def test_review_44_flash_images_doc_says_name_refuses_without_a_params_dir(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """#44: docs/flash-images.md said `name` uses the shipped params directory; it refuses."""
+    monkeypatch.delenv("P2CFG_PARAMS", raising=False)
+    rop = tmp_path / "x.rop"
+    shutil.copy(ROOT / "tests/data/rop/p3at-tuned.rop", rop)
+    r = run("name", "New1", "--image", str(rop))
+    assert r.exit_code == 1 and "the shipped one belongs to p2cfg and is not written to" in r.stderr
+    doc = " ".join((ROOT / "docs/flash-images.md").read_text().split())
+    assert "else the shipped params directory" not in doc
+    assert ("DIR is `--params-dir`, else `$P2CFG_PARAMS`; with neither, `name` refuses (exit 1): the "
+            "shipped params directory belongs to p2cfg and is never written to.") in doc

@@ -38,7 +38,9 @@ def test_doc_lists_no_bug_that_the_tests_show_fixed() -> None:
         assert "**BUG**" not in have
     # tests/reliability/test_hostile_files.py::test_params_set_through_symlink asserts the refusal
     assert "the link is replaced by a regular file" not in have
-    assert "| `params set` on a file that is a symlink | exit 1 `symbolic link`" in have
+    # exit 2 as in the permissions table (review #44: one table said 1, the other 2)
+    assert "| `params set` on a file that is a symlink | exit 2 `symbolic link`" in have
+    assert "| `aria import` onto a target that is a symlink | exit 2 `symbolic link`" in have
 
 
 def test_concurrency_section_is_measured() -> None:
