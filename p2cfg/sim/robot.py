@@ -229,6 +229,8 @@ def _check_truth(path: str) -> str:
     try:  # find out now, not at the first SIP cycle, that it cannot be written (review #38)
         with open(path, "a", encoding="utf-8"):
             pass
+        if st is None:  # a new file appears with the first pose, as before
+            os.unlink(path)
     except OSError as exc:
         raise SettingError(f"truth file {path} cannot be written: {exc.strerror or exc}",
                            hint="give a path in a directory that exists and that you may write") from exc

@@ -184,7 +184,7 @@ def test_truth_file_unwritable_later_is_dropped_not_fatal(tmp_path: Path) -> Non
     stops being written, and the robot runs on."""
     (tmp_path / "dir").mkdir()
     robot = SimRobot("p3dx-sh", truth=str(tmp_path / "dir" / "truth.jsonl"))
-    (tmp_path / "dir" / "truth.jsonl").unlink()
+    (tmp_path / "dir" / "truth.jsonl").unlink(missing_ok=True)
     (tmp_path / "dir").rmdir()
     host = VirtualHost(robot)
     host.handshake()

@@ -95,6 +95,9 @@ def test_review_38_truth_file_that_cannot_be_written_is_an_error_at_start(tmp_pa
                         "  hint: give a path in a directory that exists and that you may write\n")
     r = run("--port", f"sim://p3dx-sh?truth={where}", "identify")
     assert r.exit_code == 2 and f"truth file {where} cannot be written" in r.stderr
+    fresh = tmp_path / "t.jsonl"
+    SimRobot(truth=str(fresh))
+    assert not fresh.exists()  # checked, not created: trackers wait for the first pose
 
 
 def test_review_51_count_names_robots_after_the_flash_file() -> None:
