@@ -30,7 +30,7 @@ def _run(convert, files: tuple[str, ...], to: str, output: str, suffix: str, **k
     from p2cfg.params.aria import convert_all, expand_sources
 
     sources, is_batch = expand_sources(files, suffix)
-    batch = convert_all(convert, sources, to, create=True, **kwargs)
+    batch = convert_all(convert, sources, to, **kwargs)
     if batch.created and output != "json":
         from p2cfg.text import safe
 

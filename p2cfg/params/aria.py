@@ -1069,24 +1069,17 @@ def _write_target(target: Path, data: bytes, *, force: bool) -> str:
     return status[0]
 
 
-def _target_dir(to_dir: str | os.PathLike[str], create: bool) -> bool:
-    """Check (or with ``create`` make) the directory a batch writes into; whether it was made."""
+def _check_dir(to_dir: str | os.PathLike[str]) -> Path:
+    """The --to directory, made (with its parents) when it does not exist yet."""
     d = Path(to_dir)
     if d.is_dir():
-        return False
-    if not create or d.exists() or d.is_symlink():
-        _check_dir(d)
+        return d
+    if d.exists() or d.is_symlink():
+        raise ParamFileError("not a directory", path=str(d))
     try:
-        d.mkdir(parents=True)
+        d.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise ParamFileError(f"cannot create the directory: {exc.strerror or exc}", path=str(d)) from exc
-    return True
-
-
-def _check_dir(to_dir: str | os.PathLike[str]) -> Path:
-    d = Path(to_dir)
-    if not d.is_dir():
-        raise ParamFileError("not a directory" if d.exists() else "no such directory", path=str(d))
+        raise ParamFileError(f"cannot make the directory: {exc.strerror or exc}", path=str(d)) from exc
     return d
 
 
@@ -1233,19 +1226,26 @@ def expand_sources(paths: list[str] | tuple[str, ...], suffix: str) -> tuple[lis
     return out, batch
 
 
+def _target_dir(to_dir: str | os.PathLike[str]) -> bool:
+    """Make the directory a batch writes into, if it is missing (one error, before any
+    file, if it cannot be); whether it was made."""
+    if Path(to_dir).is_dir():
+        return False
+    _check_dir(to_dir)
+    return True
+
+
 def convert_all(
-    convert: Any, sources: list[str], to_dir: str | os.PathLike[str], *, create: bool = False,
-    **kwargs: Any
+    convert: Any, sources: list[str], to_dir: str | os.PathLike[str], **kwargs: Any
 ) -> Batch:
     """Run ``convert`` (:func:`import_file` or :func:`export_file`) on each file.
 
     A file that fails does not stop the others; its error is kept in the result.  A
-    ``to_dir`` that is missing is an error (once, before any file), unless ``create``:
-    then it is made (``Batch.created``).
+    missing ``to_dir`` is made first (``Batch.created``); one that cannot be is one error.
     """
     verb = "exported" if convert is export_file else "imported"
     batch = Batch(verb, str(to_dir))
-    batch.created = _target_dir(to_dir, create)
+    batch.created = _target_dir(to_dir)
     for src in sources:
         try:
             batch.items.append((src, convert(src, to_dir, **kwargs)))
