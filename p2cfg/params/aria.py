@@ -109,6 +109,8 @@ class ImportResult:
     lost_comment_lines: int = 0
     #: ``Section/Key`` of each key a robot-type file lacked (taken from ARIA's defaults)
     defaulted: list[str] = field(default_factory=list)
+    #: lines that are neither blank nor a comment (0: the file holds nothing for ARIA)
+    code_lines: int = 0
 
 
 # -- value parsing (ARIA's rules) ------------------------------------------------------
@@ -459,6 +461,7 @@ class _Reader:
         if not code.strip(_WS):
             self.prev_kind = "comment" if commented else "blank"
             return
+        self.result.code_lines += 1
         if not code.isascii():
             raise ParamFileError(
                 "non-ASCII text outside a comment (ARIA parameter files are ASCII)",
@@ -1095,6 +1098,10 @@ def import_file(
     src = Path(source)
     stem = name_to_stem(src.stem) if src.suffix == ".p" else name_to_stem(src.name)
     result = read_p(src, kind=kind, name=src.stem)
+    if not result.code_lines:
+        raise ParamFileError("holds no parameters (it is empty, or only comments); nothing imported",
+                             path=str(src), hint="ARIA reads nothing from it: check it is the file you "
+                             "meant (a copy cut short?)")
     text = dump_yaml(result.data)
     target = d / f"{stem}.yaml"
     status = _write_target(target, text.encode("utf-8"), force=force)
@@ -1150,6 +1157,8 @@ class Batch:
 
     verb: str  # "imported" | "exported"
     to_dir: str
+    #: whether ``to_dir`` was created for this batch
+    created: bool = False
     #: per source file, in order: the conversion or the error
     items: list[tuple[str, Converted | P2cfgError]] = field(default_factory=list)
 
@@ -1217,15 +1226,26 @@ def expand_sources(paths: list[str] | tuple[str, ...], suffix: str) -> tuple[lis
     return out, batch
 
 
+def _target_dir(to_dir: str | os.PathLike[str]) -> bool:
+    """Make the directory a batch writes into, if it is missing (one error, before any
+    file, if it cannot be); whether it was made."""
+    if Path(to_dir).is_dir():
+        return False
+    _check_dir(to_dir)
+    return True
+
+
 def convert_all(
     convert: Any, sources: list[str], to_dir: str | os.PathLike[str], **kwargs: Any
 ) -> Batch:
     """Run ``convert`` (:func:`import_file` or :func:`export_file`) on each file.
 
-    A file that fails does not stop the others; its error is kept in the result.
+    A file that fails does not stop the others; its error is kept in the result.  A
+    missing ``to_dir`` is made first (``Batch.created``); one that cannot be is one error.
     """
     verb = "exported" if convert is export_file else "imported"
     batch = Batch(verb, str(to_dir))
+    batch.created = _target_dir(to_dir)
     for src in sources:
         try:
             batch.items.append((src, convert(src, to_dir, **kwargs)))

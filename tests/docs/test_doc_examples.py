@@ -29,9 +29,6 @@ from tests.docs.runner import (
 #: Examples known to fail, with the cause: the ONE place they are listed.  Remove an entry
 #: when its fix is merged (the test then passes; xfail is not strict, so nothing breaks before).
 KNOWN_FAILURES: dict[str, str] = {
-    "p2cfg params set --help:14": "issue 22: SonarUnit[3].x=170 on a name file without SonarUnit "
-                                  "entries (fixed on branch residue)",
-    "p2cfg params set --help:15": "issue 22: LaserPort is in two sections (fixed on branch residue)",
 }
 
 EXAMPLES = all_examples()
