@@ -523,8 +523,9 @@ def load_params(*files: PathLike, check: bool = True) -> Params:
     Later files replace the keys they hold; list records (SonarUnit, IRUnit)
     merge by ``index``.  The files are first judged as :func:`validate` judges
     them: an invalid one raises :class:`~p2cfg.errors.InvalidParams` (with the
-    ``problems``), unless ``check=False``.  A file that cannot be read at all
-    raises :class:`~p2cfg.errors.ParamFileError`.
+    ``problems``), unless ``check=False``.  A file that cannot be read at all, or
+    that is not a parameter file (a ``.rop``, a FLASH image, a fleet file), raises
+    :class:`~p2cfg.errors.ParamFileError`.
     """
     from p2cfg import editing
 
@@ -542,7 +543,7 @@ def load_params(*files: PathLike, check: bool = True) -> Params:
                 hint="run p2cfg validate on the files for the full report, or pass check=False",
             )
     # the layering ``params show --effective`` does; each file is read just before it is merged
-    data, notes = editing.layer(editing.read_checked(Path(n)).data for n in names)
+    data, notes = editing.layer(editing.read_param_set(Path(n)).data for n in names)
     return Params(data, files=names, notes=notes)
 
 

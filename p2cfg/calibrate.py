@@ -705,7 +705,9 @@ def write_image_values(path: str, values: dict[str, int]) -> list[str]:
     from p2cfg.editing import set_values
 
     result = set_values(path, [f"{k}={v}" for k, v in values.items()])
-    return [f"{path}: {where} {old} -> {new}" for where, old, new in result.changes if old != new]
+    from p2cfg.text import unset_or
+
+    return [f"{path}: {where} {unset_or(old)} -> {new}" for where, old, new in result.changes if old != new]
 
 
 def image_values(path: str) -> dict[str, int]:

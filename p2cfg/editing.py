@@ -664,6 +664,34 @@ def read_checked(path: str | Path) -> YamlDoc:
     return doc
 
 
+#: the kinds that hold ARIA parameters, which are layered, drawn and loaded
+PARAM_KINDS = ("robot-type", "robot-name")
+
+
+def read_param_set(path: str | Path) -> YamlDoc:
+    """A parameter file (kind robot-type or robot-name) that parses into a mapping.
+
+    A ``.rop`` file, a FLASH image, a fleet file or a file without ``kind`` raises
+    :class:`ParamFileError`: their keys are not ARIA parameters, so layering, drawing
+    or loading them would invent a robot from the defaults.
+    """
+    from p2cfg.flash.rop import is_rop
+
+    if is_rop(path):
+        raise ParamFileError("is a .rop file (the vendor tool's FLASH parameters), not a parameter "
+                             "file (kind robot-type or robot-name)", path=str(path),
+                             hint="p2cfg params show FILE.rop or robot show FILE.rop shows it")
+    doc = read_checked(path)
+    kind = doc.data.get("kind")
+    if kind not in PARAM_KINDS:
+        from p2cfg.text import safe
+
+        what = f"a {safe(str(kind))} file" if isinstance(kind, str) else "a file without a kind: key"
+        raise ParamFileError(f"is {what}, not a parameter file (kind robot-type or robot-name)",
+                             path=str(path), hint="give the robot's type file, then its name file")
+    return doc
+
+
 def read_values(path: str | Path, keys: list[str]) -> list[tuple[str, Any]]:
     """``(key as shown, value)`` for ``keys`` of a parameter file, FLASH image or ``.rop`` file."""
     from p2cfg.flash.rop import is_rop

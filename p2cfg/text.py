@@ -29,3 +29,8 @@ def decode_robot_string(raw: bytes) -> str:
     as ``\\xNN`` escapes rather than guessed at.
     """
     return raw.decode("ascii", errors="backslashreplace")
+
+
+def unset_or(value: object) -> str:
+    """A value in a ``OLD -> NEW`` line: ``(unset)`` for a key the file did not have."""
+    return "(unset)" if value is None else str(value)

@@ -72,8 +72,10 @@ def _print_image_name(image: str, output: str) -> None:
     data = {"name": img.name, "source": "image", "image": image}
     if output == "json":
         echo_json(data)
+    elif img.name is None:
+        get_app().info(f"{safe(image)}: no Name (unset)")
     else:
-        click.echo(safe(img.name or ""))
+        click.echo(safe(img.name))
 
 
 def _print_robot_name(output: str) -> None:
@@ -133,7 +135,8 @@ def _rename_lines(result: Any) -> None:
     """What the rename changed: the image's Name, the override file, and warnings."""
     from p2cfg.text import safe
 
-    click.echo(f"image {safe(result.image)}: Name {safe(str(result.old))!r} -> {safe(result.new)!r}")
+    old = "(unset)" if result.old is None else repr(safe(result.old))
+    click.echo(f"image {safe(result.image)}: Name {old} -> {safe(result.new)!r}")
     if result.params_action == "renamed":
         click.echo(f"params: renamed {safe(str(result.params_old))} -> {safe(result.params_new)}")
     elif result.params_action == "created":

@@ -106,7 +106,7 @@ def _show_layered(files: tuple[str, ...], output: str) -> None:
     from p2cfg import editing
     from p2cfg.text import safe
 
-    docs = [_read(f).data for f in files]
+    docs = [_read(f, params_only=len(files) > 1).data for f in files]
     data, notes = editing.layer(docs)
     app = get_app()
     for warning in editing.layering_warnings([(f, d.get("kind")) for f, d in zip(files, docs, strict=True)]):
@@ -131,7 +131,7 @@ def _read_rop(path: str) -> dict[str, Any]:
         app.info(f"warning: {safe(path)}:{problem.line}:{problem.column}: {where}{safe(problem.message)}")
     if rop.errors:
         app.info("warning: the file does not validate; run p2cfg validate for the full report")
-    return rop.values
+    return rop.as_written
 
 
 def _show_rop(path: str, output: str) -> None:
@@ -156,17 +156,25 @@ def _data(path: str) -> Any:
     return _read_rop(path) if path.lower().endswith(".rop") else _read(path).data
 
 
-def _read(path: str) -> Any:
-    """Read a file for show/get/diff, warning (stderr) about problems it has.
+def _read(path: str, *, params_only: bool = False, schema: bool = False) -> Any:
+    """Read a file for show/get/diff/plot, warning (stderr) about problems it has.
 
     Reading goes on as long as the file is a mapping, so a broken file can be
-    inspected; the warnings say what ``p2cfg validate`` would reject.
+    inspected; the warnings say what ``p2cfg validate`` would reject (``schema``:
+    its schema problems too, not only the YAML ones).  ``params_only`` refuses
+    files that are not parameter files (layering and drawing need ARIA's keys).
     """
     from p2cfg import editing
     from p2cfg.text import safe
 
-    doc = editing.read_checked(path)
-    problems = [p for p in doc.problems if p.severity == "error"]
+    doc = editing.read_param_set(path) if params_only else editing.read_checked(path)
+    if schema:
+        from p2cfg.validation.runner import check_doc
+
+        found = check_doc(doc)
+    else:
+        found = doc.problems
+    problems = [p for p in found if p.severity == "error"]
     app = get_app()
     for problem in problems[:5]:
         where = f"{problem.dotted}: " if problem.path else ""
@@ -296,6 +304,7 @@ def diff(a: str, b: str, exit_code: bool, output: str) -> None:
 
     da = _data(a)
     db = _data(b)
+    _note_kinds(a, da, b, db)
     changes = editing.semantic_diff(da, db)
     if output == "json":
         echo_json(_jsonable([{"op": {"-": "removed", "+": "added", "~": "changed"}[op], "key": k, "a": x, "b": y}
@@ -310,6 +319,29 @@ def diff(a: str, b: str, exit_code: bool, output: str) -> None:
                 click.echo(f"~ {safe(k)}: {safe(_value_text(x))} -> {safe(_value_text(y))}")
     if exit_code and changes:
         sys.exit(1)
+
+
+def _note_kinds(a: str, da: Any, b: str, db: Any) -> None:
+    """A note (stderr) when A and B are different kinds of file: their keys differ, so the
+    diff is all removals and additions."""
+    from p2cfg.text import safe
+
+    def kind(path: str, data: Any) -> str:
+        if path.lower().endswith(".rop"):
+            return ".rop"
+        found = data.get("kind") if isinstance(data, dict) else None
+        return safe(found) if isinstance(found, str) else "(no kind)"
+
+    ka, kb = kind(a, da), kind(b, db)
+    if ka == kb:
+        return
+    hint = ""
+    if {ka, kb} == {".rop", "flash-image"}:
+        rop, image = (a, b) if ka == ".rop" else (b, a)
+        hint = (f"; to compare the values, convert one first (p2cfg robot convert {safe(rop)} "
+                "OUT.flash.yaml) and compare the two images")
+    get_app().info(f"note: {safe(a)} is a {ka} file and {safe(b)} a {kb} file: their keys differ, "
+                   f"so keys show as removed or added{hint}")
 
 
 @params.command("plot")
@@ -349,7 +381,10 @@ def plot(files: tuple[str, ...], compare: tuple[str, ...], svg_path: str | None,
     from p2cfg.params.plot import plot as draw
     from p2cfg.text import safe
 
-    result = draw([_read(f) for f in files], [_read(f) for f in compare], svg_path=svg_path, force=force,
+    def read(f: str) -> Any:
+        return _read(f, params_only=True, schema=True)
+
+    result = draw([read(f) for f in files], [read(f) for f in compare], svg_path=svg_path, force=force,
                   with_checks=check)
     app = get_app()
     for note in result.notes:

@@ -289,10 +289,7 @@ def _pull_image(app: AppContext, file: str | None, force: bool, output: str) -> 
         click.echo(f"wrote {safe(target)}: {len(image.values)} CONFIG fields from {_robot_line(info)}")
         if image.absent:
             click.echo(f"absent ({len(image.absent)}, not sent by this firmware): " + ", ".join(image.absent))
-    for problem in problems:
-        click.echo(f"p2cfg: warning: the robot's values do not validate: {safe(problem)}", err=True)
-    if problems:
-        sys.exit(1)
+    _exit_if(problems)
 
 
 def _pull_rop(app: AppContext, file: str, base: str | None, force: bool, output: str) -> None:
@@ -309,11 +306,16 @@ def _pull_rop(app: AppContext, file: str, base: str | None, force: bool, output:
     saved = rop_pull(config, file, base=base_rop, port=info.port, force=force)
     pull, step = saved.pull, saved.vendor_step
     values = parse(pull.text).values
+    problems = _robot_problems(info, config)
     if output == "json":
-        echo_json({**outcome(True), "file": file, "robot": info.as_dict(), "base": base,
+        echo_json({**outcome(not problems, "invalid",
+                             f"the robot's values do not validate ({len(problems)} problems); "
+                             "the file is written anyway"),
+                   "file": file, "robot": info.as_dict(), "base": base,
                    "keys": len(pull.sources),
                    "partial": pull.partial, "sources": pull.sources, "values": values,
-                   "missing": pull.missing, "vendor_step": step})
+                   "missing": pull.missing, "vendor_step": step, "problems": problems})
+        _exit_if(problems)
         return
     counts = {src: sum(1 for s in pull.sources.values() if s == src) for src in ("robot", "base")}
     text = f"wrote {safe(file)}: {counts['robot']} keys from {_robot_line(info)}"
@@ -331,6 +333,24 @@ def _pull_rop(app: AppContext, file: str, base: str | None, force: bool, output:
             click.echo(textwrap.fill(f"{', '.join(keys)}: {safe(why)}", width=100,
                                      initial_indent="  ", subsequent_indent="    "))
     click.echo(step)
+    _exit_if(problems)
+
+
+def _robot_problems(info: Any, config: Any) -> list[str]:
+    """What does not validate in the robot's values, whichever file a pull writes (the same
+    check as for a FLASH image, so the exit code does not depend on the format)."""
+    from p2cfg.flash.pull import image_pull
+
+    return image_pull(info, config, "-", tool="p2cfg").problems
+
+
+def _exit_if(problems: list[str]) -> None:
+    from p2cfg.text import safe
+
+    for problem in problems:
+        click.echo(f"p2cfg: warning: the robot's values do not validate: {safe(problem)}", err=True)
+    if problems:
+        sys.exit(1)
 
 
 @robot.command()

@@ -142,13 +142,14 @@ def grouped_names(values: Mapping[str, Any]) -> list[tuple[str, str, list[str]]]
 
 def image_problems(data: Any) -> list[str]:
     """Schema problems of a FLASH image document (empty when it is valid)."""
-    import jsonschema
+    from p2cfg.validation.messages import plain_message
+    from p2cfg.validation.schema import validator_class
 
-    validator = jsonschema.Draft202012Validator(image_schema())
+    validator = validator_class()(image_schema())
     out = []
     for err in sorted(validator.iter_errors(data), key=lambda e: [str(p) for p in e.absolute_path]):
         where = ".".join(str(p) for p in err.absolute_path) or "(top level)"
-        out.append(f"{where}: {err.message}")
+        out.append(f"{where}: {plain_message(err)}")
     return out
 
 

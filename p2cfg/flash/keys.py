@@ -38,6 +38,8 @@ class RopKey:
     comment: str
     max_length: int | None = None
     pattern: str | None = None
+    #: what ``pattern`` allows, in words (the schema's ``x-pattern-message``)
+    pattern_message: str | None = None
     command: int | None = None
     command_name: str | None = None
     command_arg: tuple[tuple[int, int], ...] = ()
@@ -61,10 +63,9 @@ class RopKey:
                 return None, f"{value} is outside range [{self.minimum}, {self.maximum}]"
             return value, None
         if self.max_length is not None and len(text) > self.max_length:
-            return None, f"{text!r} is {len(text)} characters long; at most {self.max_length}"
+            return None, f"{_shown(text)} is {len(text)} characters long; at most {self.max_length}"
         if self.pattern is not None and not re.search(self.pattern, text):
-            what = "a digit string (e.g. 12345678)" if self.kind == DIGITS else "printable ASCII"
-            return None, f"{text!r} is not {what}"
+            return None, f"{_shown(text)} is not allowed: {self.pattern_message or 'see the schema'}"
         return text, None
 
     def check(self, value: Any) -> str | None:
@@ -85,6 +86,11 @@ class RopKey:
         return table[value]
 
 
+def _shown(text: str) -> str:
+    """A value for a message: its repr, cut to 40 characters."""
+    return repr(text) if len(text) <= 40 else repr(text[:37]) + "..."
+
+
 def _key(name: str, d: dict[str, Any]) -> RopKey:
     return RopKey(
         key=name,
@@ -98,6 +104,7 @@ def _key(name: str, d: dict[str, Any]) -> RopKey:
         comment=d["x-rop-comment"],
         max_length=d.get("maxLength"),
         pattern=d.get("pattern"),
+        pattern_message=d.get("x-pattern-message"),
         command=d.get("x-command"),
         command_name=d.get("x-command-name"),
         command_arg=tuple((int(k), int(v)) for k, v in (d.get("x-command-arg") or {}).items()),

@@ -162,8 +162,9 @@ def rename(image_path: str | os.PathLike[str], new: str, params_dir: str | os.Pa
         if is_rop(image_path):  # a vendor .rop file: its Name line only
             rop = parse_valid(current, str(image_path))
             named = Image(values={"Name": rop.name} if rop.name else {}, path=str(image_path))
+            text = apply(rop, {"Name": new})  # refuses a name the file cannot hold, before any write
             results.append(_rename_override(named, new, pdir, str(image_path), force=force))
-            return apply(rop, {"Name": new})
+            return text
         image = image_from_data(_parse_image_text(current, str(image_path)), str(image_path))
         results.append(_rename_override(image, new, pdir, str(image_path), force=force))
         return _renamed_image_text(image, new)

@@ -35,6 +35,7 @@ CONTINUATION = " " * PAD + "; "
 ROP_SUFFIX = ".rop"
 MAX_BYTES = 1024 * 1024
 _NOT_ROP = ("section", "configversion")
+BOM = "\ufeff"
 
 
 @dataclass
@@ -84,6 +85,19 @@ class RopFile:
             value, bad = table[key].parse(e.value)
             if bad is None:
                 out[key] = value
+        return out
+
+    @property
+    def as_written(self) -> dict[str, Any]:
+        """Every key's value by canonical key: typed where it is good, else the text as
+        written (for show and diff, which warn about the errors)."""
+        table = rop_keys()
+        out: dict[str, Any] = {}
+        for e in self.entries:
+            key = e.canonical
+            if key is not None and key not in out:
+                value, bad = table[key].parse(e.value)
+                out[key] = _escaped(e.value) if bad is not None else value
         return out
 
     @property
@@ -171,29 +185,36 @@ class _Parser:
 
     def run(self) -> RopFile:
         text = self.rop.text
+        if text.startswith(BOM):
+            self.problem(1, 1, None, "not-ascii", "a UTF-8 byte-order mark (bytes 0xEF 0xBB 0xBF, as "
+                         "Windows Notepad writes) starts the file: .rop files are printable ASCII")
+            text = text[len(BOM):]
         lines = text.split("\n")
         if lines and lines[-1] == "":
             lines.pop()
         elif text:
             self.problem(len(lines), len(lines[-1]) + 1, None, "no-newline",
                          "no newline at the end of the file", "warning")
+        crlf = [n for n, line in enumerate(lines, 1) if line.endswith("\r")]
+        if crlf:
+            self.problem(crlf[0], len(lines[crlf[0] - 1]), None, "crlf",
+                         f"CR LF line ends ({len(crlf)} of {len(lines)} lines); the vendor's files use LF",
+                         "warning")
         for n, line in enumerate(lines, 1):
-            self.line(n, line)
+            self.line(n, line[:-1] if line.endswith("\r") else line)
         self.finish()
         self.rop.problems.sort(key=lambda p: (p.line, p.column))
         return self.rop
 
     def line(self, n: int, line: str) -> None:
-        if line.endswith("\r"):
-            line = line[:-1]
-            self.problem(n, len(line) + 1, None, "crlf", "CR LF line end; the vendor's files use LF",
-                         "warning")
-        bad = re.search(r"[^\t -~]", line)
+        bad = re.search(r"[^\t -~]+", line)
         if bad:
-            ch = bad.group()
-            what = f"U+{ord(ch):04X}" if ord(ch) > 127 else f"control character {ord(ch):#04x}"
-            self.problem(n, bad.start() + 1, None, "not-ascii", f"{what}: .rop files are printable ASCII")
-            self.last = None
+            self.problem(n, bad.start() + 1, None, "not-ascii",
+                         f"{not_ascii(bad.group())}: .rop files are printable ASCII")
+            if not line[:1].strip() or line.startswith(";"):
+                self.last = None
+                return
+            self.entry(n, line, checked=False)  # the key is there: it is not also "missing"
             return
         if not line.strip():
             self.problem(n, 1, None, "empty-line", "empty line (the vendor's files have none; "
@@ -222,7 +243,7 @@ class _Parser:
         rest = line[len(CONTINUATION):] if line.startswith(CONTINUATION) else line[PAD + 1:].lstrip()
         self.last.comment += (rest,)
 
-    def entry(self, n: int, line: str) -> None:
+    def entry(self, n: int, line: str, *, checked: bool = True) -> None:
         body, semi, comment = line.partition(";")
         m = re.match(r"(\S+)(\s*)(.*)$", body)
         assert m is not None  # the line starts with a non-blank character
@@ -248,8 +269,9 @@ class _Parser:
                          n, col)
         self.rop.entries.append(entry)
         self.last = entry
-        self.check_value(entry, rop_keys()[canon])
-        self.check_layout(entry, line, n)
+        if checked:  # else the line's bytes were reported already
+            self.check_value(entry, rop_keys()[canon])
+            self.check_layout(entry, line, n)
 
     @staticmethod
     def unknown(key: str) -> str:
@@ -297,8 +319,30 @@ def parse(text: str, source: str = "<rop>") -> RopFile:
 
 
 def decode(raw: bytes) -> str:
-    """Bytes to text; non-ASCII bytes come through as U+0080..U+00FF so they are reported."""
-    return raw.decode("latin-1")
+    """Bytes to text as every p2cfg reader decodes them: UTF-8, undecodable bytes as surrogate
+    escapes (so :func:`not_ascii` names the file's own bytes, whichever command read it)."""
+    return raw.decode("utf-8", "surrogateescape")
+
+
+def _escaped(text: str) -> str:
+    """``text`` with the file's non-ASCII bytes as ``\\xNN`` (printable, never a surrogate)."""
+    return text.encode("utf-8", "surrogateescape").decode("ascii", "backslashreplace")
+
+
+def not_ascii(run: str) -> str:
+    """A run of characters that are not printable ASCII, named by the file's bytes."""
+    if all(ord(c) < 128 for c in run):
+        return "control character" + ("s " if len(run) > 1 else " ") + " ".join(f"{ord(c):#04x}" for c in run)
+    raw = run.encode("utf-8", "surrogateescape")
+    shown = " ".join(f"0x{b:02X}" for b in raw)
+    what = f"non-ASCII byte{'s' if len(raw) > 1 else ''} {shown}"
+    try:
+        chars = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        return what + " (not UTF-8)"
+    if chars == BOM:
+        return what + " (a UTF-8 byte-order mark)"
+    return what + " (UTF-8 for " + ", ".join(f"U+{ord(c):04X}" for c in chars[:4]) + ")"
 
 
 def read_rop(path: str | os.PathLike[str]) -> RopFile:

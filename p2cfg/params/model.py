@@ -152,13 +152,15 @@ def load_catalog() -> Catalog:
 @functools.lru_cache(maxsize=4)
 def validator(kind: str):
     """A cached Draft 2020-12 validator for a file kind."""
-    import jsonschema
+    from p2cfg.validation.schema import validator_class
 
-    return jsonschema.Draft202012Validator(load_schema(kind))
+    return validator_class()(load_schema(kind))
 
 
 def schema_errors(data: dict[str, Any], kind: str | None = None) -> list[str]:
     """Schema problems of a parameter set, as ``where: message`` strings (empty if valid)."""
+    from p2cfg.validation.messages import plain_message
+
     kind = kind or data.get("kind")
     if kind not in KINDS:
         return [f"kind: must be one of {', '.join(KINDS)}, not {kind!r}"]
@@ -167,7 +169,7 @@ def schema_errors(data: dict[str, Any], kind: str | None = None) -> list[str]:
         validator(kind).iter_errors(data), key=lambda e: list(map(str, e.absolute_path))
     ):
         where = "/".join(str(p) for p in err.absolute_path) or "(top level)"
-        out.append(f"{where}: {err.message}")
+        out.append(f"{where}: {plain_message(err)}")
     return out
 
 

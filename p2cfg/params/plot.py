@@ -124,8 +124,10 @@ class Geometry:
     lasers: list[Laser] = field(default_factory=list)
     #: where each scalar came from: ``(section, key) -> Where``
     origin: dict[tuple[str, str], Where] = field(default_factory=dict)
-    #: values that could not be drawn (not numbers), as notes
+    #: values that could not be drawn (not numbers, out of range), as notes
     notes: list[str] = field(default_factory=list)
+    #: the same values as findings at their file:line, for ``--check``
+    bad: list[Finding] = field(default_factory=list)
 
 
 @dataclass(frozen=True)
@@ -198,24 +200,39 @@ def where_entry(docs: Sequence[YamlDoc], section: str, key: str, index: int) -> 
 
 #: the largest coordinate or size (mm) drawn: 100 m; anything beyond is a broken file
 MAX_MM = 100_000.0
+#: the most sonars or IRs (SonarNum, IRNum) and bumper segments the schemas allow
+MAX_UNITS, MAX_BUMPERS = 255, 32
 
 
-def _number(value: Any) -> float | None:
-    """A finite number within :data:`MAX_MM`, else None."""
+def _number(value: Any, limit: float | None = MAX_MM) -> float | None:
+    """A finite number (within ``limit``), else None."""
+    return None if _unusable(value, limit) else float(value)
+
+
+def _unusable(value: Any, limit: float | None = MAX_MM, minimum: float | None = None,
+              exclusive: bool = False, unit: str = "mm", maximum: float | None = None) -> str | None:
+    """Why ``value`` cannot be drawn (None when it can)."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        return None
-    if isinstance(value, int) and abs(value) > MAX_MM:
-        return None
-    return float(value) if math.isfinite(value) and abs(value) <= MAX_MM else None
+        return "is not a number"
+    if isinstance(value, float) and not math.isfinite(value):
+        return "is not a finite number"
+    if limit is not None and abs(value) > limit:
+        return f"is beyond {limit:g} {unit} ({limit / 1000:g} m), more than any robot measures"
+    if minimum is not None and (value < minimum or (exclusive and value <= minimum)):
+        return f"is not {'greater than' if exclusive else 'at least'} {minimum:g}"
+    if maximum is not None and value > maximum:
+        return f"is more than {maximum:g}"
+    return None
 
 
 class _Reader:
-    """Values of the merged data, with a note for each one that is not usable."""
+    """Values of the merged data, with a note (and a finding) for each one that is not usable."""
 
     def __init__(self, data: dict[str, Any], docs: Sequence[YamlDoc]) -> None:
         self.data = data
         self.docs = docs
         self.notes: list[str] = []
+        self.bad: list[Finding] = []
         self.origin: dict[tuple[str, str], Where] = {}
 
     def section(self, name: str) -> dict[str, Any]:
@@ -226,15 +243,31 @@ class _Reader:
         self.origin[(section, key)] = where_key(self.docs, section, key)
         return self.section(section).get(key)
 
-    def num(self, section: str, key: str, default: float) -> float:
+    def num(self, section: str, key: str, default: float, *, minimum: float | None = None,
+            exclusive: bool = False, unit: str = "mm", maximum: float | None = None) -> float:
+        """The value of ``section.key``; ``default`` (with a note) when it cannot be drawn:
+        not a finite number, beyond :data:`MAX_MM` (lengths), outside ``minimum``..``maximum``."""
         value = self.raw(section, key)
-        got = _number(value)
-        if got is None:
-            if value is not None:
-                self.notes.append(f"{where_key(self.docs, section, key)}: {section}.{key}: "
-                                  f"{safe(repr(value))} is not a number within {MAX_MM:g} mm; drawn as {default:g}")
+        if value is None:
             return default
-        return got
+        limit = MAX_MM if unit == "mm" else None
+        bounds = (minimum, exclusive, unit, maximum)
+        why = _unusable(value, limit, *bounds)
+        if why is None:
+            return float(value)
+        where = where_key(self.docs, section, key)
+        shown = safe(repr(value)) + (f" {unit}" if unit and isinstance(value, (int, float)) and
+                                      not isinstance(value, bool) else "")
+        for doc in reversed(self.docs):  # an earlier file's usable value, else the default
+            sec = doc.data.get(section) if isinstance(doc.data, dict) else None
+            earlier = sec.get(key) if isinstance(sec, dict) else None
+            if earlier is not None and _unusable(earlier, limit, *bounds) is None:
+                default = float(earlier)
+                break
+        message = f"{section}.{key}: {shown} {why}; drawn as {default:g}"
+        self.notes.append(f"{where}: {message}")
+        self.bad.append(Finding(where.file, where.line, "bad-value", message))
+        return default
 
     def text(self, section: str, key: str) -> str:
         value = self.raw(section, key)
@@ -247,32 +280,35 @@ class _Reader:
 def geometry(docs: Sequence[YamlDoc], data: dict[str, Any]) -> Geometry:
     """The geometry in ``data``, the merged parameters of ``docs`` (in layering order)."""
     r = _Reader(data, docs)
-    length = r.num(GENERAL, "RobotLength", 500.0)
-    front = r.num(GENERAL, "RobotLengthFront", 0.0) or length / 2
-    rear = r.num(GENERAL, "RobotLengthRear", 0.0) or length / 2
+    length = r.num(GENERAL, "RobotLength", 500.0, minimum=0, exclusive=True)
+    front = r.num(GENERAL, "RobotLengthFront", 0.0, minimum=0) or length / 2
+    rear = r.num(GENERAL, "RobotLengthRear", 0.0, minimum=0) or length / 2
     geo = Geometry(
         robot_class=r.text(GENERAL, "Class"),
         subclass=r.text(GENERAL, "Subclass"),
         files=[doc.source for doc in docs],
-        width=r.num(GENERAL, "RobotWidth", 400.0),
+        width=r.num(GENERAL, "RobotWidth", 400.0, minimum=0, exclusive=True),
         length=length,
         front=front,
         rear=rear,
-        radius=r.num(GENERAL, "RobotRadius", 250.0),
-        sonar_num=int(r.num(SONAR, "SonarNum", 0.0)),
-        ir_num=int(r.num(IR, "IRNum", 0.0)),
+        radius=r.num(GENERAL, "RobotRadius", 250.0, minimum=0, exclusive=True),
+        sonar_num=int(r.num(SONAR, "SonarNum", 0.0, minimum=0, unit="", maximum=MAX_UNITS)),
+        ir_num=int(r.num(IR, "IRNum", 0.0, minimum=0, unit="", maximum=MAX_UNITS)),
     )
     geo.sonars = [Sonar(i, x, y, th, where_entry(docs, SONAR, "SonarUnit", i))
                   for i, x, y, th in _units(r, SONAR, "SonarUnit", ("x", "y", "th"))]
     geo.irs = _irs(r, docs)
     if r.flag(ACCESSORIES, "FrontBumpers"):
-        geo.front_bumpers = max(0, int(r.num(ACCESSORIES, "NumFrontBumpers", 0.0)))
+        geo.front_bumpers = int(r.num(ACCESSORIES, "NumFrontBumpers", 0.0, minimum=0, unit="",
+                                         maximum=MAX_BUMPERS))
     if r.flag(ACCESSORIES, "RearBumpers"):
-        geo.rear_bumpers = max(0, int(r.num(ACCESSORIES, "NumRearBumpers", 0.0)))
+        geo.rear_bumpers = int(r.num(ACCESSORIES, "NumRearBumpers", 0.0, minimum=0, unit="",
+                                        maximum=MAX_BUMPERS))
     geo.lasers = [laser for name, number in laser_sections(data)
                   if (laser := _laser(r, name, number)) is not None]
     geo.origin = r.origin
     geo.notes = r.notes
+    geo.bad = r.bad
     return geo
 
 
@@ -283,11 +319,13 @@ def _units(r: _Reader, section: str, key: str, fields: tuple[str, ...]) -> list[
     for unit in units if isinstance(units, list) else ():
         if not isinstance(unit, dict) or not isinstance(unit.get("index"), int):
             continue
-        values = [_number(unit.get(f)) for f in fields]
+        values = [_number(unit.get(f), None if f == "th" else MAX_MM) for f in fields]
         if any(v is None for v in values):
             where = where_entry(r.docs, section, key, unit["index"])
-            r.notes.append(f"{where}: {section}.{key}[{unit['index']}]: not drawn: "
-                           f"{'/'.join(fields)} must be numbers within {MAX_MM:g}")
+            message = (f"{section}.{key}[{unit['index']}]: not drawn: {'/'.join(fields)} must be "
+                       f"finite numbers{f' (x and y within {MAX_MM:g} mm)' if 'x' in fields else ''}")
+            r.notes.append(f"{where}: {message}")
+            r.bad.append(Finding(where.file, where.line, "bad-value", message))
             continue
         out.append((unit["index"], *values))
     return out
@@ -350,7 +388,7 @@ def _laser(r: _Reader, section: str, number: int) -> Laser | None:
     if flipped:
         start, end = -end, -start
     return Laser(section, number, laser_type, r.num(section, "LaserX", 0.0), r.num(section, "LaserY", 0.0),
-                 r.num(section, "LaserTh", 0.0), start, end, flipped, autoconnect,
+                 r.num(section, "LaserTh", 0.0, unit="deg"), start, end, flipped, autoconnect,
                  where_key(r.docs, section, "LaserX"))
 
 
@@ -370,7 +408,7 @@ def outside_distance(geo: Geometry, x: float, y: float) -> float:
 
 def check(geo: Geometry) -> list[Finding]:
     """Geometric oddities of one robot, in file order."""
-    findings = _inward_sonars(geo) + _duplicate_sonars(geo) + _far_lasers(geo)
+    findings = geo.bad + _inward_sonars(geo) + _duplicate_sonars(geo) + _far_lasers(geo)
     findings += _count_mismatch(geo, SONAR, "SonarNum", "SonarUnit", geo.sonar_num,
                                 [s.index for s in geo.sonars])
     findings += _count_mismatch(geo, IR, "IRNum", "IRUnit", geo.ir_num, [i.index for i in geo.irs])
@@ -516,7 +554,7 @@ def plot(files: Sequence[YamlDoc], compare: Sequence[YamlDoc] = (), *, svg_path:
         data, more = effective(docs)
         geo = geometry(docs, data)
         geos.append(geo)
-        notes += more + geo.notes
+        notes += more + ([] if with_checks else geo.notes)  # --check reports them as findings
     findings = [f for g in geos for f in check(g)] if with_checks else []
     result = PlotResult(geos, findings, render_svg(geos) if drawing else "", notes=notes)
     if svg_path is not None:

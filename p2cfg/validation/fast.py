@@ -19,6 +19,7 @@ The checker only answers valid/invalid.  Messages always come from jsonschema
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Callable
 from typing import Any
@@ -44,12 +45,18 @@ def _is_number(v: Any) -> bool:
     return (type(v) is int or type(v) is float) or (isinstance(v, (int, float)) and not isinstance(v, bool))
 
 
+def _is_finite_number(v: Any) -> bool:
+    """JSON Schema's "number", as p2cfg means it: NaN and the infinities are not numbers (JSON
+    has no way to write them, and no robot parameter can hold one)."""
+    return _is_number(v) and not (isinstance(v, float) and not math.isfinite(v))
+
+
 _TYPES: dict[str, Check] = {
     "null": lambda v: v is None,
     "boolean": lambda v: v is True or v is False,
     "integer": lambda v: (isinstance(v, int) and not isinstance(v, bool))
     or (isinstance(v, float) and v.is_integer()),
-    "number": _is_number,
+    "number": _is_finite_number,
     "string": lambda v: isinstance(v, str),
     "array": lambda v: isinstance(v, list),
     "object": lambda v: isinstance(v, dict),

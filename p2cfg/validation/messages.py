@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import difflib
+import math
 from typing import Any
 
 from p2cfg.validation.schema import Schema
@@ -153,6 +154,26 @@ _LENGTH_MESSAGES = {
 }
 
 
+#: what the patterns of p2cfg's schemas that carry no ``x-pattern-message`` allow, in words
+PATTERN_WORDS = {
+    "^[^\\u0000-\\u001f\\u007f]*$": "no control characters (line breaks, tabs, escapes)",
+    "^[^\\u0000-\\u001f\\u007f]+$": "not empty, and no control characters (line breaks, tabs, escapes)",
+    "^[!-~]([ -~]*[!-~])?$": "printable ASCII (letters, digits, spaces and punctuation), not empty, "
+                             "without leading or trailing spaces",
+    "^[^\\u0000-\\u001f\\u007f]*\\.(flash\\.yaml|yaml|yml|rop)$":
+        "a file name ending in .flash.yaml, .yaml, .yml or .rop, without control characters",
+}
+
+
+def pattern_words(schema: Any) -> str | None:
+    """What a schema's ``pattern`` allows, in words: its ``x-pattern-message``, else
+    :data:`PATTERN_WORDS`; None for a pattern p2cfg does not know (a user's schema)."""
+    if not isinstance(schema, dict):
+        return None
+    says = schema.get("x-pattern-message")
+    return says if isinstance(says, str) and says else PATTERN_WORDS.get(schema.get("pattern", ""))
+
+
 def _message(error: Any, shown: str, unit: str) -> str:
     """What one schema error says, in words, about the value as the file ``shown`` it."""
     v = error.validator
@@ -162,6 +183,8 @@ def _message(error: Any, shown: str, unit: str) -> str:
     if v in _LENGTH_MESSAGES:
         return _LENGTH_MESSAGES[v].format(n=len(error.instance), limit=want)
     if v == "type":
+        if isinstance(error.instance, float) and not math.isfinite(error.instance):
+            return f"{shown} is not a finite number (NaN and infinities are refused), expected {_expected(want)}"
         return f"{shown} is {describe(error.instance)}, expected {_expected(want)}"
     if v == "enum":
         choices = ", ".join(str(c) if not isinstance(c, str) else c for c in want[:12])
@@ -170,12 +193,21 @@ def _message(error: Any, shown: str, unit: str) -> str:
     if v == "const":
         return f"{shown} must be {want!r}"
     if v == "pattern":
-        says = error.schema.get("x-pattern-message") if isinstance(error.schema, dict) else None
+        says = pattern_words(error.schema)
         return (f"{shown} is not allowed here: {says}" if says
                 else f"{shown} does not match the pattern {want}")
     if v == "false" or v is False:
         return "not allowed here"
     return error.message
+
+
+def plain_message(error: Any) -> str:
+    """What one schema error says, in words, without a file to point into (a pattern in the
+    words of its ``x-pattern-message``, never the regular expression)."""
+    inst = error.instance
+    shown = repr(inst) if isinstance(inst, str) else _num(inst) if isinstance(inst, (int, float)) \
+        else describe(inst)
+    return _message(error, shown, _unit(error.schema))
 
 
 def error_problems(doc: YamlDoc, schema: Schema, error: Any) -> list[Problem]:

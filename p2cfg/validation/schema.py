@@ -37,6 +37,28 @@ def _load_json(path: Path) -> Any:
         raise SchemaError(f"schema {path} is nested too deeply to read") from exc
 
 
+def validator_class(base: Any = None) -> Any:
+    """``base`` (Draft 2020-12 by default) with JSON Schema's "number" type made finite: NaN
+    and the infinities (YAML's ``.nan``, ``.inf``) fail ``type: number`` in every schema, as
+    they do in the fast checker (:mod:`p2cfg.validation.fast`)."""
+    import jsonschema
+
+    return _finite(base or jsonschema.Draft202012Validator)
+
+
+@once()
+def _finite(base: Any) -> Any:
+    import math
+
+    import jsonschema
+
+    def number(checker: Any, v: Any) -> bool:
+        return bool(base.TYPE_CHECKER.is_type(v, "number")) and not (
+            isinstance(v, float) and not math.isfinite(v))
+
+    return jsonschema.validators.extend(base, type_checker=base.TYPE_CHECKER.redefine("number", number))
+
+
 class Schema:
     """A loaded schema: fast boolean check, full jsonschema errors on demand."""
 
@@ -94,7 +116,8 @@ class Schema:
             for uri, doc in self.documents().items():
                 resources.append((uri, Resource.from_contents(doc, default_specification=DRAFT202012)))
             registry: Any = Registry().with_resources(resources)
-            cls = jsonschema.validators.validator_for(self.document, default=jsonschema.Draft202012Validator)
+            cls = validator_class(jsonschema.validators.validator_for(
+                self.document, default=jsonschema.Draft202012Validator))
             document = self.document
             if isinstance(document, dict) and "$id" not in document:
                 document = dict(document, **{"$id": self.uri})

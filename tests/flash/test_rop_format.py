@@ -134,11 +134,10 @@ def test_any_valid_values_render_and_parse_back(data):
             continue
         if spec.kind == "integer":
             values[key] = data.draw(st.integers(spec.minimum, spec.maximum))
-        elif spec.kind == "digits":
-            values[key] = data.draw(st.from_regex(r"[0-9]{1,16}", fullmatch=True))
-        else:
-            values[key] = data.draw(st.from_regex(r"[!-~]([ -~]{0,17}[!-~])?", fullmatch=True)
-                                    .filter(lambda s: ";" not in s))
+        else:  # any text the key's own pattern allows (the one rule for .rop strings)
+            limit = spec.max_length or 64
+            values[key] = data.draw(st.from_regex(spec.pattern or "", fullmatch=True)
+                                    .filter(lambda s, n=limit: len(s) <= n))
     if not values:
         return
     text = build(values)
@@ -223,7 +222,7 @@ def test_an_empty_file_is_an_error():
     ("Name", "Scout 2", "Name Scout 2             ; Robot name (max 19 chars)"),
     ("TicksMM", 150, "Ticks/mm 150             ; range [0, 200],  Ticks/mm (max 200)"),
     ("hostbaud", 4, "HostBaud 4               ; range [0, 4],  HostBaud (0=9.6K, 1=19.2K, 2=38.4K"),
-    ("Sonar1", "1234567812345678", "Sonar1 1234567812345678  ; Sonar array 1 ping sequence"),
+    ("frontIRs", "1234567812345678", "frontIRs 1234567812345678 ; Front IRs at bumper positions"),
     ("Name", "A-very-long-name-19", "Name A-very-long-name-19 ; Robot name (max 19 chars)"),
 ])
 def test_an_edit_changes_only_that_values_bytes_and_keeps_the_column(key, value, line):

@@ -140,9 +140,10 @@ def test_values_that_are_not_numbers_are_noted_not_fatal(tmp_path):
                    "Laser parameters:\n  LaserType: lms2xx\n  LaserStartDegrees: left\n")
     result = plot([read_yaml(bad)])
     assert result.notes == [
-        f"{bad}:3: General settings.RobotWidth: 'wide' is not a number within 100000 mm; drawn as 400",
-        f"{bad}:4: General settings.RobotRadius: inf is not a number within 100000 mm; drawn as 250",
-        f"{bad}:8: Sonar parameters.SonarUnit[0]: not drawn: x/y/th must be numbers within 100000",
+        f"{bad}:3: General settings.RobotWidth: 'wide' is not a number; drawn as 400",
+        f"{bad}:4: General settings.RobotRadius: inf mm is not a finite number; drawn as 250",
+        f"{bad}:8: Sonar parameters.SonarUnit[0]: not drawn: x/y/th must be finite numbers "
+        "(x and y within 100000 mm)",
         f"{bad}:11: Laser parameters.LaserStartDegrees: 'left' is not a number of degrees; "
         "the driver's default is drawn",
     ]
