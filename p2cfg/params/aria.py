@@ -922,6 +922,8 @@ def format_value(info: KeyInfo, value: Any) -> str:
     if t == "DOUBLE":
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ParamFileError(f"{info.section}/{info.key}: {value!r} is not a number")
+        if isinstance(value, float) and not math.isfinite(value):  # ARIA's atof reads 'nan'
+            raise ParamFileError(f"{info.section}/{info.key}: {value!r} is not a finite number")
         return format_double(float(value))
     if t == "BOOL":
         if not isinstance(value, bool):
