@@ -368,7 +368,9 @@ def plot(files: tuple[str, ...], compare: tuple[str, ...], svg_path: str | None,
     With --check, print oddities instead of the drawing: a sonar inside the
     footprint facing inward, two sonars at one position and heading, a laser
     outside the footprint by more than its own size, SonarNum or IRNum not
-    matching the entries.
+    matching the entries, a value that cannot be drawn (not a finite number,
+    beyond 100 m, a size not above 0: it is drawn as an earlier file's value
+    or a default).  Only parameter files (robot-type, robot-name) are read.
 
     \b
     Examples:

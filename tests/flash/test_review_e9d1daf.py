@@ -222,3 +222,12 @@ def test_review_45_name_of_a_rop_without_name_says_unset(tmp_path):
     assert renamed.exit_code == 0, renamed.stderr
     assert f"image {path}: Name (unset) -> 'New1'" in renamed.stdout.splitlines()
     assert "None" not in renamed.stdout
+
+
+def test_review_45_calibration_writes_say_unset_for_a_key_the_file_lacked(tmp_path):
+    from p2cfg.calibrate import write_image_values
+
+    path = tmp_path / "nt.rop"
+    path.write_text("".join(line for line in (DATA / "p3at-factory.rop").read_text().splitlines(True)
+                            if not line.startswith("Ticks/mm ")))
+    assert write_image_values(str(path), {"TicksMM": 124}) == [f"{path}: Ticks/mm (unset) -> 124"]
