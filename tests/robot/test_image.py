@@ -126,7 +126,7 @@ def test_write_new_refuses_to_overwrite(tmp_path):
     ("kind: flash-image\nflash:\n  TransVelMax: 70000\n", "flash.TransVelMax: 70000 is greater than"),
     ("kind: flash-image\nflash:\n  Bogus: 1\n", "Bogus"),
     ("kind: flash-image\nflash:\n  Name: " + "x" * 20 + "\n", "flash.Name"),
-    ("kind: flash-image\nflash:\n  HostBaud: 5\n", "flash.HostBaud: 5 is greater than the maximum of 4"),
+    ("kind: flash-image\nflash:\n  HostBaud: 5\n", "flash.HostBaud: 5 is greater than the maximum 4"),
     ("kind: flash-image\nflash:\n  DriftFactor: -40000\n", "flash.DriftFactor"),
     ("kind: flash-image\nflash:\n  TicksMM: \"128\"\n", "flash.TicksMM"),
     ("kind: robot-type\nflash: {}\n", "kind"),
