@@ -179,3 +179,12 @@ def test_review_35_a_changed_but_invalid_name_is_shown_as_changed(tmp_path):
     result = run("params", "diff", str(tmp_path / "a.rop"), str(other))
     assert result.stdout.splitlines() == ['~ Name: Pioneer3AT -> "Pione\\\\xe9r3AT"']
     assert "non-ASCII byte 0xE9" in result.stderr
+
+
+def test_review_12_non_finite_numbers_are_refused_in_a_fleet_file_too(tmp_path):
+    path = write(tmp_path, "fleet.yaml", "kind: fleet\ndefaults: {simulator: true, timeout: .inf}\nrobots:\n"
+                                         "  - name: Rover\n    port: \"sim://p3dx-sh?name=Rover\"\n")
+    result = run("validate", path)
+    assert result.exit_code == 1
+    assert (f"{path}:2:38: defaults.timeout: .inf is not a finite number (NaN and infinities are "
+            "refused), expected a number") in result.stdout.splitlines()
