@@ -302,10 +302,7 @@ def _pull_image(app: AppContext, file: str | None, force: bool, output: str) -> 
         click.echo(f"wrote {safe(target)}: {len(image.values)} CONFIG fields from {_robot_line(info)}")
         if image.absent:
             click.echo(f"absent ({len(image.absent)}, not sent by this firmware): " + ", ".join(image.absent))
-    for problem in problems:
-        click.echo(f"p2cfg: warning: the robot's values do not validate: {safe(problem)}", err=True)
-    if problems:
-        sys.exit(1)
+    _exit_if(problems)
 
 
 def _pull_rop(app: AppContext, file: str, base: str | None, force: bool, output: str) -> None:
@@ -322,11 +319,17 @@ def _pull_rop(app: AppContext, file: str, base: str | None, force: bool, output:
                      p2cfg_sim=info.identity.subclass if info.p2cfg_simulator else None)
     pull, step = saved.pull, saved.vendor_step
     values = parse(pull.text).values
+    problems = _robot_problems(info, config)
     if output == "json":
-        echo_json({**outcome(True), "file": file, "robot": info.as_dict(), "base": base,
+        echo_json({**outcome(not problems, "invalid",
+                             f"the robot's values do not validate ({len(problems)} problems); "
+                             "the file is written anyway"),
+                   "file": file, "robot": info.as_dict(), "base": base,
                    "keys": len(pull.sources),
                    "partial": pull.partial, "sources": pull.sources, "values": values,
-                   "missing": pull.missing, "not_written": pull.not_written, "vendor_step": step})
+                   "missing": pull.missing, "not_written": pull.not_written, "vendor_step": step,
+                   "problems": problems})
+        _exit_if(problems)
         return
     counts = {src: sum(1 for s in pull.sources.values() if s == src) for src in ("robot", "base")}
     text = f"wrote {safe(file)}: {counts['robot']} keys from {_robot_line(info)}"
@@ -344,6 +347,24 @@ def _pull_rop(app: AppContext, file: str, base: str | None, force: bool, output:
         _echo_by_reason(f"missing ({len(pull.missing)} keys, not written; p2cfg never invents a value):",
                         pull.missing)
     click.echo(step)
+    _exit_if(problems)
+
+
+def _robot_problems(info: Any, config: Any) -> list[str]:
+    """What does not validate in the robot's values, whichever file a pull writes (the same
+    check as for a FLASH image, so the exit code does not depend on the format)."""
+    from p2cfg.flash.pull import image_pull
+
+    return image_pull(info, config, "-", tool="p2cfg").problems
+
+
+def _exit_if(problems: list[str]) -> None:
+    from p2cfg.text import safe
+
+    for problem in problems:
+        click.echo(f"p2cfg: warning: the robot's values do not validate: {safe(problem)}", err=True)
+    if problems:
+        sys.exit(1)
 
 
 def _echo_by_reason(title: str, reasons: dict[str, str]) -> None:
