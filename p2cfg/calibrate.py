@@ -90,6 +90,11 @@ RANGES: dict[str, tuple[float, float, str]] = {
 }
 #: a measurement further than this factor from what the robot reports is refused
 MAX_RATIO = 1.5
+#: a drift run implying a wheel difference above this (10 %) is refused
+MAX_WHEEL_DIFFERENCE = 0.1
+#: the DriftFactors calibrate sets: a left-wheel scale 1 + DriftFactor/8192 of 0.75..1.25
+#: (ARCOS takes -32768..32767, where the left wheel's scale can reach 0 or go negative)
+DRIFT_LIMIT = 2048
 CHUNK_DEG = 90
 #: seconds a run may take to show motion in the SIPs
 START_WITHIN = 5.0
@@ -274,8 +279,9 @@ def parse_measurement(text: str, what: str) -> float:
                            hint=f"type the {what} in {unit}, the number only, e.g. {example}")
     if "," in number:
         if not _THOUSANDS.fullmatch(number):
-            how = (f"write {number.replace(',', '.')} with a decimal point" if number.count(",") == 1
-                   else "write the number without commas, decimals with a point")
+            how = (f"write {number.replace(',', '.')} with a decimal point"
+                   if number.count(",") == 1 and "." not in number
+                   else "it cannot be read: write the number without commas, decimals with a point")
             raise SettingError(f"{what}: {typed[:40]!r} has a decimal comma (or a misplaced "
                                f"thousands separator); {how}",
                                hint="a comma is read only as a thousands separator (2,043 is "
@@ -291,16 +297,32 @@ def parse_measurement(text: str, what: str) -> float:
     return value
 
 
-def ask_person(ask: Ask) -> Measure:
-    """``measure`` for a person: ``ask(prompt)`` returns the line typed ("" at end of input)."""
+def ask_person(ask: Ask, *, tries: int = 1, say: Say | None = None) -> Measure:
+    """``measure`` for a person: ``ask(prompt)`` returns the line typed ("" at end of input).
+
+    An empty or blank line is no measurement; up to ``tries`` answers are read for one
+    run (a terminal: a typo asks again, said through ``say``); a pipe gives one try.
+    """
 
     def measure(request: MeasurementRequest) -> float:
         what = request.quantity
-        text = ask(request.prompt)
-        if text is None or text == "":
-            raise SettingError(f"no {what} measured (standard input ended)",
-                               hint="type the measurement and Enter, or pipe one number per line")
-        return parse_measurement(text, what)
+        for attempt in range(1, tries + 1):
+            text = ask(request.prompt)
+            try:
+                if text is None or text == "":
+                    raise SettingError(f"no {what} measured (standard input ended)",
+                                       hint="type the measurement and Enter, or pipe one number "
+                                            "per line")
+                if not text.strip():
+                    raise SettingError(f"no {what} measured (an empty line)",
+                                       hint=f"type the {what} in {request.unit} and Enter")
+                return parse_measurement(text, what)
+            except SettingError as exc:
+                if text is None or text == "" or attempt == tries:
+                    raise
+                if say is not None:
+                    say(f"{exc}; {exc.hint} (try {attempt + 1} of {tries})")
+        raise AssertionError("unreachable")  # pragma: no cover
 
     return measure
 
@@ -311,9 +333,14 @@ def checked_measurement(value: object, request: MeasurementRequest) -> float:
         raise SettingError(f"{request.step}: measure returned {type(value).__name__} "
                            f"{str(value)[:40]!r} for the {request.quantity}, not a number",
                            hint=f"return the measured {request.quantity} in {request.unit}")
-    number = float(value)
+    try:
+        number = float(value)
+    except (OverflowError, ValueError, TypeError):
+        number = math.inf  # 10**400, a huge Fraction: no float holds it
     if not math.isfinite(number):
-        raise SettingError(f"{request.step}: {number} is not a measurement of the {request.quantity}")
+        shown = str(value) if len(str(value)) <= 40 else f"{str(value)[:20]}... ({len(str(value))} digits)"
+        raise SettingError(f"{request.step}: {shown} is not a measurement of the {request.quantity}",
+                           hint=f"return the measured {request.quantity} in {request.unit}")
     return number
 
 
@@ -369,11 +396,11 @@ class Session:
 
     # ------------------------------------------------------------ before anything moves
 
-    def check_robot(self, steps: list[str]) -> None:
+    def check_robot(self, steps: list[str], values: dict[str, Any] | None = None) -> None:
         """What needs the robot's CONFIG, checked before the first motion command.
 
         A speed cap above the robot's own limit does not apply: it is said, and the
-        narration gives the limit.  The drift formula's wheel track must be known.
+        narration gives the limit.  Every step's preconditions (:meth:`precheck`) hold.
         """
         for attr, name, unit in (("max_speed", "TransVelMax", "mm/s"),
                                  ("max_turn_speed", "RotVelMax", "deg/s")):
@@ -387,8 +414,36 @@ class Session:
                     self.speed = limit
                 else:
                     self.turn_speed = limit
-        if "drift" in steps:
+        for step in dict.fromkeys(steps):
+            self.precheck(step, values)
+
+    def precheck(self, step: str, values: dict[str, Any] | None = None) -> None:
+        """Refuse ``step`` when the robot's values (``values``: those about to be pushed, over
+        the working ones) leave nothing to calibrate; at connect, before anything moves."""
+        have = {**self.live, **(values or {})}
+
+        def positive(name: str, why: str) -> None:
+            value = have.get(name)
+            if not isinstance(value, int):
+                raise RefusedCommand(f"{step}: the robot does not report {name}; nothing to calibrate")
+            if value <= 0:
+                raise RefusedCommand(f"{step}: the working {name} is {value}{why}")
+
+        if step == "ticks":
+            positive("TicksMM", " (the firmware default): enter the FLASH value first (robot show)")
+        elif step == "revcount":
+            positive("RevCount", ": nothing to scale")
+        elif step == "drift":
+            if not isinstance(have.get("DriftFactor"), int):
+                raise RefusedCommand("drift: the robot does not report DriftFactor; nothing to calibrate")
             self.track()
+        elif step == "gyro":
+            if not self.has_gyro:
+                raise RefusedCommand(
+                    f"gyro: this robot has no firmware gyro (GyroType {self.live.get('GyroType')}); "
+                    "GyroCW/GyroCCW are used only with GyroType 2, 3 or 4")
+            positive("GyroCCW", ": nothing to scale")
+            positive("GyroCW", ": nothing to scale")
 
     # ------------------------------------------------------------ pushing
 
@@ -400,6 +455,9 @@ class Session:
         if not wanted:
             return
         plan = plan_push(wanted, self.live)
+        # recorded before anything is sent: interrupted on the way (Ctrl-C while the command
+        # goes out), a restore still sends the old value back for what may have reached the robot
+        self.live.update({step.name: step.wanted for step in plan.to_send})
         report = run_push(self.link, plan, readback_timeout=2.0)
         self._quiet()
         for step in report.steps:
@@ -549,12 +607,12 @@ class Session:
     # ------------------------------------------------------------ safety
 
     def halt(self) -> None:
-        """E_STOP, then STOP, at once (best effort)."""
+        """E_STOP, then STOP, at once (best effort: each is tried whatever the other did)."""
         for command in (E_STOP, STOP):
             try:
                 self.link.send(command)
-            except (LinkError, OSError):
-                return
+            except Exception:  # noqa: BLE001 - the other stop command is tried all the same
+                continue
 
     def abort(self, snapshot: dict[str, Any], exc: BaseException) -> str:
         """Stop, restore the working values of ``snapshot``; what happened, for the message."""
@@ -563,7 +621,7 @@ class Session:
         self.halt()
         try:
             self._restore(snapshot)
-        except (P2cfgError, OSError) as err:
+        except Exception as err:  # noqa: BLE001 - said, and the original error goes on
             return f"stopped (E_STOP, STOP), but the working values could not be restored: {err}"
         return "stopped (E_STOP, STOP) and restored the working values from before the step"
 
@@ -608,17 +666,23 @@ class Session:
 
     def _stopped(self, step: str, exc: BaseException, what: str) -> P2cfgError | None:
         """Say what the abort did (or put it in ``exc``'s message); an error to raise instead."""
+        named = "" if str(exc).startswith(f"{step}: ") else f"{step}: "
         if isinstance(exc, KeyboardInterrupt):
-            self.say(f"interrupted: {what}")
+            self._say_safely(f"interrupted{f' ({exc})' if str(exc) else ''}: {what}")
         elif isinstance(exc, P2cfgError):
-            exc.args = (f"{step}: {exc}; {what}",)
+            exc.args = (f"{named}{exc}; {what}",)
         elif isinstance(exc, OSError):
-            return SettingError(f"{step}: {exc}; {what}")
+            return SettingError(f"{named}{exc}; {what}")
         else:
-            self.say(f"{step}: {type(exc).__name__} from a callback: {what}")
+            self._say_safely(f"{step}: {type(exc).__name__} from a callback: {what}")
             if hasattr(exc, "add_note"):  # Python 3.11+
                 exc.add_note(f"p2cfg calibrate {step}: {what}")
         return None
+
+    def _say_safely(self, text: str) -> None:
+        """Narrate on the way out of a fault: a failing ``say`` (a closed stderr) changes nothing."""
+        with contextlib.suppress(Exception):
+            self.say(text)
 
     def _prepare(self, step: str) -> None:
         caps: dict[str, Any] = {}
@@ -654,7 +718,9 @@ class Session:
             step=step, quantity=what, unit=QUANTITY_UNITS[what], run=n, runs=runs,
             reported=run.odometry,
             commanded=commanded, direction=_direction(what, commanded), prompt=prompt)
-        return checked_measurement(self.measure(request), request)
+        number = checked_measurement(self.measure(request), request)
+        # a clockwise turn may be given signed (clockwise negative) or as its size
+        return abs(number) if what == "turn" and commanded < 0 else number
 
     def _runs(self, step: str, drive: Callable[[], Run], commanded: int, prompt: str, what: str,
               unit: str) -> list[Run]:
@@ -664,6 +730,7 @@ class Session:
             run = drive()
             self.say(f"the robot reports {run.reported:.1f} {unit}{label}")
             run.measured = self.measured(step, run, n + 1, self.s.runs, commanded, prompt, what)
+            self._plausible(run, f"run {n + 1} of {self.s.runs}: " if self.s.runs > 1 else "")
             runs.append(run)
             if n + 1 < self.s.runs:
                 self.say("mark where the robot is now: the next run starts there")
@@ -694,21 +761,37 @@ class Session:
     def _scaled(self, old: int, runs: list[Run], what: str) -> int:
         """The proportional update from the runs' averages (refused when far off)."""
         reported, measured = _mean([r.reported for r in runs]), _mean([r.measured or 0.0 for r in runs])
+        # each run was checked as it was measured (_plausible); the average is checked too
         self._check_ratio(reported, measured, what)
         return proportional(old, reported, measured)
 
-    def _check_ratio(self, reported: float, measured: float, what: str) -> None:
+    def _plausible(self, run: Run, label: str) -> None:
+        """Refuse one run's measurement out of the bounds the step's average must keep."""
+        measured = run.measured or 0.0
+        if run.quantity == "lateral offset":
+            self._check_drift(measured, run.reported, label)
+        else:
+            self._check_ratio(run.reported, measured, run.quantity, label)
+
+    def _check_ratio(self, reported: float, measured: float, what: str, label: str = "") -> None:
         if measured <= 0 or not (1 / MAX_RATIO <= reported / measured <= MAX_RATIO):
             raise SettingError(
-                f"measured {measured:g} is too far from the {reported:.1f} the robot reports "
+                f"{label}measured {measured:g} is too far from the {reported:.1f} the robot reports "
                 f"for the {what} (more than a factor {MAX_RATIO:g}); nothing changed",
                 hint="measure again; calibration corrects errors of a few percent")
 
+    def _check_drift(self, lateral: float, distance: float, label: str = "") -> None:
+        excess = 2.0 * self.track() * abs(lateral) / max(distance, 1.0) ** 2
+        if abs(lateral) > distance / 4 or excess > MAX_WHEEL_DIFFERENCE:
+            raise SettingError(
+                f"{label}measured lateral offset {lateral:g} mm over {distance:.0f} mm is far too "
+                f"large for a drift correction (a wheel difference of {excess:.0%}, more than "
+                f"{MAX_WHEEL_DIFFERENCE:.0%}); nothing changed",
+                hint="measure again (mm, left positive); calibration corrects errors of a few percent")
+
     def _step_ticks(self) -> StepResult:
+        self.precheck("ticks")
         old = self._field("TicksMM")
-        if old <= 0:
-            raise RefusedCommand("the working TicksMM is 0 (the firmware default): enter the "
-                                 "FLASH value first (robot show)")
         self.say(f"ticks: drives {self.s.distance} mm straight ahead at up to {self.speed} mm/s; "
                  f"needs {self.s.distance + 500} mm of clear floor in front")
         runs = self._runs("ticks", lambda: self.straight(self.s.distance), self.s.distance,
@@ -718,6 +801,7 @@ class Session:
         return self._apply(result, {"TicksMM": self._scaled(old, runs, "distance")})
 
     def _step_drift(self) -> StepResult:
+        self.precheck("drift")
         old = self._field("DriftFactor")
         track = self.track()
         self.say(f"drift: drives {self.s.distance} mm straight ahead; needs {self.s.distance + 500} mm "
@@ -727,16 +811,20 @@ class Session:
                           "lateral offset", "mm")
         lateral = _mean([r.measured or 0.0 for r in runs])
         distance = _mean([r.reported for r in runs])
-        if abs(lateral) > distance / 4:
-            raise SettingError(f"measured lateral offset {lateral:g} mm over {distance:.0f} mm is "
-                               "far too large for a drift correction; nothing changed")
+        self._check_drift(lateral, distance)
         new = drift_update(old, lateral, distance, track, self.s.drift_sign)
+        if abs(new) > DRIFT_LIMIT:
+            raise SettingError(
+                f"drift: the new DriftFactor {new} is beyond -{DRIFT_LIMIT}..{DRIFT_LIMIT} (a left-wheel "
+                f"scale 1 + DriftFactor/8192 of {1 - DRIFT_LIMIT / DRIFT_UNIT:g}..{1 + DRIFT_LIMIT / DRIFT_UNIT:g}); "
+                "nothing changed", hint="measure again; check --drift-sign and the wheels")
         result = StepResult("drift", f"{self.s.distance} mm straight", runs,
                             formula=f"drift from the arc: e = -2 b y / d^2, b = {track:.1f} mm; "
                                     f"sign {self.s.drift_sign:+d}")
         return self._apply(result, {"DriftFactor": new})
 
     def _step_revcount(self) -> StepResult:
+        self.precheck("revcount")
         old = self._field("RevCount")
         degrees = 360 * self.s.turns
         self.say(f"revcount: turns {self.s.turns} time(s) in place, counter-clockwise, at up to "
@@ -748,10 +836,7 @@ class Session:
         return self._apply(result, {"RevCount": self._scaled(old, runs, "turn")})
 
     def _step_gyro(self) -> StepResult:
-        if not self.has_gyro:
-            raise RefusedCommand(
-                f"this robot has no firmware gyro (GyroType {self.live.get('GyroType')}); "
-                "GyroCW/GyroCCW are used only with GyroType 2, 3 or 4")
+        self.precheck("gyro")
         degrees = 360 * self.s.turns
         self.say(f"gyro: turns {self.s.turns} time(s) counter-clockwise, then clockwise, with the gyro on")
         result = StepResult("gyro", f"{self.s.turns} turn(s) each way", formula=(
@@ -759,11 +844,10 @@ class Session:
         new = {}
         for name, sign, way in (("GyroCCW", 1, "counter-clockwise"), ("GyroCW", -1, "clockwise")):
             old = self._field(name)
-            if old <= 0:
-                raise RefusedCommand(f"the working {name} is {old}: nothing to scale")
             self.say(f"gyro: {way}")
+            size = " (its size; a minus sign is allowed)" if sign < 0 else ""
             runs = self._runs("gyro", functools.partial(self.turn, sign * degrees), sign * degrees,
-                              f"turned {way}, in degrees, measured: ", "turn", "degrees")
+                              f"turned {way}, in degrees{size}, measured: ", "turn", "degrees")
             result.runs += runs
             new[name] = self._scaled(old, runs, "turn")
         return self._apply(result, new)
@@ -832,20 +916,25 @@ def write_image_values(path: str, values: dict[str, int]) -> list[str]:
     from p2cfg.editing import set_values
 
     result = set_values(path, [f"{k}={v}" for k, v in values.items()])
-    return [f"{path}: {where} {old} -> {new}" for where, old, new in result.changes if old != new]
+    return [f"{path}: {where} {shown_value(old)} -> {new}"
+            for where, old, new in result.changes if old != new]
+
+
+def shown_value(value: object) -> str:
+    """A value in an ``old -> new`` line: ``(unset)`` for one the robot or file does not hold."""
+    return "(unset)" if value is None else str(value)
 
 
 def image_values(path: str) -> dict[str, int]:
     """The calibration values an image holds; refuses one that cannot be written back."""
     import os
 
-    from p2cfg.errors import ParamFileError
     from p2cfg.fileio import WriteRefused, check_writable
     from p2cfg.flash import read_image
 
     if not os.path.lexists(path):
-        raise ParamFileError("no such calibration image; nothing was driven", path=path,
-                             hint="pull one first: p2cfg robot pull FILE")
+        raise MotionSettingError(f"{path}: no such calibration image; nothing was driven",
+                                 hint="pull one first: p2cfg robot pull FILE")
     try:
         check_writable(path)  # a link, a non-regular or a read-only file: refused before driving
     except WriteRefused as exc:
@@ -951,11 +1040,11 @@ def calibrate(url: str, steps: list[str], settings: Settings, *, ask: Ask | None
     session = Session(link, info, live, settings, measure=measure, say=say, reconnect=connect,
                       on_sip=on_sip, ready=ready, progress=progress, api=api)
     try:
-        session.check_robot(steps)
+        session.check_robot(steps, start_values)
         report = Report(robot=info.as_dict(), image=settings.image)
         if start_values:
             differ = {k: v for k, v in start_values.items() if live.get(k) != v}
-            report.image_start = [f"{k} {live.get(k)} -> {v}" for k, v in differ.items()]
+            report.image_start = [f"{k} {shown_value(live.get(k))} -> {v}" for k, v in differ.items()]
             session.push(differ, f"pushing the values of {settings.image}")
         try:
             for step in steps:
@@ -1013,9 +1102,10 @@ def check_request(steps: list[str], settings: Settings, *, api: bool = False) ->
     """
 
     def option(name: str, value: object) -> str:
-        if api:
-            return f"{option_name(name, True)}{value!r}"
-        return f"--{name} {value:g}" if isinstance(value, float) else f"--{name} {value}"
+        shown = repr(value) if api else _typed(value)
+        if len(shown) > 40:  # 10**400
+            shown = f"{shown[:20]}... ({len(shown)} characters)"
+        return f"{option_name(name, True)}{shown}" if api else f"--{name} {shown}"
 
     unknown = [str(s) for s in steps if s not in STEPS]
     if unknown or not steps:
@@ -1037,10 +1127,33 @@ def check_request(steps: list[str], settings: Settings, *, api: bool = False) ->
         if name == "track" and value is None:
             continue
         number = not isinstance(value, bool) and isinstance(value, int if whole else numbers.Real)
-        if not number or not math.isfinite(value) or not low <= value <= high:
+        if not number or not _finite(value) or not low <= value <= high:
             kind = "a whole number " if whole and isinstance(value, float) else ""
             raise MotionSettingError(f"{option(name, value)}: give {kind}{low:g}..{high:g}{unit}",
                                      hint="nothing was sent to the robot")
+    for flag in ("check_turn", "measure_check"):
+        if not isinstance(getattr(settings, flag), bool):
+            raise MotionSettingError(f"{flag}={getattr(settings, flag)!r}: give True or False",
+                                     hint="nothing was sent to the robot")
+    if settings.image is not None and (not isinstance(settings.image, str) or not settings.image):
+        raise MotionSettingError(f"{option('image', settings.image) if api else '--image'}: "
+                                 "give the path of a FLASH image (YAML or .rop)",
+                                 hint="nothing was sent to the robot")
     if settings.drift_sign not in (1, -1) or isinstance(settings.drift_sign, bool):
         raise MotionSettingError(f"{option('drift-sign', settings.drift_sign) if api else '--drift-sign'}: "
                                  "give +1 or -1")
+
+
+def _finite(value: Any) -> bool:
+    """Whether a real number is finite; one too large for a float (10**400) is not."""
+    try:
+        return math.isfinite(value)
+    except (OverflowError, ValueError, TypeError):
+        return False
+
+
+def _typed(value: object) -> str:
+    """A CLI option's number as typed: 1e+09, 2000.0001 (never rounded onto a bound)."""
+    if isinstance(value, float) and math.isfinite(value) and float(f"{value:g}") != value:
+        return repr(value)
+    return f"{value:g}" if isinstance(value, float) else str(value)

@@ -364,10 +364,6 @@ class Link:
             raise ConnectionLost("the link is closed")
         if data is None:
             data = self.conn.send(cmd)
-        if self.trace:
-            name = command_name(cmd.command, connected=self.conn.connected or cmd.arg is not None)
-            arg = "" if cmd.arg is None else f" {cmd.arg!r}"
-            self.trace(f"> {name}{arg}  [{_hex(data)}]")
         try:
             port.write(data)
             self.bytes_out += len(data)
@@ -375,7 +371,23 @@ class Link:
             raise LinkTimeout(f"writing to {self.url} timed out") from exc
         except (serial.SerialException, OSError) as exc:
             raise ConnectionLost(f"the link to {self.url} failed while writing: {exc}") from exc
+        finally:  # traced after the write: a failing trace never keeps a command (E_STOP) back
+            if self.trace:
+                name = command_name(cmd.command, connected=self.conn.connected or cmd.arg is not None)
+                arg = "" if cmd.arg is None else f" {cmd.arg!r}"
+                self._trace(f"> {name}{arg}  [{_hex(data)}]")
         self._last_send = self.clock()
+
+    def _trace(self, line: str) -> None:
+        """One trace line; a trace that fails (a closed stderr, a raising callback) is dropped
+        from then on, so it cannot stop a write or a read."""
+        trace = self.trace
+        if trace is None:
+            return
+        try:
+            trace(line)
+        except Exception:  # noqa: BLE001 - any failure of the caller's trace: stop tracing
+            self.trace = None
 
     def _set_baud(self, rate: int) -> None:
         import serial
@@ -383,7 +395,7 @@ class Link:
         if self.port.baudrate == rate:
             return
         if self.trace:
-            self.trace(f"= baud {rate}")
+            self._trace(f"= baud {rate}")
         try:
             # let bytes already written leave at the old rate before the UART changes speed
             self.port.flush()
@@ -456,7 +468,7 @@ class Link:
                     if isinstance(event, Garbage)
                     else self.conn.last_wire
                 )
-                self.trace(f"< {describe_event(event)}  [{_hex(wire)}]")
+                self._trace(f"< {describe_event(event)}  [{_hex(wire)}]")
             out.append(event)
 
     # ------------------------------------------------------------ handshake

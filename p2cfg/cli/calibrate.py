@@ -2,12 +2,21 @@
 
 from __future__ import annotations
 
+import contextlib
 import sys
+from collections.abc import Iterator
 from typing import Any
 
 import click
 
-from p2cfg.cli._context import echo_json, error_document, get_app, handle_errors, output_option
+from p2cfg.cli._context import (
+    echo_json,
+    emit_error_json,
+    error_document,
+    get_app,
+    handle_errors,
+    output_option,
+)
 
 
 def _stdin_is_terminal() -> bool:
@@ -18,13 +27,68 @@ def _stderr_is_terminal() -> bool:
     return sys.stderr.isatty()
 
 
-def _ask(prompt: str) -> str:
-    """One line from stdin after the prompt (on stderr); '' at end of input."""
-    click.echo(prompt, err=True, nl=False)
-    line = sys.stdin.readline()
-    if not line or not sys.stdin.isatty():  # a pipe: show what was read, so the log reads right
-        click.echo(line.strip(), err=True)
-    return line.strip()
+def _prompt_stream() -> Any:
+    """Where a person at the terminal sees a prompt: stderr if it is the terminal, else the
+    terminal itself (/dev/tty), else stdout if that is one; None when there is none."""
+    if _stderr_is_terminal():
+        return sys.stderr
+    try:
+        return open("/dev/tty", "w", encoding="utf-8")  # noqa: SIM115 - kept for the session
+    except OSError:
+        return sys.stdout if sys.stdout.isatty() else None
+
+
+def _flush_typed_ahead() -> None:
+    """Drop what was typed before the prompt (a stray Enter must not start the next drive)."""
+    try:
+        import termios
+
+        termios.tcflush(sys.stdin.fileno(), termios.TCIFLUSH)
+    except (ImportError, OSError, ValueError, AttributeError):
+        pass  # not a terminal (or no termios): nothing typed ahead to drop
+
+
+class Signalled(KeyboardInterrupt):
+    """SIGTERM or SIGHUP during a calibration: stopped like Ctrl-C, exit 128 + the signal."""
+
+    def __init__(self, name: str, number: int) -> None:
+        super().__init__(name)
+        self.number = number
+
+
+@contextlib.contextmanager
+def _signals_stop() -> Iterator[None]:
+    """SIGTERM and SIGHUP take Ctrl-C's way out (stop, restore, CLOSE) while calibrating."""
+    import signal
+
+    def handler(number: int, _frame: Any) -> None:
+        raise Signalled(signal.Signals(number).name, number)
+
+    old = {}
+    for name in ("SIGTERM", "SIGHUP"):
+        if hasattr(signal, name):
+            old[getattr(signal, name)] = signal.signal(getattr(signal, name), handler)
+    try:
+        yield
+    finally:
+        for number, previous in old.items():
+            signal.signal(number, previous)
+
+
+class _Ascii(click.ParamType):
+    """A number option written in ASCII digits (int() also takes Arabic-Indic ones: refused)."""
+
+    def __init__(self, base: click.ParamType) -> None:
+        self.base = base
+        self.name = base.name
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> Any:
+        if isinstance(value, str) and not value.isascii():
+            self.fail(f"{value!r} is not a number in ASCII digits (0-9)", param, ctx)
+        return self.base.convert(value, param, ctx)
+
+
+INT, FLOAT = _Ascii(click.INT), _Ascii(click.FLOAT)
 
 
 @click.command("calibrate")
@@ -32,24 +96,24 @@ def _ask(prompt: str) -> str:
                 type=click.Choice(["ticks", "drift", "revcount", "gyro", "check"]))
 @click.option("--allow-motion", is_flag=True,
               help="Let the robot drive.  Nothing moves without it.")
-@click.option("--distance", type=int, default=None, metavar="MM",
+@click.option("--distance", type=INT, default=None, metavar="MM",
               help="Length of a straight run (ticks, drift, check), 100..32767; default 3000.")
-@click.option("--turns", type=int, default=None, metavar="N",
+@click.option("--turns", type=INT, default=None, metavar="N",
               help="Whole turns in place (revcount, gyro; check turns instead of driving), "
                    "1..10; default 1.")
-@click.option("--runs", type=int, default=1, show_default=True, metavar="N",
+@click.option("--runs", type=INT, default=1, show_default=True, metavar="N",
               help="Repeat each run N times (1..20) and average the measurements.")
-@click.option("--max-speed", type=int, default=250, show_default=True, metavar="MM/S",
+@click.option("--max-speed", type=INT, default=250, show_default=True, metavar="MM/S",
               help="Cap the translational speed (TransVelMax) during runs; above the robot's "
                    "TransVelMax, that stays the limit.")
-@click.option("--max-turn-speed", type=int, default=40, show_default=True, metavar="DEG/S",
+@click.option("--max-turn-speed", type=INT, default=40, show_default=True, metavar="DEG/S",
               help="Cap the rotational speed (RotVelMax) during turns; above the robot's "
                    "RotVelMax, that stays the limit.")
 @click.option("--image", "image", default=None, metavar="FILE", type=click.Path(dir_okay=False),
               help="FLASH image (YAML, or a vendor .rop file) holding the values calibrated "
                    "so far: they are pushed before the first run, and each new value is written "
                    "there (one-line diff; a .rop also gets the vendor step).")
-@click.option("--track", type=float, default=None, metavar="MM",
+@click.option("--track", type=FLOAT, default=None, metavar="MM",
               help="Wheel track for the drift formula, 100..2000; default 2 / DiffConvFactor "
                    "of the robot's parameter file.")
 @click.option("--yes", is_flag=True,
@@ -114,12 +178,17 @@ def calibrate(steps: tuple[str, ...], allow_motion: bool, distance: int | None, 
     moves), 3 robot or link problem (no answer, lost link, stall, bumper),
     130 Ctrl-C.
     """
-    from p2cfg.calibrate import Settings
+    from p2cfg.calibrate import MotionSettingError, Settings
 
     app = get_app()
     if not allow_motion:
         raise click.UsageError("calibration drives the robot: nothing moves without --allow-motion "
                                "(clear the room the step needs first)")
+    if "check" in steps and turns is not None and distance is not None:
+        raise MotionSettingError("check: --turns and --distance both given; check makes one run: "
+                                 "give --turns N for a turn in place or --distance MM for a "
+                                 "straight run", hint="run check apart from the other steps; "
+                                 "nothing was sent to the robot")
     settings = Settings.checked(
         list(steps), distance=3000 if distance is None else distance,
         turns=1 if turns is None else turns, runs=runs, max_speed=max_speed,
@@ -129,6 +198,11 @@ def calibrate(steps: tuple[str, ...], allow_motion: bool, distance: int | None, 
     try:
         report = _run(app, list(steps), settings, wait=not yes and _stdin_is_terminal(),
                       show_progress=output != "json" and _stderr_is_terminal())
+    except Signalled as exc:
+        _partial(getattr(exc, "partial_report", None), exc, output)
+        click.echo(f"p2cfg: terminated ({exc})", err=True)
+        emit_error_json("terminated", f"terminated ({exc})", 128 + exc.number)
+        sys.exit(128 + exc.number)
     except BaseException as exc:
         _partial(getattr(exc, "partial_report", None), exc, output)
         raise
@@ -139,10 +213,15 @@ def calibrate(steps: tuple[str, ...], allow_motion: bool, distance: int | None, 
 
 
 class _Terminal:
-    """stderr on a terminal: the narration, a progress line redrawn in place, Enter to go on."""
+    """stderr on a terminal: the narration, a progress line redrawn in place, Enter to go on.
 
-    def __init__(self) -> None:
+    The prompts (Enter, a measurement on a terminal) go where the person sees them
+    (:func:`_prompt_stream`), also with ``2>log``.
+    """
+
+    def __init__(self, prompts: Any = None) -> None:
         self.drawn = ""
+        self.prompts = prompts
 
     def say(self, text: str) -> None:
         from p2cfg.text import safe
@@ -157,24 +236,58 @@ class _Terminal:
             click.echo(f"\r{safe(line)}\x1b[K", err=True, nl=not line, color=True)
         self.drawn = line
 
+    def prompt(self, text: str) -> None:
+        if self.prompts is None:
+            click.echo(text, err=True, nl=False)
+        else:
+            click.echo(text, file=self.prompts, nl=False)
+
+    def ask(self, prompt: str) -> str:
+        """One line from stdin after the prompt; '' at end of input (an empty line is "\n")."""
+        self.progress("")
+        self.prompt(prompt)
+        line = sys.stdin.readline()
+        if not line or not sys.stdin.isatty():  # a pipe: show what was read, so the log reads right
+            click.echo(line.strip(), err=True)
+        return line
+
     def ready(self, what: str) -> None:
         from p2cfg.errors import SettingError
+        from p2cfg.text import safe
 
         self.progress("")
-        click.echo(f"press Enter to {what} (Ctrl-C stops): ", err=True, nl=False)
-        if not sys.stdin.readline():
+        _flush_typed_ahead()
+        self.prompt(f"press Enter to {what} (Ctrl-C stops): ")
+        line = sys.stdin.readline()
+        if not line:
             click.echo("", err=True)
-            raise SettingError(f"not started: standard input ended before Enter ({what})",
-                               hint="press Enter when the room is clear, or give --yes")
+            raise SettingError(f"not started: standard input ended before Enter ({what}); "
+                               "nothing moved", hint="press Enter when the room is clear, or give --yes")
+        if line.strip():
+            raise SettingError(f"not started: {safe(line.strip()[:20])!r} typed instead of Enter "
+                               f"({what}); nothing moved",
+                               hint="only an empty line (Enter) starts a drive")
 
 
 def _run(app: Any, steps: list[str], settings: Any, *, wait: bool, show_progress: bool) -> Any:
+    from p2cfg.calibrate import ask_person
     from p2cfg.calibrate import calibrate as run
 
-    term = _Terminal()
-    return run(app.port_url, steps, settings, ask=_ask, say=term.say, baud_rates=app.baud_rates(),
-               timeout=app.timeout, trace=app.trace_writer(), ready=term.ready if wait else None,
-               progress=term.progress if show_progress else None)
+    terminal = _stdin_is_terminal()
+    prompts = _prompt_stream() if terminal else None
+    term = _Terminal(prompts)
+    if wait and prompts is None:
+        term.say("no terminal to show \"press Enter\" on: the drives start without waiting")
+    measure = ask_person(term.ask, tries=3 if terminal else 1, say=term.say)
+    try:
+        with _signals_stop():
+            return run(app.port_url, steps, settings, measure=measure, say=term.say,
+                       baud_rates=app.baud_rates(), timeout=app.timeout, trace=app.trace_writer(),
+                       ready=term.ready if wait and prompts is not None else None,
+                       progress=term.progress if show_progress else None)
+    finally:
+        if prompts not in (None, sys.stderr, sys.stdout):
+            prompts.close()
 
 
 def _partial(report: Any, exc: BaseException, output: str) -> None:
@@ -190,6 +303,8 @@ def _partial(report: Any, exc: BaseException, output: str) -> None:
     if isinstance(exc, P2cfgError):
         error = error_document(exc.code, safe(str(exc), keep_newlines=True), exc.exit_code,
                                safe(exc.hint, keep_newlines=True) if exc.hint else "")
+    elif isinstance(exc, Signalled):
+        error = error_document("terminated", f"terminated ({exc})", 128 + exc.number)
     elif isinstance(exc, KeyboardInterrupt):
         error = error_document("interrupted", "interrupted (Ctrl-C)", 130)
     else:

@@ -8,6 +8,7 @@ from __future__ import annotations
 import json
 import os
 import signal
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -269,6 +270,8 @@ def _terminal(patch: pytest.MonkeyPatch, stdin: bool, stderr: bool) -> None:
 
     patch.setattr(command, "_stdin_is_terminal", lambda: stdin, raising=False)
     patch.setattr(command, "_stderr_is_terminal", lambda: stderr, raising=False)
+    # the person sees the prompts on (the runner's) stderr
+    patch.setattr(command, "_prompt_stream", lambda: sys.stderr, raising=False)
 
 
 def test_on_a_terminal_enter_is_awaited_before_each_drive(monkeypatch: pytest.MonkeyPatch) -> None:
