@@ -61,8 +61,12 @@ def _signals_stop() -> Iterator[None]:
     """SIGTERM and SIGHUP take Ctrl-C's way out (stop, restore, CLOSE) while calibrating."""
     import signal
 
+    fired: list[int] = []
+
     def handler(number: int, _frame: Any) -> None:
-        raise Signalled(signal.Signals(number).name, number)
+        if not fired:  # once: a second signal must not cut the stop, the restore or CLOSE
+            fired.append(number)
+            raise Signalled(signal.Signals(number).name, number)
 
     old = {}
     for name in ("SIGTERM", "SIGHUP"):
@@ -137,7 +141,8 @@ def calibrate(steps: tuple[str, ...], allow_motion: bool, distance: int | None, 
     one connection, in the order given.
 
     Each step says what it will do and the room it needs, waits for Enter
-    before each drive when standard input is a terminal (not with --yes),
+    before each drive when standard input is a terminal (not with --yes;
+    only an empty line starts it, anything else stops with nothing moved),
     drives slowly showing the distance and heading so far, stops, reports the robot's odometry and asks on one line (containing
     "measured", read from standard input, so a pipe works) for the distance
     travelled (mm), the lateral offset at the end (mm, left positive) or the
@@ -152,13 +157,15 @@ def calibrate(steps: tuple[str, ...], allow_motion: bool, distance: int | None, 
     TransVelMax or RotVelMax is said, and the robot's limit applies.  A
     measurement is a number in the unit asked for (a unit typed after it must
     be that one); a comma is read only as a thousands separator (2,043), so a
-    decimal comma (6,1) is refused: write 6.1.
+    decimal comma (6,1) is refused: write 6.1.  On a terminal, an answer
+    that cannot be read is asked for again (3 tries).  Each run's measurement
+    and the average must lie within a factor 1.5 of what the robot reports.
 
     Working values do not survive a reset: the summary lists the new FLASH
     values, the vendor tool that saves them, and the parameter file's
     client-side factors that must agree.  Ctrl-C, a lost link, a stall or a
     bumper hit stops the robot at once (E_STOP, STOP) and restores the working
-    values from before the step.  When a later step fails, the steps that
+    values from before the step; so do SIGTERM and SIGHUP.  When a later step fails, the steps that
     finished are reported (text and JSON): their values stay pushed and written.
 
     \b
@@ -175,8 +182,9 @@ def calibrate(steps: tuple[str, ...], allow_motion: bool, distance: int | None, 
     Exit codes: 0 calibrated, 1 refused (the new value's range, a measurement)
     or not verified, 2 usage (no --allow-motion; --distance, --turns, --runs,
     --max-speed, --max-turn-speed or --track out of range, before anything
-    moves), 3 robot or link problem (no answer, lost link, stall, bumper),
-    130 Ctrl-C.
+    moves; also a missing --image, check with both --turns and --distance),
+    3 robot or link problem (no answer, lost link, stall, bumper), 130
+    Ctrl-C, 143 SIGTERM, 129 SIGHUP.
     """
     from p2cfg.calibrate import MotionSettingError, Settings
 

@@ -75,7 +75,8 @@ def test_review_06_07_23_39_motion_settings_are_usage_errors_before_anything_mov
 def test_review_39_help_lists_the_settings_as_usage_errors() -> None:
     text = "".join(CliRunner().invoke(cli, ["calibrate", "--help"]).output.split())
     assert "".join("2 usage (no --allow-motion; --distance, --turns, --runs, --max-speed, "
-                   "--max-turn-speed or --track out of range, before anything moves)".split()) in text
+                   "--max-turn-speed or --track out of range, before anything moves; also a missing --image, "
+                   "check with both --turns and --distance)".split()) in text
 
 
 @pytest.mark.parametrize(("values", "shown"), [
