@@ -564,7 +564,8 @@ class Session:
             self._follow(odo, seconds, what)
         finally:
             if self.progress is not None:
-                self.progress("")
+                with contextlib.suppress(Exception):  # a closed stderr must not hide why it ended
+                    self.progress("")
 
     def _follow(self, odo: Odometry, seconds: float, what: str) -> None:
         moved = False
@@ -883,23 +884,35 @@ class Session:
 
 @contextlib.contextmanager
 def ctrl_c_held() -> Iterator[None]:
-    """Hold Ctrl-C (SIGINT) off while the robot is being stopped and restored.
+    """Hold Ctrl-C (SIGINT), SIGTERM and SIGHUP off while the robot is being stopped and restored.
 
     It is used only while an error (or the first Ctrl-C) is on its way out, which
-    then goes on: a Ctrl-C pressed meanwhile has nothing more to stop.  Only the
-    main thread receives signals; elsewhere this does nothing.
+    then goes on: a Ctrl-C pressed meanwhile has nothing more to stop.  A SIGTERM or
+    SIGHUP meanwhile is delivered once the hold ends (to the handler it had).  Only
+    the main thread receives signals; elsewhere this does nothing.
     """
+    import os
     import signal
     import threading
 
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    held: list[int] = []
+
+    def defer(number: int, _frame: Any) -> None:
+        held.append(number)
+
+    numbers = [getattr(signal, n) for n in ("SIGTERM", "SIGHUP") if hasattr(signal, n)]
+    previous = {signal.SIGINT: signal.signal(signal.SIGINT, signal.SIG_IGN)}
+    previous.update({number: signal.signal(number, defer) for number in numbers})
     try:
         yield
     finally:
-        signal.signal(signal.SIGINT, previous)
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+        for number in dict.fromkeys(held):
+            os.kill(os.getpid(), number)
 
 
 def _direction(quantity: str, commanded: int) -> str:

@@ -478,3 +478,33 @@ def test_attack_16_a_missing_image_is_a_usage_error(tmp_path: Path) -> None:
     assert result.exit_code == 2
     assert "no such calibration image; nothing was driven" in result.stderr
     assert _motion(robot) == []
+
+
+def test_attack_07_a_sigterm_while_stopping_waits_for_the_stop(tmp_path: Path) -> None:
+    """Ctrl-C while driving, then SIGTERM as E_STOP goes out: the stop and the restore finish,
+    then the SIGTERM is delivered (to the handler it had)."""
+    bench = Bench.make(tmp_path, Physics())
+    bench.robot.working["TicksMM"] = 130
+
+    def ours(signum: int, frame: Any) -> None:
+        raise _Killed("SIGTERM")
+
+    def on_sip(sip: Any) -> None:
+        if sip.moving:
+            raise KeyboardInterrupt
+
+    def trace(line: str) -> None:
+        if line.startswith("> E_STOP"):
+            os.kill(os.getpid(), signal.SIGTERM)
+
+    previous = signal.signal(signal.SIGTERM, ours)
+    try:
+        with pytest.raises(_Killed):
+            calibrate(bench.url, ["ticks"], Settings(allow_motion=True, distance=2000),
+                      ask=bench.tape, say=bench.said.append, on_sip=on_sip, trace=trace)
+        assert signal.getsignal(signal.SIGTERM) is ours
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    sent = [c for c, _ in bench.robot.commands() if c != 0]
+    assert sent[sent.index(MOVE) + 1:sent.index(MOVE) + 3] == [E_STOP, STOP] and sent[-1] == CLOSE
+    assert bench.robot.working["TicksMM"] == 130 and bench.robot.working["TransVelMax"] == 750
