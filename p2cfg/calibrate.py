@@ -903,16 +903,16 @@ def ctrl_c_held() -> Iterator[None]:
     def defer(number: int, _frame: Any) -> None:
         held.append(number)
 
-    numbers = [getattr(signal, n) for n in ("SIGTERM", "SIGHUP") if hasattr(signal, n)]
-    previous = {signal.SIGINT: signal.signal(signal.SIGINT, signal.SIG_IGN)}
+    numbers: list[int] = [getattr(signal, n) for n in ("SIGTERM", "SIGHUP") if hasattr(signal, n)]
+    previous: dict[int, Any] = {signal.SIGINT: signal.signal(signal.SIGINT, signal.SIG_IGN)}
     previous.update({number: signal.signal(number, defer) for number in numbers})
     try:
         yield
     finally:
         for number, handler in previous.items():
             signal.signal(number, handler)
-        for number in dict.fromkeys(held):
-            os.kill(os.getpid(), number)
+        for pending in dict.fromkeys(held):
+            os.kill(os.getpid(), pending)
 
 
 def _direction(quantity: str, commanded: int) -> str:
