@@ -98,9 +98,10 @@ def _p2cfg() -> str:
 # ---------------------------------------------------------------- #1: restore after a push
 
 
-def test_attack_01_an_interrupted_push_is_restored(tmp_path: Path) -> None:
-    """Ctrl-C while the new TicksMM's read-back is on its way: the robot had the new value,
-    and "restored the working values" was said while it kept it."""
+@pytest.mark.parametrize("when", ["> TICKSMM", "< CONFIG"])
+def test_attack_01_an_interrupted_push_is_restored(tmp_path: Path, when: str) -> None:
+    """Ctrl-C as the new TicksMM goes out or while its read-back is on its way: the robot had
+    the new value, and "restored the working values" was said while it kept it."""
     bench = Bench.make(tmp_path, Physics(wheel_scale=1.03))
     bench.robot.working["TicksMM"] = 130
     state = {"sent": False, "fired": False}
@@ -108,7 +109,7 @@ def test_attack_01_an_interrupted_push_is_restored(tmp_path: Path) -> None:
     def trace(line: str) -> None:
         if line.startswith("> TICKSMM") and not state["fired"]:
             state["sent"] = True
-        elif state["sent"] and line.startswith("< CONFIG") and not state["fired"]:
+        if state["sent"] and line.startswith(when) and not state["fired"]:
             state["fired"] = True
             raise KeyboardInterrupt  # Ctrl-C during the push's read-back
 
