@@ -8,6 +8,7 @@ from __future__ import annotations
 import json
 import os
 import signal
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -74,7 +75,8 @@ def test_review_06_07_23_39_motion_settings_are_usage_errors_before_anything_mov
 def test_review_39_help_lists_the_settings_as_usage_errors() -> None:
     text = "".join(CliRunner().invoke(cli, ["calibrate", "--help"]).output.split())
     assert "".join("2 usage (no --allow-motion; --distance, --turns, --runs, --max-speed, "
-                   "--max-turn-speed or --track out of range, before anything moves)".split()) in text
+                   "--max-turn-speed or --track out of range, before anything moves; also a missing --image, "
+                   "check with both --turns and --distance)".split()) in text
 
 
 @pytest.mark.parametrize(("values", "shown"), [
@@ -269,6 +271,8 @@ def _terminal(patch: pytest.MonkeyPatch, stdin: bool, stderr: bool) -> None:
 
     patch.setattr(command, "_stdin_is_terminal", lambda: stdin, raising=False)
     patch.setattr(command, "_stderr_is_terminal", lambda: stderr, raising=False)
+    # the person sees the prompts on (the runner's) stderr
+    patch.setattr(command, "_prompt_stream", lambda: sys.stderr, raising=False)
 
 
 def test_on_a_terminal_enter_is_awaited_before_each_drive(monkeypatch: pytest.MonkeyPatch) -> None:
