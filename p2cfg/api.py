@@ -299,10 +299,11 @@ class Robot:
     def _pull_rop(self, target: str, base: PathLike | None, force: bool) -> PullResult:
         from p2cfg.flash.pull import rop_pull
         from p2cfg.flash.rop import read_valid
+        from p2cfg.writeguard import robot_identity
 
         base_rop = read_valid(base) if base is not None else None
         saved = rop_pull(self._read_config(), target, base=base_rop, port=self.identity.port,
-                         force=force)
+                         force=force, identity=robot_identity(self._info))
         return PullResult(target, len(saved.pull.sources), tuple(saved.pull.missing), (),
                           dict(saved.pull.sources), saved.vendor_step)
 

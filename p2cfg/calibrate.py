@@ -724,6 +724,16 @@ def image_values(path: str) -> dict[str, int]:
     return {k: v for k, v in image.values.items() if k in CAL_FIELDS and isinstance(v, int)}
 
 
+def check_image_robot(path: str, info: Any) -> None:
+    """Refuse an image of another robot (subclass, or name and serial, differ), as ``robot push``."""
+    from p2cfg.flash import read_image
+    from p2cfg.writeguard import check_owner, image_identity, robot_identity
+
+    check_owner(robot_identity(info), image_identity(read_image(path)), what=f"the image {path}",
+                done="nothing was sent and nothing moved",
+                hint="calibrate with an image pulled from this robot (p2cfg robot pull FILE)")
+
+
 def rop_vendor_step(path: str, port: str | None) -> str:
     """The vendor step for a ``.rop`` image (the one the ``.rop`` commands print); "" otherwise."""
     from p2cfg.flash import vendor_step
@@ -811,6 +821,8 @@ def calibrate(url: str, steps: list[str], settings: Settings, *, ask: Ask | None
     session = Session(link, info, live, settings, measure=measure, say=say, reconnect=connect,
                       on_sip=on_sip)
     try:
+        if settings.image:  # review #9: before its values are pushed or anything moves
+            check_image_robot(settings.image, info)
         report = Report(robot=info.as_dict(), image=settings.image)
         if start_values:
             differ = {k: v for k, v in start_values.items() if live.get(k) != v}

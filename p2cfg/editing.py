@@ -548,6 +548,9 @@ def plan_set(path: str | Path, assignments: list[str], *, create: bool = True) -
         return plan_set_text(p, read_yaml(p), assignments)
     if not create:
         raise ParamFileError("no such file", path=str(p))
+    from p2cfg.writeguard import ROBOT_NAME, guard_target
+
+    guard_target(p, None, kind=ROBOT_NAME, edit=True)  # a new file is a name file: its name must say so
     return plan_set_text(p, None, assignments)
 
 
@@ -640,6 +643,7 @@ def set_values(path: str | Path, assignments: list[str], *, dry_run: bool = Fals
     if dry_run:
         return plan_set(path, assignments)
     from p2cfg.fileio import update_text
+    from p2cfg.writeguard import ROBOT_NAME
 
     results: list[EditResult] = []
 
@@ -647,7 +651,8 @@ def set_values(path: str | Path, assignments: list[str], *, dry_run: bool = Fals
         results.append(plan_set_text(path, current, assignments))
         return results[-1].new_bytes.decode("utf-8", "surrogateescape")
 
-    update_text(path, transform, force=force)
+    # an edit keeps the file's kind; a new file is a robot-name file
+    update_text(path, transform, kind=ROBOT_NAME, edit=True, force=force)
     return results[-1]
 
 

@@ -20,6 +20,15 @@ and, unless ``force``, a file the user may not write: ``os.access`` says no, or
 it has no write bit at all (which also holds for root, whom ``os.access`` never
 refuses).  A replaced file keeps its permission bits and, where the user may
 set them, its owner and group.
+
+Every writer says the kind of file it writes (``kind=``); what is at the target
+is judged by :func:`p2cfg.writeguard.guard_target` under the lock, before
+anything is written: another kind, another robot's file, or a file of the
+kind that does not read is not replaced (some not even with ``force``).
+
+Temporary files are named ``.NAME.p2cfg-PID-XXXXXXXX.tmp``; one a killed run
+left behind is removed by the next run that takes the directory's lock
+(:func:`clean_stale`).
 """
 
 from __future__ import annotations
@@ -44,37 +53,50 @@ except ImportError:  # pragma: no cover - Windows
 
 #: how long a writer waits for another run's lock before giving up (seconds)
 LOCK_TIMEOUT = 30.0
+#: in the name of every temporary file: ``.NAME.p2cfg-PID-XXXXXXXX.tmp`` (see :func:`clean_stale`)
+TMP_MARK = ".p2cfg-"
 #: the largest file :func:`update_text` reads back (bytes)
 MAX_READ = 64 * 1024 * 1024
 
 
 class WriteRefused(ParamFileError):
-    """p2cfg will not write this path: not a regular file, a link, or read-only."""
+    """p2cfg will not write this path: not a regular file, a link, read-only, or what the
+    write guard (:mod:`p2cfg.writeguard`) will not replace."""
 
     exit_code = EXIT_USAGE
+    #: why, for scripts: ``read-only``, ``link``, ``not-regular``, ``name``, ``kind``,
+    #: ``other-robot``, ``unreadable``, ``duplicate``
+    reason: str = ""
+
+    def __init__(self, message: str, *, path: str | None = None, hint: str = "",
+                 reason: str = "") -> None:
+        super().__init__(message, path=path, hint=hint)
+        self.reason = reason
 
 
 class FileBusy(ParamFileError):
     """Another run held the file's lock for longer than :data:`LOCK_TIMEOUT`."""
 
 
-def write_text(path: str | os.PathLike[str], text: str | bytes, *, force: bool = False,
+def write_text(path: str | os.PathLike[str], text: str | bytes, *, kind: str,
+               identity: dict[str, str] | None = None, force: bool = False,
                new_only: bool = False, mode: int | None = None) -> None:
-    """Write ``text`` to ``path`` atomically, under the lock.
+    """Write ``text``, a file of ``kind``, to ``path`` atomically, under the lock.
 
-    ``new_only`` refuses an existing file; ``force`` replaces a read-only one;
+    What is there is judged by :func:`p2cfg.writeguard.guard_target` first
+    (``identity``: the robot the file is for).  ``new_only`` refuses an existing
+    file; ``force`` replaces a read-only one (and what the guard lets it replace);
     ``mode`` is the permission bits of a new file (default: 0o666 less the umask).
     """
     target = Path(path)
     with locked(target):
-        if new_only and os.path.lexists(target):
-            raise ParamFileError("already exists; not overwriting it", path=str(target),
-                                 hint="give --force to replace it, or another file name")
+        check_target(target, kind=kind, identity=identity, force=force, new_only=new_only)
         _write_locked(target, _encode(text), force=force, mode=mode)
 
 
 def update_text(path: str | os.PathLike[str], transform: Callable[[str | None], str], *,
-                force: bool = False) -> str:
+                kind: str, identity: dict[str, str] | None = None, force: bool = False,
+                edit: bool = False) -> str:
     """Apply ``transform`` to the latest content of ``path`` and write the result.
 
     ``transform`` gets the file's text (``None`` when it does not exist; bytes
@@ -82,15 +104,55 @@ def update_text(path: str | os.PathLike[str], transform: Callable[[str | None], 
     were) and returns the new text.  It runs while the lock is held, so it sees
     every change an earlier updater made; it may raise to write nothing.  An
     unchanged result is not written.  Returns the new text.
+
+    ``kind``, ``identity`` and ``force`` are the guard's (see :func:`write_text`),
+    judged before ``transform`` runs; ``edit``: ``transform`` changes the file
+    that is there, whatever its kind (a new file is of ``kind``).
     """
+    from p2cfg.writeguard import guard_target
+
     target = Path(path)
     with locked(target):
         check_writable(target, force=True)  # before reading: a FIFO would block; no links
         old = _read_locked(target)
+        guard_target(target, None if old is None else _encode(old), kind=kind, identity=identity,
+                     force=force, edit=edit)
         new = transform(old)
         if new != old:
             _write_locked(target, _encode(new), force=force, mode=None)
         return new
+
+
+def check_target(path: str | os.PathLike[str], *, kind: str,
+                 identity: dict[str, str] | None = None, force: bool = False,
+                 new_only: bool = False) -> None:
+    """Raise unless a file of ``kind`` may be written to ``path`` (what :func:`write_text` checks).
+
+    A command calls it before it connects or drives, so a refusal costs nothing;
+    the write checks again under the lock.
+    """
+    from p2cfg.writeguard import guard_target
+
+    target = Path(path)
+    st = _lstat(target)
+    if st is not None:
+        _check_stat(target, st, force=force)
+    old = _read_existing(target) if st is not None else None
+    guard_target(target, old, kind=kind, identity=identity, force=force)
+    if new_only and st is not None:
+        raise ParamFileError("already exists; not overwriting it", path=str(target),
+                             hint="give --force to replace it, or another file name")
+
+
+def _read_existing(target: Path) -> bytes:
+    """The bytes of a file about to be replaced; one that cannot be read is refused."""
+    try:
+        with open(target, "rb") as fh:
+            return fh.read(MAX_READ)
+    except OSError as exc:
+        raise WriteRefused(f"cannot be read ({exc.strerror or exc}), so p2cfg cannot tell what "
+                           "replacing it would lose", path=str(target), reason="unreadable",
+                           hint="make it readable (chmod u+r) to let p2cfg judge it") from exc
 
 
 def check_writable(path: str | os.PathLike[str], *, force: bool = False) -> None:
@@ -116,18 +178,18 @@ def _check_stat(target: Path, st: os.stat_result, *, force: bool) -> None:
         raise WriteRefused(
             "is a symbolic link; p2cfg does not write through links (the link would be replaced "
             "by a file)",
-            path=str(target),
+            path=str(target), reason="link",
             hint=f"edit the file it points to: {os.path.realpath(target)}",
         )
     if not stat.S_ISREG(st.st_mode):
         raise WriteRefused(f"is {_kind(st.st_mode)}, not a regular file; not writing it",
-                           path=str(target), hint="give the path of a file")
+                           path=str(target), hint="give the path of a file", reason="not-regular")
     if force:
         return
     if not st.st_mode & 0o222 or not os.access(target, os.W_OK):
         raise WriteRefused(
             "is read-only: you may not write it, and p2cfg does not replace it behind your back",
-            path=str(target),
+            path=str(target), reason="read-only",
             hint="make it writable (chmod u+w), or use --force to replace it",
         )
 
@@ -179,7 +241,8 @@ def _write_locked(target: Path, data: bytes, *, force: bool, mode: int | None) -
         bits = 0o666 & ~umask
     tmp = None
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}{TMP_MARK}{os.getpid()}-", suffix=".tmp",
+                                   dir=directory)
         try:
             _write_all(fd, data)
             os.fchmod(fd, bits)
@@ -197,6 +260,49 @@ def _write_locked(target: Path, data: bytes, *, force: bool, mode: int | None) -
         if tmp is not None:
             with contextlib.suppress(OSError):
                 os.unlink(tmp)
+
+
+def clean_stale(directory: Path, target: Path | None = None) -> list[str]:
+    """Remove the temporary files a killed run left in ``directory``; the names removed.
+
+    Called with the directory's lock held: no run is writing there, so every
+    p2cfg temporary file older than now is stale (``target``: only its own, for
+    the lock-file fallback, where runs on other files of the directory go on).
+    Also removes the unmarked ``.NAME.XXXXXXXX.tmp`` of older versions, for
+    a ``NAME`` that is there.
+    """
+    now = time.time()
+    removed: list[str] = []
+    try:
+        entries = list(os.scandir(directory))
+    except OSError:
+        return removed
+    names = {e.name for e in entries}
+    for entry in entries:
+        name = entry.name
+        if not (name.startswith(".") and name.endswith(".tmp")):
+            continue
+        owner = _temp_owner(name, names)
+        if owner is None or (target is not None and owner != target.name):
+            continue
+        with contextlib.suppress(OSError):
+            if entry.is_file(follow_symlinks=False) and entry.stat(follow_symlinks=False).st_mtime <= now:
+                os.unlink(entry.path)
+                removed.append(name)
+    return removed
+
+
+def _temp_owner(name: str, names: set[str]) -> str | None:
+    """The file a temporary file named ``name`` was for (``None``: not p2cfg's)."""
+    body = name[1:-len(".tmp")]
+    if TMP_MARK in body:
+        owner, _, tail = body.rpartition(TMP_MARK)
+        pid, dash, _rand = tail.partition("-")
+        return owner if owner and pid.isdigit() and dash else None
+    owner, dot, rand = body.rpartition(".")  # the unmarked names of older versions
+    if dot and len(rand) == 8 and rand.replace("_", "").isalnum() and owner in names:
+        return owner
+    return None
 
 
 def _write_all(fd: int, data: bytes) -> None:
@@ -262,6 +368,7 @@ def locked(path: str | os.PathLike[str], *, timeout: float | None = None) -> Ite
     try:
         if entry[1] == 0:
             entry[2] = _os_lock(directory, target, deadline, wait)
+            clean_stale(directory, None if isinstance(entry[2], int) else target)
         entry[1] += 1
         try:
             yield

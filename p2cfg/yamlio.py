@@ -702,7 +702,10 @@ def read_yaml(path: str | os.PathLike[str], *, source: str | None = None) -> Yam
 
 
 def atomic_write(path: str | os.PathLike[str], text: str | bytes, *, mode: int | None = None) -> None:
-    """Replace ``path`` with ``text`` atomically: :func:`p2cfg.fileio.write_text`."""
+    """Replace ``path`` with ``text`` atomically: :func:`p2cfg.fileio.write_text`, as a
+    file of the kind ``text`` is (:func:`p2cfg.writeguard.kind_written`)."""
     from p2cfg.fileio import write_text
+    from p2cfg.writeguard import kind_written
 
-    write_text(path, text, mode=mode)
+    data = text.encode("utf-8", "surrogateescape") if isinstance(text, str) else text
+    write_text(path, data, kind=kind_written(path, data), mode=mode)

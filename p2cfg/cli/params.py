@@ -317,7 +317,7 @@ def diff(a: str, b: str, exit_code: bool, output: str) -> None:
 @click.option("--compare", multiple=True, type=click.Path(dir_okay=False), metavar="FILE",
               help="A second robot to overlay in another colour; repeat it to layer several files.")
 @click.option("--svg", "svg_path", type=click.Path(dir_okay=False), default=None, metavar="PATH",
-              help="Write the drawing to PATH (atomically) instead of stdout.")
+              help="Write the drawing to PATH (atomically; '-' is stdout, as without --svg).")
 @click.option("--check", is_flag=True,
               help="Report geometric oddities with file:line (hints: the exit code stays 0).")
 @click.option("--force", is_flag=True, help="Replace PATH even when it is read-only.")
@@ -349,12 +349,15 @@ def plot(files: tuple[str, ...], compare: tuple[str, ...], svg_path: str | None,
     from p2cfg.params.plot import plot as draw
     from p2cfg.text import safe
 
+    if svg_path == "-" and (output == "json" or check):
+        raise click.UsageError("--svg - writes the drawing to stdout, as do -o json and --check; "
+                               "give --svg a file name")
     result = draw([_read(f) for f in files], [_read(f) for f in compare], svg_path=svg_path, force=force,
                   with_checks=check)
     app = get_app()
     for note in result.notes:
         app.info(f"note: {safe(note)}")
-    if svg_path is not None:
+    if svg_path not in (None, "-"):
         app.info(f"wrote {safe(svg_path)}")
     if output == "json":
         echo_json(_jsonable({"ok": True, "robots": result.summary(), "written": result.written,

@@ -217,7 +217,8 @@ def _show_config_text(app: AppContext, info: Any, config: Any) -> None:
 @click.option("--base", "base", default=None, metavar="BASE.rop", type=click.Path(dir_okay=False),
               help="With FILE.rop: take the keys CONFIG does not carry from this .rop (a backup "
               "saved with ARCOScf -s).")
-@click.option("--force", is_flag=True, help="Replace FILE if it exists, even a read-only one.")
+@click.option("--force", is_flag=True, help="Replace FILE if it exists, even a read-only one or "
+              "another robot's; take a BASE.rop of another robot.")
 @output_option
 @handle_errors
 def pull(file: str | None, base: str | None, force: bool, output: str) -> None:
@@ -242,20 +243,22 @@ def pull(file: str | None, base: str | None, force: bool, output: str) -> None:
       p2cfg --port /dev/ttyUSB0 robot pull rover.rop --base factory.rop
       p2cfg --port socket://127.0.0.1:8101 robot pull - > amrisim.flash.yaml
 
-    Exit codes: 0 written, 1 file exists or the values do not validate
-    (the file is written anyway), 2 bad --base file, 3 no robot answered.
-    """
-    import os
+    A fleet file or a robot-type file is never replaced, and a BASE.rop of another robot (SubType, or Name and SerNum, differ) is
+    refused without --force.
 
-    from p2cfg.errors import ParamFileError
+    Exit codes: 0 written, 1 file exists, the base is another robot's or the
+    values do not validate (the file is written anyway), 2 bad --base file
+    or a FILE p2cfg will not replace, 3 no robot answered.
+    """
+    from p2cfg.fileio import check_target
     from p2cfg.flash.rop import is_rop
+    from p2cfg.writeguard import FLASH, ROP
 
     if file == "-" and output == "json":
         raise click.UsageError("FILE '-' and -o json both write to stdout; give a FILE name "
                                "or leave out -o json")
-    if file not in (None, "-") and os.path.lexists(file) and not force:
-        raise ParamFileError("already exists; not overwriting it", path=file,
-                             hint="give --force to replace it, or another file name")
+    if file not in (None, "-"):  # before connecting; the write checks again (and the robot)
+        check_target(file, kind=ROP if is_rop(file) else FLASH, force=force, new_only=not force)
     if file is not None and is_rop(file):
         _pull_rop(get_app(), file, base, force, output)
         return
@@ -302,11 +305,13 @@ def _pull_rop(app: AppContext, file: str, base: str | None, force: bool, output:
     from p2cfg.flash.pull import rop_pull
     from p2cfg.flash.rop import parse, read_valid
     from p2cfg.text import safe
+    from p2cfg.writeguard import robot_identity
 
     base_rop = read_valid(base) if base else None  # a bad base is refused before connecting
     with robot_session(app) as (_link, info, config):
         pass
-    saved = rop_pull(config, file, base=base_rop, port=info.port, force=force)
+    saved = rop_pull(config, file, base=base_rop, port=info.port, force=force,
+                     identity=robot_identity(info))
     pull, step = saved.pull, saved.vendor_step
     values = parse(pull.text).values
     if output == "json":

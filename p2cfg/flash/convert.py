@@ -160,15 +160,21 @@ def convert_file(source: str, target: str, *, force: bool = False) -> int:
     keys (to a .rop) or values (to an image) written.  Refuses an existing target unless
     ``force``."""
     from p2cfg.errors import SettingError
+    from p2cfg.fileio import check_target
+    from p2cfg.writeguard import image_identity
 
-    from .image import read_image, write_new
+    from .image import _kind_of_path, read_image, write_new
     from .rop import is_rop, parse, read_valid
 
+    check_target(target, kind=_kind_of_path(target), force=force, new_only=not force)
     if is_rop(source) and target.lower().endswith(_YAML):
         rop = read_valid(source)
         text, count = image_text_from_rop(rop), len(rop.entries)
+        identity: dict[str, Any] = {"name": rop.values.get("Name"), "subclass": rop.values.get("SubType"),
+                    "serial": rop.values.get("SerNum")}
     elif is_rop(target) and source.lower().endswith(_YAML):
-        text = rop_text_from_image(read_image(source))
+        image = read_image(source)
+        text, identity = rop_text_from_image(image), image_identity(image)
         count = len(parse(text).entries)
     else:
         raise SettingError(
@@ -176,5 +182,6 @@ def convert_file(source: str, target: str, *, force: bool = False) -> int:
             f"cannot tell a direction from {source!r} -> {target!r}",
             hint="p2cfg robot convert IN.rop OUT.flash.yaml, or IN.flash.yaml OUT.rop",
         )
-    write_new(target, text, force=force)
+    write_new(target, text, force=force,
+              identity={k: str(v) for k, v in identity.items() if v is not None})
     return count

@@ -214,28 +214,50 @@ def _rop_section(rop: dict[str, Any]) -> list[str]:
 
 
 def atomic_write(path: str | os.PathLike[str], text: str) -> None:
-    """Write ``text`` atomically: :func:`p2cfg.fileio.write_text`."""
+    """Write ``text`` (a FLASH image, or a ``.rop`` file for a ``.rop`` path) atomically:
+    :func:`p2cfg.fileio.write_text`."""
     from p2cfg.fileio import write_text
 
-    write_text(path, text)
+    write_text(path, text, kind=_kind_of_path(path))
 
 
-def write_new(path: str | os.PathLike[str], text: str, *, force: bool = False) -> None:
-    """Write a file atomically, refusing to replace an existing one unless ``force``."""
+def write_new(path: str | os.PathLike[str], text: str, *, force: bool = False,
+              identity: dict[str, str] | None = None) -> None:
+    """Write a FLASH image (a ``.rop`` file for a ``.rop`` path) atomically, refusing to
+    replace an existing file unless ``force`` (and what the write guard refuses:
+    another kind, another robot's file than ``identity``'s, see :mod:`p2cfg.writeguard`)."""
     from p2cfg.fileio import write_text
 
-    write_text(path, text, force=force, new_only=not force)
+    write_text(path, text, kind=_kind_of_path(path), identity=identity, force=force,
+               new_only=not force)
+
+
+def _kind_of_path(path: str | os.PathLike[str]) -> str:
+    from p2cfg.writeguard import FLASH, ROP
+
+    from .rop import is_rop
+
+    return ROP if is_rop(path) else FLASH
 
 
 _STEM_BAD = re.compile(r"[^A-Za-z0-9_.+-]+")
 
 
+#: names Windows reserves for devices, with any extension (``CON.flash.yaml`` is CON)
+WINDOWS_RESERVED = frozenset(["CON", "PRN", "AUX", "NUL", *(f"COM{i}" for i in range(10)),
+                              *(f"LPT{i}" for i in range(10))])
+
+
 def safe_stem(name: str, *, fallback: str = "robot") -> str:
-    """A file-name stem from an untrusted robot name: no separators, ``..``, NUL or controls."""
+    """A file-name stem from an untrusted robot name: no separators, ``..``, NUL or controls,
+    and no name Windows reserves (``CON`` becomes ``CON_``)."""
     stem = _STEM_BAD.sub("_", name)
     stem = re.sub(r"\.{2,}", "_", stem).strip("._-")
-    stem = stem[:MAX_STEM].rstrip("._-")
-    return stem or fallback
+    stem = stem[:MAX_STEM].rstrip("._-") or fallback
+    first, dot, rest = stem.partition(".")
+    if first.upper() in WINDOWS_RESERVED:
+        stem = f"{first}_{dot}{rest}"
+    return stem
 
 
 def default_image_name(robot_name: str) -> str:

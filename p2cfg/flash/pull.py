@@ -35,8 +35,11 @@ class ImagePull:
     problems: list[str]
 
     def write(self, *, force: bool = False) -> None:
-        """Write :attr:`text` to :attr:`path` atomically; an existing file only with ``force``."""
-        write_new(self.path, self.text, force=force)
+        """Write :attr:`text` to :attr:`path` atomically; an existing file only with ``force``
+        (and never one the write guard refuses, :mod:`p2cfg.writeguard`)."""
+        from p2cfg.writeguard import image_identity
+
+        write_new(self.path, self.text, force=force, identity=image_identity(self.image))
 
 
 def image_pull(info: Any, config: Any, path: str | None, *, tool: str) -> ImagePull:
@@ -61,12 +64,21 @@ class RopSave:
 
 
 def rop_pull(config: Any, path: str, *, base: RopFile | None, port: str | None,
-             force: bool = False) -> RopSave:
+             force: bool = False, identity: dict[str, str] | None = None) -> RopSave:
     """Write ``path``: the keys CONFIG carries from the robot, the others from ``base``.
 
     ``base`` is an already read, valid ``.rop`` (or ``None``: those keys are left out,
-    never invented); ``port`` is the robot's, for the vendor step.
+    never invented); ``port`` is the robot's, for the vendor step.  ``identity``
+    (:func:`p2cfg.writeguard.robot_identity`): a base or a file at ``path`` of another
+    robot is refused unless ``force``.
     """
+    from p2cfg.writeguard import check_owner
+
+    if base is not None and identity:
+        values = base.values
+        check_owner(identity, {"name": values.get("Name"), "subclass": values.get("SubType"),
+                               "serial": values.get("SerNum")},
+                    what=f"the base {base.source}", force=force)
     pull = rop_from_config(dict(config.values), base=base)
-    write_new(path, pull.text, force=force)
+    write_new(path, pull.text, force=force, identity=identity)
     return RopSave(path, pull, vendor_step(path, port=port, have=len(pull.sources)))

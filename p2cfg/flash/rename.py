@@ -147,6 +147,7 @@ def rename(image_path: str | os.PathLike[str], new: str, params_dir: str | os.Pa
     ``force`` replaces an existing override file for ``new`` and a read-only image.
     """
     from p2cfg.fileio import check_writable, locked_all, update_text
+    from p2cfg.writeguard import FLASH, ROP, distinct_targets
 
     from .rop import apply, is_rop, parse_valid
 
@@ -168,10 +169,14 @@ def rename(image_path: str | os.PathLike[str], new: str, params_dir: str | os.Pa
         results.append(_rename_override(image, new, pdir, str(image_path), force=force))
         return _renamed_image_text(image, new)
 
+    distinct_targets([("the image", image_path),
+                      ("the override file", pdir / f"{_params_stem(new)}.yaml")])
     try:
         # both directories' locks first, in the one fixed order (see locked_all)
         with locked_all(image_path, pdir / f"{_params_stem(new)}.yaml"):
-            update_text(image_path, transform, force=force)
+            # an edit of the image there (transform says what it is not); never a new file
+            update_text(image_path, transform, kind=ROP if is_rop(image_path) else FLASH, edit=True,
+                        force=force)
     except ParamFileError:
         if results and results[-1].params_action in ("created", "renamed"):
             with contextlib.suppress(OSError):
@@ -204,6 +209,7 @@ def _rename_override(image: Image, new: str, pdir: Path, image_path: str, *,
     """Write the override file for ``new`` (renamed from the old name's, or a new one)."""
     from p2cfg.fileio import write_text
     from p2cfg.params.names import safe_join
+    from p2cfg.writeguard import ROBOT_NAME
 
     old = image.name
     new_path = safe_join(pdir, _params_stem(new) + ".yaml")
@@ -225,13 +231,13 @@ def _rename_override(image: Image, new: str, pdir: Path, image_path: str, *,
                 path=str(new_path),
                 hint=f"merge it with {old_path} by hand, or give --force",
             )
-        write_text(new_path, _override_text(new, old_text), force=force)
+        write_text(new_path, _override_text(new, old_text), kind=ROBOT_NAME, force=force)
         result.params_action = "renamed"
     elif new_path.exists():
         result.params_action = "kept"
     else:
         if not pdir.is_dir():
             raise ParamFileError("the params directory does not exist", path=str(pdir))
-        write_text(new_path, _override_text(new, None), new_only=True)
+        write_text(new_path, _override_text(new, None), kind=ROBOT_NAME, new_only=True)
         result.params_action = "created"
     return result

@@ -103,6 +103,47 @@ def fleet_problems(doc: Any) -> list[Any]:
                                    f"line {other}"))
             else:
                 first[norm] = i
+    return out + _image_problems(doc, data, robots)
+
+
+def _image_problems(doc: Any, data: dict[str, Any], robots: list[Any]) -> list[Any]:
+    """Two robots whose images are one file, or an image that is the fleet file (review #1, #2)."""
+    from p2cfg.flash import default_image_name
+    from p2cfg.text import safe
+    from p2cfg.writeguard import target_key
+    from p2cfg.yamlio import Problem
+
+    base = Path(doc.source).parent
+    defaults = data.get("defaults")
+    images_dir = defaults.get("images", DEFAULT_IMAGES) if isinstance(defaults, dict) else DEFAULT_IMAGES
+    if not isinstance(images_dir, str):
+        return []
+    me = target_key(doc.source) if os.path.exists(doc.source) else None
+    out: list[Problem] = []
+    first: dict[str, int] = {}
+    for i, entry in enumerate(robots):
+        if not isinstance(entry, dict) or not isinstance(entry.get("name"), str):
+            continue
+        image = entry.get("image")
+        if image is not None and not isinstance(image, str):
+            continue
+        try:
+            path = _resolve(base, image) if image else _resolve(base, images_dir) / default_image_name(entry["name"])
+            key = target_key(path)
+        except (OSError, ValueError):
+            continue
+        line, col = doc.position(("robots", i, "image" if image else "name"))
+        where = ("robots", i, "image")
+        if key == me:
+            out.append(Problem(line, col, where, "image-is-fleet-file",
+                               "the image is this fleet file; a pull would replace it"))
+        elif key in first:
+            other, _ = doc.position(("robots", first[key]))
+            out.append(Problem(line, col, where, "duplicate-image",
+                               f"the image {safe(str(path))!r} is one file with the image of the "
+                               f"robot on line {other}; each robot needs its own"))
+        else:
+            first[key] = i
     return out
 
 

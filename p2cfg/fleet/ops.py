@@ -40,6 +40,7 @@ SIMULATOR = "simulator"  # a simulator answered where a robot was expected
 INTERRUPTED = "interrupted"
 NOT_STARTED = "not-started"
 INVALID = "invalid"  # a file (image, parameters) is missing or does not validate
+READ_ONLY = "read-only"  # pull: the image is read-only (--force replaces it)
 DRIFT = "drift"  # audit: CONFIG differs from the image
 # pull
 WRITTEN = "written"
@@ -326,13 +327,14 @@ def write_file(path: Path, text: str, *, force: bool = False, new_only: bool = F
     """Write ``text`` to ``path`` with :func:`p2cfg.fileio.write_text` (its directory made if needed)."""
     from p2cfg.errors import ParamFileError
     from p2cfg.fileio import write_text
+    from p2cfg.writeguard import FLEET
 
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise ParamFileError(f"cannot create the directory: {exc.strerror or exc}",
                              path=str(path.parent)) from exc
-    write_text(path, text, force=force, new_only=new_only)
+    write_text(path, text, kind=FLEET, force=force, new_only=new_only)
 
 
 def _keep_or_replace(res: PullResult, old_text: str | None, image: Any, *, force: bool) -> bool:
@@ -397,11 +399,14 @@ def _update(res: PullResult, transform: Any, *, force: bool) -> None:
     (:func:`p2cfg.fileio.update_text`: two pulls at once cannot undo each other.)
     """
     from p2cfg.errors import ParamFileError
-    from p2cfg.fileio import update_text
+    from p2cfg.fileio import WriteRefused, update_text
+    from p2cfg.flash.rop import is_rop
     from p2cfg.text import safe
+    from p2cfg.writeguard import FLASH, ROP, robot_identity
 
     path = res.robot.image
     existed: list[bool] = []
+    kind = ROP if is_rop(path) else FLASH
 
     def seen(old_text: str | None) -> str:
         existed.append(old_text is not None)
@@ -410,10 +415,14 @@ def _update(res: PullResult, transform: Any, *, force: bool) -> None:
 
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        update_text(path, seen, force=force)
+        update_text(path, seen, kind=kind, identity=robot_identity(res.info), force=force)
     except OSError as exc:
         res.state, res.error = INVALID, safe(str(ParamFileError(
             f"cannot create the directory: {exc.strerror or exc}", path=str(path.parent))))
+        return
+    except WriteRefused as exc:  # what is there is not this robot's image, or read-only
+        res.state = READ_ONLY if exc.reason == "read-only" else REFUSED
+        res.error, res.hint = safe(str(exc)), exc.hint
         return
     except P2cfgError as exc:
         res.state, res.error, res.hint = INVALID, safe(str(exc)), exc.hint
@@ -428,9 +437,11 @@ def pull(fleet: Fleet, settings: Settings | None = None, *, force: bool = False,
     from p2cfg.flash import pull_text
     from p2cfg.flash.rop import is_rop
     from p2cfg.validation.runner import check_doc
+    from p2cfg.writeguard import distinct_targets
     from p2cfg.yamlio import load_yaml
 
     settings = settings or Settings()
+    distinct_targets((f"{r.name}'s image", r.image) for r in fleet.robots)  # before any write
 
     def work(robot: FleetRobot, clock: StopClock) -> PullResult:
         res = PullResult(robot, image=str(robot.image))
@@ -845,21 +856,33 @@ def _relative(path: str, base: Path) -> str:
 
 
 def check_init_target(out: str, *, force: bool = False) -> None:
-    """Refuse an existing fleet file unless ``force`` (before any robot is asked; again on writing)."""
-    import os
+    """Refuse an existing fleet file unless ``force``, and what the write guard refuses
+    (:func:`p2cfg.fileio.check_target`): before any robot is asked; again on writing."""
+    from p2cfg.fileio import check_target
+    from p2cfg.writeguard import FLEET
 
-    from p2cfg.errors import ParamFileError
+    check_target(out, kind=FLEET, force=force, new_only=not force)
 
-    if os.path.lexists(out) and not force:
-        raise ParamFileError("already exists; not overwriting it", path=out,
-                             hint="give --force to replace it, or another file name")
+
+def _unique_image(name: str, used: set[str]) -> str:
+    """``<name>.flash.yaml``, or ``<name>-2.flash.yaml``...: never one file for two names
+    (compared case-folded, as a case-folding file system would)."""
+    from p2cfg.flash import default_image_name
+    from p2cfg.flash.image import IMAGE_SUFFIX
+
+    file = default_image_name(name)
+    stem, n = file[: -len(IMAGE_SUFFIX)], 2
+    while file.casefold() in used:
+        file, n = f"{stem}-{n}{IMAGE_SUFFIX}", n + 1
+    used.add(file.casefold())
+    return file
 
 
 def init(out: str, found: FleetResult[RobotResult], *, images: str | None = None,
          params: str | None = None, force: bool = False) -> InitResult:
     """Write the fleet file for the robots :func:`discover` found (none written on a name clash)."""
 
-    from p2cfg.flash import check_robot_name, default_image_name
+    from p2cfg.flash import check_robot_name
     from p2cfg.fleet.model import DEFAULT_IMAGES, Entry, render_fleet
     from p2cfg.text import safe
     from p2cfg.validation.runner import check_doc
@@ -870,6 +893,7 @@ def init(out: str, found: FleetResult[RobotResult], *, images: str | None = None
     check_init_target(out, force=force)
     image_dir = _relative(images, base) if images else DEFAULT_IMAGES
     seen: dict[str, str] = {}
+    files: set[str] = set()
     for res in found.robots:
         if res.info is None:
             continue
@@ -886,7 +910,7 @@ def init(out: str, found: FleetResult[RobotResult], *, images: str | None = None
             continue
         seen[ident.name] = res.robot.port
         result.entries.append(Entry(
-            ident.name, res.robot.port, f"{image_dir}/{default_image_name(ident.name)}",
+            ident.name, res.robot.port, f"{image_dir}/{_unique_image(ident.name, files)}",
             ident.robot_class, ident.subclass, res.info.serial, res.info.simulator[0]))
     if result.problems or not result.entries or found.interrupted:
         return result

@@ -1047,8 +1047,9 @@ class Converted:
     warnings: list[str] = field(default_factory=list)
 
 
-def _write_target(target: Path, data: bytes, *, force: bool) -> str:
-    """Write ``data`` to ``target`` unless an identical file is there; refuse a different one."""
+def _write_target(target: Path, data: bytes, *, kind: str, force: bool) -> str:
+    """Write ``data`` (a file of ``kind``) to ``target`` unless an identical file is there;
+    refuse a different one (and what the write guard refuses, :mod:`p2cfg.writeguard`)."""
     from p2cfg.fileio import update_text
 
     wanted = data.decode("utf-8", "surrogateescape")
@@ -1062,7 +1063,7 @@ def _write_target(target: Path, data: bytes, *, force: bool) -> str:
                                  hint="use --force to replace it")
         return wanted
 
-    update_text(target, transform, force=force)
+    update_text(target, transform, kind=kind, force=force)
     return status[0]
 
 
@@ -1082,15 +1083,13 @@ def import_file(
 ) -> Converted:
     """Read an ARIA ``.p`` file and write ``to_dir/<stem>.yaml``."""
     from p2cfg.params.model import dump_yaml
-    from p2cfg.params.names import name_to_stem
 
     d = _check_dir(to_dir)
     src = Path(source)
-    stem = name_to_stem(src.stem) if src.suffix == ".p" else name_to_stem(src.name)
+    target = _import_target(src, d)
     result = read_p(src, kind=kind, name=src.stem)
     text = dump_yaml(result.data)
-    target = d / f"{stem}.yaml"
-    status = _write_target(target, text.encode("utf-8"), force=force)
+    status = _write_target(target, text.encode("utf-8"), kind=result.data["kind"], force=force)
     notes = list(result.warnings)
     invalid = _invalid_note(result.data, target)
     if invalid is not None:
@@ -1124,17 +1123,43 @@ def export_file(
 ) -> Converted:
     """Read a YAML parameter file and write ``to_dir/<stem>.p`` in ARIA's layout."""
     from p2cfg.params.io import load_param_file
-    from p2cfg.params.names import name_to_stem
+    from p2cfg.writeguard import ARIA
 
     d = _check_dir(to_dir)
     src = Path(source)
     data = load_param_file(src)
-    stem = name_to_stem(src.stem if src.suffix in (".yaml", ".yml") else src.name)
+    target = _export_target(src, d)
     text = write_p(data, path=str(src))
-    status = _write_target(d / f"{stem}.p", text.encode("ascii"), force=force)
+    status = _write_target(target, text.encode("ascii"), kind=ARIA, force=force)
     return Converted(
-        str(src), str(d / f"{stem}.p"), status, str(data.get("kind")), _export_notes(data, stem)
+        str(src), str(target), status, str(data.get("kind")), _export_notes(data, target.stem)
     )
+
+
+def _import_target(src: Path, d: Path) -> Path:
+    from p2cfg.params.names import name_to_stem
+
+    return d / f"{name_to_stem(src.stem if src.suffix == '.p' else src.name)}.yaml"
+
+
+def _export_target(src: Path, d: Path) -> Path:
+    from p2cfg.params.names import name_to_stem
+
+    return d / f"{name_to_stem(src.stem if src.suffix in ('.yaml', '.yml') else src.name)}.p"
+
+
+def _check_targets(convert: Any, sources: list[str], to_dir: str | os.PathLike[str]) -> None:
+    """Two sources that would be written to one file: refused before anything is written."""
+    from p2cfg.writeguard import distinct_targets
+
+    target = _export_target if convert is export_file else _import_target
+    pairs = []
+    for src in sources:
+        try:
+            pairs.append((src, target(Path(src), Path(to_dir))))
+        except P2cfgError:
+            continue  # the conversion itself reports a name that cannot be a file name
+    distinct_targets(pairs)
 
 
 @dataclass
@@ -1218,6 +1243,7 @@ def convert_all(
     A file that fails does not stop the others; its error is kept in the result.
     """
     verb = "exported" if convert is export_file else "imported"
+    _check_targets(convert, sources, to_dir)
     batch = Batch(verb, str(to_dir))
     for src in sources:
         try:

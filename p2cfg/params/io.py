@@ -129,7 +129,9 @@ def copy_params(value: Any) -> Any:
 
 
 def atomic_write(path: str | os.PathLike[str], data: bytes) -> None:
-    """Write ``data`` to ``path`` atomically: :func:`p2cfg.fileio.write_text`."""
+    """Write ``data`` to ``path`` atomically: :func:`p2cfg.fileio.write_text`, as a file of
+    the kind ``data`` is (:func:`p2cfg.writeguard.kind_written`)."""
     from p2cfg.fileio import write_text
+    from p2cfg.writeguard import kind_written
 
-    write_text(path, data)
+    write_text(path, data, kind=kind_written(path, data))

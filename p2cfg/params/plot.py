@@ -527,7 +527,15 @@ def plot(files: Sequence[YamlDoc], compare: Sequence[YamlDoc] = (), *, svg_path:
 
 def write_output(path: str, text: str, *, force: bool) -> None:
     """Write ``text`` with :func:`p2cfg.fileio.write_text`: atomic, locked; a non-regular
-    file or a link is refused, a read-only one unless ``force``."""
-    from p2cfg.fileio import write_text
+    file or a link is refused, a read-only one unless ``force``, and what the write guard
+    refuses (an SVG replaces only an SVG).  ``-`` is standard output."""
+    import sys
 
-    write_text(path, text, force=force)
+    from p2cfg.fileio import write_text
+    from p2cfg.writeguard import SVG
+
+    if path == "-":
+        sys.stdout.write(text)
+        sys.stdout.flush()
+        return
+    write_text(path, text, kind=SVG, force=force)

@@ -14,7 +14,20 @@ import pytest
 
 from p2cfg import editing, fileio
 from p2cfg.errors import EXIT_USAGE, ParamFileError
-from p2cfg.fileio import FileBusy, WriteRefused, locked, update_text, write_text
+from p2cfg.fileio import FileBusy, WriteRefused, locked
+
+# these tests are about the mechanism, not the kinds: a file p2cfg does not recognise
+# ("other") replaced by another (the write guard's rules are in tests/reliability/test_write_matrix.py)
+
+
+def write_text(path: str | os.PathLike[str], text: str, **kw: object) -> None:
+    kw.setdefault("kind", "other")
+    fileio.write_text(path, text, **kw)  # type: ignore[arg-type]
+
+
+def update_text(path: str | os.PathLike[str], transform: object, **kw: object) -> str:
+    kw.setdefault("kind", "other")
+    return fileio.update_text(path, transform, **kw)  # type: ignore[arg-type]
 
 from . import concurrency
 from .concurrency import ENV, KEYS
@@ -215,7 +228,7 @@ def test_missing_directory(tmp_path: Path) -> None:
 def test_bytes_that_are_not_utf8_survive_an_update(tmp_path: Path) -> None:
     target = tmp_path / "a.p"
     target.write_bytes(b"Name caf\xe9\n")
-    update_text(target, lambda old: (old or "") + "RobotRadius 300\n")
+    update_text(target, lambda old: (old or "") + "RobotRadius 300\n", kind="aria-p")
     assert target.read_bytes() == b"Name caf\xe9\nRobotRadius 300\n"
 
 

@@ -1,0 +1,311 @@
+"""The one write guard: what may replace the file at a target (see :mod:`p2cfg.fileio`).
+
+Every writer says the kind of file it writes (:data:`FLASH`, :data:`ROP`,
+:data:`FLEET`, ...).  :func:`guard_target` looks at what is there, under the
+write lock, and refuses (:class:`p2cfg.fileio.WriteRefused`, exit code 2):
+
+* a name that says another kind (``x.flash.yaml`` is a FLASH image, ``x.rop`` a
+  ``.rop`` file, ``x.svg`` a drawing, ``x.p`` an ARIA file), ``--force`` or not;
+* a fleet file or a robot-type file, when the writer writes another kind,
+  ``--force`` or not;
+* a file of another kind whose name does not say the writer's kind
+  (``fleet pull`` never replaces ``ci.yml`` or ``params/Rover.yaml``), ``--force``
+  or not;
+* unless ``force``: a file of another kind under a name of the writer's kind, a
+  file of the writer's kind that cannot be read (it may hold what the new file
+  would lose), or one that belongs to another robot (subclass differs, or
+  neither name nor serial number match).
+
+:func:`distinct_targets` refuses two targets of one run that are one file.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+FLASH = "flash-image"
+ROP = "rop"
+FLEET = "fleet"
+ROBOT_TYPE = "robot-type"
+ROBOT_NAME = "robot-name"
+SVG = "svg"
+ARIA = "aria-p"
+#: the kinds a ``*.yaml`` name may hold
+YAML_KINDS = frozenset([FLASH, FLEET, ROBOT_TYPE, ROBOT_NAME])
+#: never replaced by a file of another kind, not even with --force
+PRECIOUS = frozenset([FLEET, ROBOT_TYPE])
+
+_WHAT = {FLASH: "a FLASH image", ROP: "a .rop file", FLEET: "a fleet file",
+         ROBOT_TYPE: "a robot-type parameter file", ROBOT_NAME: "a robot-name parameter file",
+         SVG: "an SVG drawing", ARIA: "an ARIA parameter file (.p)"}
+_NAMES = ((".flash.yaml", FLASH), (".flash.yml", FLASH), (".rop", ROP), (".svg", SVG),
+          (".p", ARIA), (".yaml", "yaml"), (".yml", "yaml"))
+_NEW_HINT = {FLASH: "pull one first: p2cfg robot pull FILE.flash.yaml",
+             ROP: "pull one first: p2cfg robot pull FILE.rop (or copy the vendor's backup)"}
+_NAME_HINT = {FLASH: "*.flash.yaml", ROP: "*.rop", SVG: "*.svg", ARIA: "*.p", "yaml": "*.yaml"}
+
+
+def what(kind: str) -> str:
+    """``kind`` in words (``a FLASH image``)."""
+    return _WHAT.get(kind, f"a {kind!s} file")
+
+
+def name_kind(path: str | os.PathLike[str]) -> str | None:
+    """The kind a file name says: a kind, ``"yaml"`` (any YAML kind) or ``None`` (any)."""
+    low = Path(path).name.lower()
+    return next((kind for suffix, kind in _NAMES if low.endswith(suffix)), None)
+
+
+def name_allows(path: str | os.PathLike[str], kind: str) -> bool:
+    said = name_kind(path)
+    if said is None:
+        return True
+    if said == "yaml":
+        return kind not in (ROP, SVG, ARIA)
+    return said == kind
+
+
+def check_name(path: str | os.PathLike[str], kind: str) -> None:
+    """Refuse a file name that says another kind than ``kind`` (``--force`` or not)."""
+    from p2cfg.fileio import WriteRefused
+
+    if name_allows(path, kind):
+        return
+    said = name_kind(path)
+    told = "a YAML file" if said == "yaml" else what(str(said))
+    raise WriteRefused(
+        f"the name says {told}; p2cfg does not write {what(kind)} under it", path=str(path),
+        reason="name",
+        hint=f"give a name that says what it holds ({_NAME_HINT.get(kind, 'another name')})")
+
+
+# -- what is there --------------------------------------------------------------------
+
+
+def kind_of(path: str | os.PathLike[str], raw: bytes) -> tuple[str, dict[str, str], str]:
+    """What ``raw`` (the bytes at ``path``) is: (kind, identity, why it is unreadable).
+
+    The kind is one of the constants, another YAML ``kind:``, ``"empty"``,
+    ``"unreadable"`` (the name or content says a kind, but it does not read) or
+    ``"other"`` (not a file p2cfg writes).
+    """
+    if not raw.strip():
+        return "empty", {}, ""
+    said = name_kind(path)
+    if said == ROP:
+        return _rop_kind(path, raw)
+    if said == SVG or raw.lstrip()[:5].lower() in (b"<svg ", b"<?xml"):
+        return SVG, {}, ""
+    if said == ARIA:
+        return ARIA, {}, ""
+    return _yaml_kind(path, raw, said)
+
+
+def kind_written(path: str | os.PathLike[str], data: bytes) -> str:
+    """The kind of ``data`` about to be written to ``path``: for a writer that takes any
+    text (``p2cfg.yamlio.atomic_write``); what it is not is ``"other"``."""
+    kind = kind_of(path, data)[0]
+    return "other" if kind in ("empty", "unreadable") else kind
+
+
+def _rop_kind(path: str | os.PathLike[str], raw: bytes) -> tuple[str, dict[str, str], str]:
+    from p2cfg.flash.rop import decode, parse
+
+    rop = parse(decode(raw), str(path))
+    if rop.errors:
+        first = rop.errors[0]
+        return "unreadable", {}, f"line {first.line}: {first.message}"
+    values = rop.values
+    return ROP, _ident(values.get("Name"), values.get("SubType"), values.get("SerNum")), ""
+
+
+def _yaml_kind(path: str | os.PathLike[str], raw: bytes,
+               said: str | None) -> tuple[str, dict[str, str], str]:
+    from p2cfg.yamlio import load_yaml
+
+    doc = load_yaml(raw, str(path))
+    errors = [p for p in doc.problems if p.severity == "error"]
+    data = doc.data
+    kind = data.get("kind") if isinstance(data, dict) else None
+    if kind == FLASH and errors or kind is None and said == FLASH:
+        return "unreadable", {}, errors[0].message if errors else "no 'kind: flash-image'"
+    if not isinstance(kind, str):
+        return "other", {}, ""
+    if kind != FLASH:
+        return kind, {}, ""
+    flash = data.get("flash") if isinstance(data.get("flash"), dict) else {}
+    ident = data.get("identity") if isinstance(data.get("identity"), dict) else {}
+    return FLASH, _ident(flash.get("Name", ident.get("name")),
+                         flash.get("SubType", ident.get("subclass")), flash.get("SerialNumber")), ""
+
+
+def _ident(name: Any, subclass: Any, serial: Any) -> dict[str, str]:
+    pairs = (("name", name), ("subclass", subclass), ("serial", serial))
+    return {k: str(v) for k, v in pairs if v is not None and str(v).strip()}
+
+
+def robot_identity(info: Any) -> dict[str, str]:
+    """The identity guard_target compares, of a connected robot (:class:`p2cfg.link.RobotInfo`)."""
+    ident = info.identity
+    return _ident(ident.name, ident.subclass, info.serial)
+
+
+def image_identity(image: Any) -> dict[str, str]:
+    """The identity of a read :class:`p2cfg.flash.Image` (a FLASH image or a ``.rop`` file)."""
+    values = image.values
+    return _ident(values.get("Name", image.identity.get("name")),
+                  values.get("SubType", image.identity.get("subclass")),
+                  values.get("SerialNumber", values.get("SerNum")))
+
+
+def other_robot(mine: dict[str, str], theirs: dict[str, str]) -> str | None:
+    """Why ``theirs`` is another robot than ``mine`` (``None``: the same, or cannot tell).
+
+    The same robot: the same subclass, and the same name or serial number.
+    """
+    def differs(key: str) -> bool:
+        return key in mine and key in theirs and mine[key].lower() != theirs[key].lower()
+
+    if differs("subclass"):
+        return f"subclass {theirs['subclass']!r}, this robot's is {mine['subclass']!r}"
+    if differs("name") and (differs("serial") or "serial" not in mine or "serial" not in theirs):
+        serial = f", serial {theirs['serial']!r}" if "serial" in theirs else ""
+        return f"robot {theirs['name']!r}{serial}, this robot is {mine['name']!r}"
+    return None
+
+
+def check_owner(mine: dict[str, str], theirs: dict[str, Any], *, what: str, force: bool = False,
+                hint: str = "give --force to use it anyway",
+                done: str = "nothing was written") -> None:
+    """Refuse (RefusedCommand) a file that belongs to another robot than ``mine``, unless ``force``.
+
+    For a file whose values go to (or into a file for) this robot: ``robot pull
+    --base``, ``calibrate --image``.  ``what`` names the file in the message.
+    """
+    from p2cfg.errors import RefusedCommand
+    from p2cfg.text import safe
+
+    other = other_robot(mine, _ident(theirs.get("name"), theirs.get("subclass"), theirs.get("serial")))
+    if other is not None and not force:
+        raise RefusedCommand(f"{safe(what)} is another robot's ({safe(other)}); {done}", hint=hint)
+
+
+# -- the guard ------------------------------------------------------------------------
+
+
+def guard_target(path: str | os.PathLike[str], old: bytes | None, *, kind: str,
+                 identity: dict[str, str] | None = None, force: bool = False,
+                 edit: bool = False) -> None:
+    """Raise WriteRefused unless ``kind`` may replace ``old`` (the bytes at ``path``).
+
+    ``old`` ``None``: no file there (then only the name is checked).  ``edit``: the
+    writer changes the file that is there in its own kind (``params set``), so any
+    kind may be there.  ``identity`` (see :func:`robot_identity`): the robot the
+    new file is for; a file of the same kind for another robot needs ``force``.
+    """
+    from p2cfg.fileio import WriteRefused
+    from p2cfg.text import safe
+
+    if old is None and edit and not name_allows(path, kind):
+        said = name_kind(path)
+        raise WriteRefused(
+            f"no such file (the name says {'a YAML file' if said == 'yaml' else what(str(said))}; "
+            f"p2cfg would only create {what(kind)} here, and not under this name)", path=str(path),
+            reason="name", hint=_NEW_HINT.get(str(said), "check the file name"))
+    if old is None or not edit:
+        check_name(path, kind)
+    if old is None or edit:
+        return
+    there, ident, why = kind_of(path, old)
+    if there == "empty":
+        return
+    where = str(path)
+    if there == kind:
+        other = other_robot(identity, ident) if identity else None
+        if other is not None and not force:
+            raise WriteRefused(f"is {what(kind)} of another robot ({safe(other)}); not replacing it",
+                               path=where, hint="give another file name, or --force to replace it",
+                               reason="other-robot")
+        return
+    if there == "unreadable":
+        if force:
+            return
+        raise WriteRefused(
+            f"is {what(kind)} that does not read ({safe(why)}); replacing it would lose what it holds",
+            path=where, hint="fix it or move it away, or give --force to replace it",
+            reason="unreadable")
+    said = "a file p2cfg did not write" if there == "other" else what(there)
+    if there in PRECIOUS or not _name_says(path, kind):
+        raise WriteRefused(f"is {said}; p2cfg never replaces it with {what(kind)}, "
+                           "not even with --force", path=where, hint="give another file name",
+                           reason="kind")
+    if not force:
+        raise WriteRefused(f"is {said}, not {what(kind)}; not replacing it", path=where,
+                           hint="give another file name, or --force to replace it", reason="kind")
+
+
+def _name_says(path: str | os.PathLike[str], kind: str) -> bool:
+    """Whether the name says ``kind`` (``*.yaml`` says every YAML kind but a FLASH image):
+    only then may ``--force`` replace a file of another kind there."""
+    said = name_kind(path)
+    return said == kind or (said == "yaml" and kind in YAML_KINDS and kind != FLASH)
+
+
+# -- one run, many targets ------------------------------------------------------------
+
+
+def target_key(path: str | os.PathLike[str]) -> str:
+    """The real path of ``path``, case-folded where its file system folds case."""
+    real = os.path.realpath(path)
+    parent = os.path.dirname(real)
+    return os.path.normcase(real.casefold() if _folds_case(parent) else real)
+
+
+_FOLDS: dict[str, bool] = {}
+
+
+def _folds_case(directory: str) -> bool:
+    """Whether ``directory``'s file system folds case (its own name, case-swapped, is it)."""
+    if directory in _FOLDS:
+        return _FOLDS[directory]
+    folds = False
+    probe = directory
+    while probe and probe != os.path.dirname(probe):
+        name = os.path.basename(probe)
+        if name.swapcase() != name:
+            swapped = os.path.join(os.path.dirname(probe), name.swapcase())
+            try:
+                folds = os.path.samefile(probe, swapped)
+            except OSError:
+                folds = False
+            break
+        probe = os.path.dirname(probe)
+    _FOLDS[directory] = folds
+    return folds
+
+
+def duplicate_targets(paths: Iterable[tuple[str, str | os.PathLike[str]]]) -> list[str]:
+    """For (label, path) pairs: a message for each path that is one file with an earlier one."""
+    seen: dict[str, str] = {}
+    out = []
+    for label, path in paths:
+        key = target_key(path)
+        if key in seen:
+            out.append(f"{label} and {seen[key]} are one file ({path})")
+        else:
+            seen[key] = label
+    return out
+
+
+def distinct_targets(paths: Iterable[tuple[str, str | os.PathLike[str]]]) -> None:
+    """Refuse (WriteRefused) a run whose targets include one file twice; before any write."""
+    from p2cfg.fileio import WriteRefused
+    from p2cfg.text import safe
+
+    clashes = duplicate_targets(paths)
+    if clashes:
+        raise WriteRefused(f"two targets of one run are one file: {safe(clashes[0])}; nothing written",
+                           hint="give each a file of its own", reason="duplicate")
