@@ -138,7 +138,8 @@ def check_target(path: str | os.PathLike[str], *, kind: str,
     if st is not None:
         _check_stat(target, st, force=force)
     old = _read_existing(target) if st is not None else None
-    guard_target(target, old, kind=kind, identity=identity, force=force)
+    # new_only: what even --force would not replace is said as such; the rest "exists"
+    guard_target(target, old, kind=kind, identity=identity, force=force or new_only)
     if new_only and st is not None:
         raise ParamFileError("already exists; not overwriting it", path=str(target),
                              hint="give --force to replace it, or another file name")

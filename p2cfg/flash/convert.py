@@ -166,22 +166,23 @@ def convert_file(source: str, target: str, *, force: bool = False) -> int:
     from .image import _kind_of_path, read_image, write_new
     from .rop import is_rop, parse, read_valid
 
-    check_target(target, kind=_kind_of_path(target), force=force, new_only=not force)
-    if is_rop(source) and target.lower().endswith(_YAML):
-        rop = read_valid(source)
-        text, count = image_text_from_rop(rop), len(rop.entries)
-        identity: dict[str, Any] = {"name": rop.values.get("Name"), "subclass": rop.values.get("SubType"),
-                    "serial": rop.values.get("SerNum")}
-    elif is_rop(target) and source.lower().endswith(_YAML):
-        image = read_image(source)
-        text, identity = rop_text_from_image(image), image_identity(image)
-        count = len(parse(text).entries)
-    else:
+    to_image = is_rop(source) and target.lower().endswith(_YAML)
+    if not to_image and not (is_rop(target) and source.lower().endswith(_YAML)):
         raise SettingError(
             "robot convert goes between a .rop file and a FLASH image (.flash.yaml): "
             f"cannot tell a direction from {source!r} -> {target!r}",
             hint="p2cfg robot convert IN.rop OUT.flash.yaml, or IN.flash.yaml OUT.rop",
         )
+    check_target(target, kind=_kind_of_path(target), force=force, new_only=not force)
+    if to_image:
+        rop = read_valid(source)
+        text, count = image_text_from_rop(rop), len(rop.entries)
+        identity: dict[str, Any] = {"name": rop.values.get("Name"), "subclass": rop.values.get("SubType"),
+                                    "serial": rop.values.get("SerNum")}
+    else:
+        image = read_image(source)
+        text, identity = rop_text_from_image(image), image_identity(image)
+        count = len(parse(text).entries)
     write_new(target, text, force=force,
               identity={k: str(v) for k, v in identity.items() if v is not None})
     return count

@@ -14,8 +14,12 @@ SIM = "sim://p3dx-sh?name=Rover&pace=0"
 BASE = Path(__file__).resolve().parents[1] / "data" / "rop" / "p3at-factory.rop"
 
 
-def _cli_pull(*args: str) -> None:
-    result = CliRunner().invoke(cli, ["--port", SIM, "--timeout", "3", "robot", "pull", *args],
+#: the base's robot (a base of another robot is refused, review #33), renamed Rover
+SIM_BASE = "sim://p3at-sh?name=Rover&serial=3AT0412&pace=0"
+
+
+def _cli_pull(*args: str, port: str = SIM) -> None:
+    result = CliRunner().invoke(cli, ["--port", port, "--timeout", "3", "robot", "pull", *args],
                                 catch_exceptions=False)
     assert result.exit_code == 0, result.output
 
@@ -38,8 +42,8 @@ def test_cli_and_api_write_the_same_image(tmp_path: Path) -> None:
 
 
 def test_cli_and_api_write_the_same_rop(tmp_path: Path) -> None:
-    _cli_pull(str(tmp_path / "cli.rop"), "--base", str(BASE))
-    with p2cfg.connect(SIM) as robot:
+    _cli_pull(str(tmp_path / "cli.rop"), "--base", str(BASE), port=SIM_BASE)
+    with p2cfg.connect(SIM_BASE) as robot:
         saved = robot.pull(tmp_path / "api.rop", base=BASE)
     assert (tmp_path / "cli.rop").read_bytes() == (tmp_path / "api.rop").read_bytes()
     assert saved.fields == 109 and saved.absent == ()

@@ -30,8 +30,9 @@ def test_pull_without_a_base_writes_only_what_the_robot_reported(tmp_path):
 def test_pull_with_a_base_keeps_the_other_keys_and_says_where_each_came_from(tmp_path):
     out = tmp_path / "rover.rop"
     base = DATA / "p3at-tuned.rop"
+    # the base's robot (subclass, serial), renamed Rover: a base of another robot is refused (review #33)
     result = run("robot", "pull", str(out), "--base", str(base), "-o", "json",
-                 port="sim://p3at-sh?name=Rover&pace=0")
+                 port="sim://p3atiw-sh?name=Rover&serial=3AT0412&pace=0")
     assert result.exit_code == 0, result.output
     data = json.loads(result.output)
     assert data["partial"] is False and data["keys"] == 109 and data["missing"] == {}
