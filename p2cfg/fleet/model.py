@@ -137,6 +137,8 @@ def _image_problems(doc: Any, data: dict[str, Any], robots: list[Any]) -> list[A
         if key == me:
             out.append(Problem(line, col, where, "image-is-fleet-file",
                                "the image is this fleet file; a pull would replace it"))
+        elif key in first and robots[first[key]].get("name") == entry["name"]:
+            continue  # one name twice: reported as such
         elif key in first:
             other, _ = doc.position(("robots", first[key]))
             out.append(Problem(line, col, where, "duplicate-image",

@@ -415,7 +415,8 @@ def _update(res: PullResult, transform: Any, *, force: bool) -> None:
 
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        update_text(path, seen, kind=kind, identity=robot_identity(res.info), force=force)
+        identity = robot_identity(res.info) if res.info is not None else None
+        update_text(path, seen, kind=kind, identity=identity, force=force)
     except OSError as exc:
         res.state, res.error = INVALID, safe(str(ParamFileError(
             f"cannot create the directory: {exc.strerror or exc}", path=str(path.parent))))

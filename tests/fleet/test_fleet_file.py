@@ -133,9 +133,10 @@ def test_expand_ports() -> None:
 
 
 def test_pull_refuses_a_read_only_or_odd_target(tmp_path: Path) -> None:
+    """write_file writes fleet files (fleet init): the target named as one (the write guard)."""
     from p2cfg.fleet.ops import write_file
 
-    target = tmp_path / "ro.flash.yaml"
+    target = tmp_path / "ro.yaml"
     target.write_text("old\n")
     os.chmod(target, 0o444)
     with pytest.raises(ParamFileError, match="read-only"):
@@ -143,7 +144,7 @@ def test_pull_refuses_a_read_only_or_odd_target(tmp_path: Path) -> None:
     assert target.read_text() == "old\n"
     write_file(target, "new\n", force=True)
     assert target.read_text() == "new\n"
-    fifo = tmp_path / "fifo.flash.yaml"
+    fifo = tmp_path / "fifo.yaml"
     os.mkfifo(fifo)
     with pytest.raises(ParamFileError, match="not a regular file"):
         write_file(fifo, "x\n")
