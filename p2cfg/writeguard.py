@@ -97,8 +97,10 @@ def kind_of(path: str | os.PathLike[str], raw: bytes) -> tuple[str, dict[str, st
     said = name_kind(path)
     if said == ROP:
         return _rop_kind(path, raw)
-    if said == SVG or raw.lstrip()[:5].lower() in (b"<svg ", b"<?xml"):
+    if raw.lstrip()[:5].lower() in (b"<svg ", b"<?xml"):
         return SVG, {}, ""
+    if said == SVG:
+        return "other", {}, ""
     if said == ARIA:
         return ARIA, {}, ""
     return _yaml_kind(path, raw, said)
