@@ -210,8 +210,50 @@ def run_concurrency() -> tuple[str, list[str]]:
     return section, measured
 
 
+def _write_matrix() -> Any:
+    _imports()
+    from tests.reliability import write_matrix
+
+    return write_matrix
+
+
+def write_section(table: str | None = None) -> str:
+    """The write guard's rows (tests/reliability/write_matrix.py): its expectations, or ``table``."""
+    wm = _write_matrix()
+    return "\n".join([
+        "## Writing over what is there (the write guard)",
+        "",
+        "Every command that writes a file goes through one guard (p2cfg/writeguard.py, under the "
+        "write lock): a file is replaced only by one of its kind (a FLASH image by an image of the "
+        "same robot: subclass, and name or serial; a `.rop` by a `.rop`; a fleet file by a fleet "
+        "file); a name says its kind (`*.flash.yaml`, `*.rop`, `*.svg`, `*.p`); `--force` never "
+        "replaces a fleet file, a robot-type file, or another kind under a name that does not say "
+        "the writer's kind.  Two targets of one run that are one file (real path, case-folded "
+        "where the file system folds case) are refused before anything is written.  Each cell "
+        "runs the command in-process (CliRunner, `sim://` robots) and checks the exit code, the "
+        "message and the target's sha256 (kept where refused); the another-kind cells of `robot "
+        "pull`, `robot convert`, `fleet init`, `fleet pull` and `aria import` give `--force`.  "
+        "A `kill -9` during a write leaves "
+        "`.NAME.p2cfg-PID-XXXXXXXX.tmp`, which the next run writing in that directory removes.",
+        "",
+        table if table is not None else wm.render_table(),
+    ])
+
+
+def run_write_rows() -> str:
+    """Run the write guard's cells; their table (UNEXPECTED where a cell failed)."""
+    wm = _write_matrix()
+    unexpected = {}
+    with tempfile.TemporaryDirectory(prefix="p2cfg-write-matrix-") as tmp:
+        for i, cell in enumerate(c for c in wm.CELLS if c.exit is not None):
+            bad = wm.violations(wm.run_cell(cell, Path(tmp) / f"cell{i}"))
+            if bad:
+                unexpected[cell.label] = _md(bad[-1])[:160]
+    return wm.render_table(unexpected)
+
+
 def deterministic(table: str, fleet_table: str | None = None,
-                  concurrency_section: str | None = None) -> str:
+                  concurrency_section: str | None = None, write_table: str | None = None) -> str:
     matrix, _ = _imports()
     if concurrency_section is None:
         concurrency_section = _concurrency().render_expected()
@@ -262,6 +304,8 @@ def deterministic(table: str, fleet_table: str | None = None,
         "## Hostile inputs",
         "",
         hostile_tables(),
+        "",
+        write_section(write_table),
         "",
         concurrency_section,
         "",
@@ -335,7 +379,7 @@ def run_matrix() -> tuple[str, str]:
     measured += fleet_measured
     section, conc_measured = run_concurrency()
     measured += conc_measured
-    return deterministic(table, fleet_table, section), "\n".join(measured) + "\n"
+    return deterministic(table, fleet_table, section, run_write_rows()), "\n".join(measured) + "\n"
 
 
 def run_fleet_rows() -> tuple[str, list[str]]:

@@ -157,7 +157,7 @@ def test_review_36_params_set_on_a_missing_image_creates_nothing(tmp_path: Path)
 def test_review_48_plot_svg_dash_is_stdout(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(tmp_path)
     code, out = invoke(["params", "plot", str(wm.REPO / "params" / "p3dx-sh.yaml"), "--svg", "-"])
-    assert code == 0 and out.startswith("<svg") or out.startswith("<?xml"), out[:200]
+    assert code == 0 and out.lstrip().startswith(("<svg", "<?xml")), out[:200]
     assert not (tmp_path / "-").exists()
 
 

@@ -427,7 +427,8 @@ def cell_text(cell: Cell) -> str:
     if cell.exit is None:
         return cell.text
     said = f" `{cell.text}`" if cell.text else ""
-    kept = "written" if cell.changed else "bytes kept"
+    kept = (f"written (with `{cell.content}`)" if cell.content else "written") if cell.changed \
+        else "bytes kept"
     return f"exit {cell.exit}{said}, {kept}"
 
 
