@@ -228,7 +228,7 @@ def _rop_image(tmp_path: Path) -> tuple[Path, bytes]:
 
 def test_a_rop_image_is_pushed_first_and_only_the_value_bytes_change(tmp_path: Path) -> None:
     image, golden = _rop_image(tmp_path)
-    url = f"sim://p3atiw-sh?{VIRTUAL}&wheel_scale=1.02"
+    url = f"sim://p3atiw-sh?{VIRTUAL}&wheel_scale=1.02&name=Pioneer3AT&serial=3AT0412"  # the .rop's robot
     result = CliRunner().invoke(cli, ["--port", url, "calibrate", "ticks", "--allow-motion",
                                       "--distance", "2000", "--image", str(image)], input="2040\n")
     assert result.exit_code == 0, result.output

@@ -16,6 +16,9 @@ from p2cfg import editing, fileio
 from p2cfg.errors import EXIT_USAGE, ParamFileError
 from p2cfg.fileio import FileBusy, WriteRefused, locked
 
+from . import concurrency
+from .concurrency import ENV, KEYS
+
 # these tests are about the mechanism, not the kinds: a file p2cfg does not recognise
 # ("other") replaced by another (the write guard's rules are in tests/reliability/test_write_matrix.py)
 
@@ -29,8 +32,6 @@ def update_text(path: str | os.PathLike[str], transform: object, **kw: object) -
     kw.setdefault("kind", "other")
     return fileio.update_text(path, transform, **kw)  # type: ignore[arg-type]
 
-from . import concurrency
-from .concurrency import ENV, KEYS
 
 
 def _run(*args: str, cwd: Path) -> tuple[int, str, str]:
