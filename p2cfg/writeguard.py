@@ -97,7 +97,7 @@ def kind_of(path: str | os.PathLike[str], raw: bytes) -> tuple[str, dict[str, st
     said = name_kind(path)
     if said == ROP:
         return _rop_kind(path, raw)
-    if raw.lstrip()[:5].lower() in (b"<svg ", b"<?xml"):
+    if b"<svg" in raw[:4096].lower():
         return SVG, {}, ""
     if said == SVG:
         return "other", {}, ""

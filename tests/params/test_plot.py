@@ -252,7 +252,7 @@ def test_svg_to_stdout_and_json(monkeypatch):
 
 def test_writes_the_file_atomically(tmp_path):
     out = tmp_path / "robot.svg"
-    out.write_text("old")
+    out.write_text("<svg>old</svg>")  # a drawing: only a drawing replaces it (the write guard)
     r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(out))
     assert r.exit_code == 0 and r.stdout == ""
     assert out.read_text().startswith("<?xml") and os.listdir(tmp_path) == ["robot.svg"]
