@@ -275,8 +275,10 @@ class Robot:
         out (listed in ``absent``; no value is ever invented); ``vendor_step`` says how to
         apply it.  The write is atomic (p2cfg's shared writer) and refuses to replace an
         existing file unless ``force``, and a directory or other non-regular file at
-        ``path`` always (:class:`~p2cfg.errors.ParamFileError`).  Values that do not
-        validate are reported in ``problems``, not raised.
+        ``path`` always (:class:`~p2cfg.errors.ParamFileError`), as well as what the write
+        guard refuses (:mod:`p2cfg.writeguard`: a fleet or robot-type file, even with
+        ``force``); a ``base`` of another robot raises :class:`~p2cfg.errors.RefusedCommand`
+        unless ``force``.  Values that do not validate are reported in ``problems``, not raised.
         """
         from p2cfg.flash.rop import is_rop
 

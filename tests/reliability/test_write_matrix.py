@@ -225,3 +225,36 @@ def test_review_50_a_killed_write_leaves_a_temporary_file_the_next_run_removes(t
     assert code == 0, out
     assert sorted(p.name for p in tmp_path.iterdir()) == [".notes.tmp", "Rover.yaml"]
     assert wm.NAME_TEXT != target.read_text() and "RobotRadius: 260" in target.read_text()
+
+
+# -- one way to write -------------------------------------------------------------------------
+
+
+def test_every_writer_must_say_the_kind_it_writes() -> None:
+    import inspect
+
+    from p2cfg import fileio
+
+    for fn in (fileio.write_text, fileio.update_text, fileio.check_target):
+        param = inspect.signature(fn).parameters["kind"]
+        assert param.kind is inspect.Parameter.KEYWORD_ONLY and param.default is inspect.Parameter.empty
+
+
+def test_no_module_writes_a_file_but_through_fileio() -> None:
+    """No open(..., 'w'), os.replace, mkstemp or Path.write_* in p2cfg outside fileio.py."""
+    import re
+
+    pattern = re.compile(r"open\([^)]*['\"][wax]b?['\"]|os\.replace\(|os\.rename\(|mkstemp\(|"
+                         r"\.write_text\(|\.write_bytes\(|shutil\.copy")
+    allowed = {"fileio.py": "the writer itself",
+               "cli/demo.py": "copies the shipped file into the demo's own scratch directory",
+               "sim/robot.py": "appends to the simulator's --truth log, a file it owns"}
+    offenders = []
+    for path in sorted((wm.REPO / "p2cfg").rglob("*.py")):
+        rel = path.relative_to(wm.REPO / "p2cfg").as_posix()
+        if rel in allowed:
+            continue
+        for n, line in enumerate(path.read_text().splitlines(), 1):
+            if pattern.search(line.split("#", 1)[0]):
+                offenders.append(f"{rel}:{n}: {line.strip()}")
+    assert not offenders
