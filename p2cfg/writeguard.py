@@ -208,23 +208,35 @@ def guard_target(path: str | os.PathLike[str], old: bytes | None, *, kind: str,
     kind may be there.  ``identity`` (see :func:`robot_identity`): the robot the
     new file is for; a file of the same kind for another robot needs ``force``.
     """
+    if old is None and edit and not name_allows(path, kind):
+        _refuse_new(path, kind)
+    if old is None or not edit:
+        check_name(path, kind)
+    if old is not None and not edit:
+        _judge(path, old, kind=kind, identity=identity, force=force)
+
+
+def _refuse_new(path: str | os.PathLike[str], kind: str) -> None:
+    """An edit of a missing file whose name says a kind the edit would not create (review #36)."""
+    from p2cfg.fileio import WriteRefused
+
+    said = name_kind(path)
+    raise WriteRefused(
+        f"no such file (the name says {'a YAML file' if said == 'yaml' else what(str(said))}; "
+        f"p2cfg would only create {what(kind)} here, and not under this name)", path=str(path),
+        reason="name", hint=_NEW_HINT.get(str(said), "check the file name"))
+
+
+def _judge(path: str | os.PathLike[str], old: bytes, *, kind: str,
+           identity: dict[str, str] | None, force: bool) -> None:
+    """Refuse replacing ``old`` (an existing file's bytes) with a file of ``kind``."""
     from p2cfg.fileio import WriteRefused
     from p2cfg.text import safe
 
-    if old is None and edit and not name_allows(path, kind):
-        said = name_kind(path)
-        raise WriteRefused(
-            f"no such file (the name says {'a YAML file' if said == 'yaml' else what(str(said))}; "
-            f"p2cfg would only create {what(kind)} here, and not under this name)", path=str(path),
-            reason="name", hint=_NEW_HINT.get(str(said), "check the file name"))
-    if old is None or not edit:
-        check_name(path, kind)
-    if old is None or edit:
-        return
     there, ident, why = kind_of(path, old)
-    if there == "empty":
-        return
     where = str(path)
+    if there == "empty" or (there == "unreadable" and force):
+        return
     if there == kind:
         other = other_robot(identity, ident) if identity else None
         if other is not None and not force:
@@ -233,12 +245,9 @@ def guard_target(path: str | os.PathLike[str], old: bytes | None, *, kind: str,
                                reason="other-robot")
         return
     if there == "unreadable":
-        if force:
-            return
-        raise WriteRefused(
-            f"is {what(kind)} that does not read ({safe(why)}); replacing it would lose what it holds",
-            path=where, hint="fix it or move it away, or give --force to replace it",
-            reason="unreadable")
+        raise WriteRefused(f"does not read ({safe(why)}); replacing it would lose what it holds",
+                           path=where, hint="fix it or move it away, or give --force to replace it",
+                           reason="unreadable")
     said = "a file p2cfg did not write" if there == "other" else what(there)
     if there in PRECIOUS or not _name_says(path, kind):
         raise WriteRefused(f"is {said}; p2cfg never replaces it with {what(kind)}, "
