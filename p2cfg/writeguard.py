@@ -119,7 +119,8 @@ def _rop_kind(path: str | os.PathLike[str], raw: bytes) -> tuple[str, dict[str, 
     rop = parse(decode(raw), str(path))
     if rop.errors:
         first = rop.errors[0]
-        return "unreadable", {}, f"line {first.line}: {first.message}"
+        key = f"{first.path[0]}: " if first.path else ""
+        return "unreadable", {}, f"{key}{first.message}"
     values = rop.values
     return ROP, _ident(values.get("Name"), values.get("SubType"), values.get("SerNum")), ""
 
@@ -245,9 +246,10 @@ def _judge(path: str | os.PathLike[str], old: bytes, *, kind: str,
                                reason="other-robot")
         return
     if there == "unreadable":
-        raise WriteRefused(f"does not read ({safe(why)}); replacing it would lose what it holds",
-                           path=where, hint="fix it or move it away, or give --force to replace it",
-                           reason="unreadable")
+        noun = {ROP: "the .rop", FLASH: "the image"}.get(str(name_kind(path)), "the file")
+        raise WriteRefused(f"{safe(why)}: {noun} there does not read; the file was left as it is "
+                           "(nothing written)", path=where, reason="unreadable",
+                           hint="fix it or move it away, or give --force to replace it")
     said = "a file p2cfg did not write" if there == "other" else what(there)
     if there in PRECIOUS or not _name_says(path, kind):
         raise WriteRefused(f"is {said}; p2cfg never replaces it with {what(kind)}, "

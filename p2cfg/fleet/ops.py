@@ -422,7 +422,7 @@ def _update(res: PullResult, transform: Any, *, force: bool) -> None:
             f"cannot create the directory: {exc.strerror or exc}", path=str(path.parent))))
         return
     except WriteRefused as exc:  # what is there is not this robot's image, or read-only
-        res.state = READ_ONLY if exc.reason == "read-only" else REFUSED
+        res.state = {"read-only": READ_ONLY, "unreadable": INVALID}.get(exc.reason, REFUSED)
         res.error, res.hint = safe(str(exc)), exc.hint
         return
     except P2cfgError as exc:

@@ -285,7 +285,7 @@ def _fleet_pull() -> list[Cell]:
              setup(lambda p: image(p, "amigo-sh", "Scout"), "images/Rover.flash.yaml")),
         Cell("fleet pull", CASES[3], 1, "Rover: read-only: not written",
              setup(lambda p: _ro(tweak(image(p))), "images/Rover.flash.yaml")),
-        Cell("fleet pull", CASES[4], 1, "does not read (",
+        Cell("fleet pull", CASES[4], 1, "the image there does not read; the file was left as it is",
              setup(lambda p: write(p, GARBAGE), "images/Rover.flash.yaml")),
         Cell("fleet pull", CASES[5], 1, "is one file with the image of the robot on line", duplicate),
     ]
