@@ -12,7 +12,8 @@
 Both take an advisory lock on the target's directory (``fcntl.flock`` on the
 directory itself, so no lock files are left beside the user's files).  Where
 ``flock`` is missing or the file system refuses it, an ``O_EXCL`` lock file
-``.NAME.lock`` beside the target is used instead, with a bounded wait.
+``.NAME.lock`` beside the target is used instead, with a bounded wait; it holds
+its owner (host and process id), and one whose owner on this host is gone is removed.
 
 Refused (exit code 2, :class:`WriteRefused`): a target that is a directory,
 FIFO, device or socket; a symbolic link (the link would be replaced by a file);
@@ -457,6 +458,8 @@ def _lock_file(target: Path, deadline: float, wait: float) -> Path:
         try:
             fd = os.open(lock, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
         except FileExistsError:
+            if _stale_lock(lock):
+                continue
             if time.monotonic() >= deadline:
                 raise _busy(target, wait, lock) from None
             time.sleep(delay)
@@ -464,8 +467,37 @@ def _lock_file(target: Path, deadline: float, wait: float) -> Path:
             continue
         except OSError as exc:
             raise ParamFileError(f"cannot lock: {exc.strerror or exc}", path=str(lock)) from exc
-        os.close(fd)
+        try:
+            _write_all(fd, _lock_owner().encode())
+        finally:
+            os.close(fd)
         return lock
+
+
+def _lock_owner() -> str:
+    import socket
+
+    return f"{socket.gethostname()} {os.getpid()}\n"
+
+
+def _stale_lock(lock: Path) -> bool:
+    """Remove ``lock`` if a run on this host that is no longer running left it (kill -9)."""
+    try:
+        host, _, pid = lock.read_text(encoding="utf-8", errors="replace").strip().rpartition(" ")
+    except OSError:
+        return False
+    if host != _lock_owner().rpartition(" ")[0] or not pid.isdigit():
+        return False  # another host's (NFS), or not p2cfg's: only its owner may remove it
+    try:
+        os.kill(int(pid), 0)
+        return False
+    except ProcessLookupError:
+        pass
+    except (OSError, OverflowError):
+        return False  # alive (another user's), or a pid that cannot be
+    with contextlib.suppress(OSError):
+        os.unlink(lock)
+    return True
 
 
 def _busy(target: Path, wait: float, lock: Path | None = None) -> FileBusy:

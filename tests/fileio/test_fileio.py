@@ -342,3 +342,25 @@ def test_two_renames_across_two_directories_in_opposite_orders_both_finish(tmp_p
     assert read_image(a / "one.flash.yaml").values["Name"] == "One"
     assert read_image(b / "two.flash.yaml").values["Name"] == "Two"
     assert (b / "One.yaml").is_file() and (a / "Two.yaml").is_file()
+
+
+def test_review_50_a_lock_file_a_killed_run_left_on_this_host_is_removed(tmp_path: Path,
+                                                                          monkeypatch) -> None:
+    """The lock-file fallback: the lock of a dead process on this host is stale and removed."""
+    import socket
+
+    monkeypatch.setattr(fileio, "fcntl", None)
+    monkeypatch.setattr(fileio, "LOCK_TIMEOUT", 0.1)
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True, check=True).stdout.strip()
+    target = tmp_path / "a.yaml"
+    (tmp_path / ".a.yaml.lock").write_text(f"{socket.gethostname()} {dead}\n")
+    write_text(target, "one\n")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.yaml"]
+    (tmp_path / ".a.yaml.lock").write_text(f"another-host {dead}\n")  # NFS: not ours to remove
+    with pytest.raises(FileBusy):
+        write_text(target, "two\n")
+    (tmp_path / ".a.yaml.lock").write_text(f"{socket.gethostname()} {os.getpid()}\n")  # alive
+    with pytest.raises(FileBusy):
+        write_text(target, "two\n")
+    assert target.read_text() == "one\n"
