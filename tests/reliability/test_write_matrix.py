@@ -258,3 +258,21 @@ def test_no_module_writes_a_file_but_through_fileio() -> None:
             if pattern.search(line.split("#", 1)[0]):
                 offenders.append(f"{rel}:{n}: {line.strip()}")
     assert not offenders
+
+
+def test_review_09_api_calibrate_refuses_another_robots_image(tmp_path: Path) -> None:
+    import p2cfg
+    from p2cfg.errors import RefusedCommand
+
+    image = wm.image(tmp_path / "amigo.flash.yaml", "amigo-sh", "Scout")
+    before = _sha(image)
+    asked: list[object] = []
+
+    def measure(request: object) -> float:
+        asked.append(request)
+        return 3000.0
+
+    with pytest.raises(RefusedCommand, match="is another robot's .subclass 'amigo-sh'"):
+        p2cfg.calibrate_robot(sim(extra="&clock=virtual"), "ticks", measure=measure,
+                              allow_motion=True, image=image)
+    assert not asked and _sha(image) == before
