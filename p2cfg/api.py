@@ -298,8 +298,10 @@ class Robot:
         out (listed in ``absent``; no value is ever invented); ``vendor_step`` says how to
         apply it.  The write is atomic (p2cfg's shared writer) and refuses to replace an
         existing file unless ``force``, and a directory or other non-regular file at
-        ``path`` always (:class:`~p2cfg.errors.ParamFileError`).  Values that do not
-        validate are reported in ``problems``, not raised.
+        ``path`` always (:class:`~p2cfg.errors.ParamFileError`), as well as what the write
+        guard refuses (:mod:`p2cfg.writeguard`: a fleet or robot-type file, even with
+        ``force``); a ``base`` of another robot raises :class:`~p2cfg.errors.RefusedCommand`
+        unless ``force``.  Values that do not validate are reported in ``problems``, not raised.
         """
         from p2cfg.flash.rop import is_rop
 
@@ -324,11 +326,12 @@ class Robot:
     def _pull_rop(self, target: str, base: str | None, force: bool) -> PullResult:
         from p2cfg.flash.pull import rop_pull
         from p2cfg.flash.rop import read_valid
+        from p2cfg.writeguard import robot_identity
 
         base_rop = read_valid(base) if base is not None else None
         sim = self.identity.subclass if self._info.p2cfg_simulator else None
         saved = rop_pull(self._read_config(), target, base=base_rop, port=self.identity.port,
-                         force=force, p2cfg_sim=sim)
+                         force=force, p2cfg_sim=sim, identity=robot_identity(self._info))
         return PullResult(target, len(saved.pull.sources), tuple(saved.pull.missing), (),
                           dict(saved.pull.sources), saved.vendor_step, dict(saved.pull.not_written))
 

@@ -179,37 +179,53 @@ def wanted_from_rop(rop: RopFile) -> tuple[dict[str, Any], list[str]]:
 _YAML = (".yaml", ".yml")
 
 
+@dataclass(frozen=True)
+class Converted:
+    """What ``robot convert`` writes: the text, its number of keys (to a .rop) or values (to
+    an image), the keys left out with the reason, and the robot the file is for."""
+
+    text: str
+    count: int
+    left_out: dict[str, str]
+    identity: dict[str, str]
+
+
 def convert_file(source: str, target: str, *, force: bool = False) -> tuple[int, dict[str, str]]:
     """Convert ``source`` (.rop or FLASH image) to ``target`` (the other): the number of keys
     (to a .rop) or values (to an image) written, and the keys left out with the reason.
-    Refuses an existing target unless ``force``."""
+    Refuses an existing target unless ``force`` (and what the write guard refuses)."""
     from .image import write_new
 
-    text, count, left_out = converted(source, target)
-    write_new(target, text, force=force)
-    return count, left_out
+    done = converted(source, target)
+    write_new(target, done.text, force=force, identity=done.identity)
+    return done.count, done.left_out
 
 
-def converted(source: str, target: str) -> tuple[str, int, dict[str, str]]:
-    """What :func:`convert_file` writes to ``target``, its number of keys or values, and the
-    keys left out with the reason; an invalid ``source``, or extensions that say no
-    direction, raise."""
+def converted(source: str, target: str) -> Converted:
+    """What :func:`convert_file` writes to ``target``.  Extensions that say no direction and
+    an invalid ``source`` raise (the target is the write's to judge)."""
     from p2cfg.errors import SettingError
+    from p2cfg.writeguard import image_identity
 
     from .image import read_image
     from .rop import is_rop, parse, read_valid
 
-    left_out: dict[str, str] = {}
-    if is_rop(source) and target.lower().endswith(_YAML):
-        rop = read_valid(source)
-        text, count = image_text_from_rop(rop), len(rop.entries)
-    elif is_rop(target) and source.lower().endswith(_YAML):
-        text, left_out = rop_from_image(read_image(source))
-        count = len(parse(text).entries)
-    else:
+    to_image = is_rop(source) and target.lower().endswith(_YAML)
+    if not to_image and not (is_rop(target) and source.lower().endswith(_YAML)):
         raise SettingError(
             "robot convert goes between a .rop file and a FLASH image (.flash.yaml): "
             f"cannot tell a direction from {source!r} -> {target!r}",
             hint="p2cfg robot convert IN.rop OUT.flash.yaml, or IN.flash.yaml OUT.rop",
         )
-    return text, count, left_out
+    left_out: dict[str, str] = {}
+    if to_image:
+        rop = read_valid(source)
+        text, count = image_text_from_rop(rop), len(rop.entries)
+        identity: dict[str, Any] = {"name": rop.values.get("Name"), "subclass": rop.values.get("SubType"),
+                                    "serial": rop.values.get("SerNum")}
+    else:
+        image = read_image(source)
+        (text, left_out), identity = rop_from_image(image), image_identity(image)
+        count = len(parse(text).entries)
+    return Converted(text, count, left_out,
+                     {k: str(v) for k, v in identity.items() if v is not None})

@@ -14,10 +14,24 @@ import pytest
 
 from p2cfg import editing, fileio
 from p2cfg.errors import EXIT_USAGE, ParamFileError
-from p2cfg.fileio import FileBusy, WriteRefused, locked, update_text, write_text
+from p2cfg.fileio import FileBusy, WriteRefused, locked
 
 from . import concurrency
 from .concurrency import ENV, KEYS
+
+# these tests are about the mechanism, not the kinds: a file p2cfg does not recognise
+# ("other") replaced by another (the write guard's rules are in tests/reliability/test_write_matrix.py)
+
+
+def write_text(path: str | os.PathLike[str], text: str, **kw: object) -> None:
+    kw.setdefault("kind", "other")
+    fileio.write_text(path, text, **kw)  # type: ignore[arg-type]
+
+
+def update_text(path: str | os.PathLike[str], transform: object, **kw: object) -> str:
+    kw.setdefault("kind", "other")
+    return fileio.update_text(path, transform, **kw)  # type: ignore[arg-type]
+
 
 
 def _run(*args: str, cwd: Path) -> tuple[int, str, str]:
@@ -215,7 +229,7 @@ def test_missing_directory(tmp_path: Path) -> None:
 def test_bytes_that_are_not_utf8_survive_an_update(tmp_path: Path) -> None:
     target = tmp_path / "a.p"
     target.write_bytes(b"Name caf\xe9\n")
-    update_text(target, lambda old: (old or "") + "RobotRadius 300\n")
+    update_text(target, lambda old: (old or "") + "RobotRadius 300\n", kind="aria-p")
     assert target.read_bytes() == b"Name caf\xe9\nRobotRadius 300\n"
 
 
@@ -328,3 +342,25 @@ def test_two_renames_across_two_directories_in_opposite_orders_both_finish(tmp_p
     assert read_image(a / "one.flash.yaml").values["Name"] == "One"
     assert read_image(b / "two.flash.yaml").values["Name"] == "Two"
     assert (b / "One.yaml").is_file() and (a / "Two.yaml").is_file()
+
+
+def test_review_50_a_lock_file_a_killed_run_left_on_this_host_is_removed(tmp_path: Path,
+                                                                          monkeypatch) -> None:
+    """The lock-file fallback: the lock of a dead process on this host is stale and removed."""
+    import socket
+
+    monkeypatch.setattr(fileio, "fcntl", None)
+    monkeypatch.setattr(fileio, "LOCK_TIMEOUT", 0.1)
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True, check=True).stdout.strip()
+    target = tmp_path / "a.yaml"
+    (tmp_path / ".a.yaml.lock").write_text(f"{socket.gethostname()} {dead}\n")
+    write_text(target, "one\n")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.yaml"]
+    (tmp_path / ".a.yaml.lock").write_text(f"another-host {dead}\n")  # NFS: not ours to remove
+    with pytest.raises(FileBusy):
+        write_text(target, "two\n")
+    (tmp_path / ".a.yaml.lock").write_text(f"{socket.gethostname()} {os.getpid()}\n")  # alive
+    with pytest.raises(FileBusy):
+        write_text(target, "two\n")
+    assert target.read_text() == "one\n"

@@ -7,13 +7,17 @@ import json
 from .test_rop_cli import DATA, copy, run
 
 P3AT = "sim://p3at-sh?name=Rover&pace=0"
+#: the robots the test .rop files were written for (same subclass and serial: a base of
+#: another robot is refused by the write guard)
+TUNED_ROBOT = "sim://p3atiw-sh?name=Rover&serial=3AT0412&pace=0"
+FACTORY_ROBOT = "sim://p3at-sh?name=Rover&serial=3AT0412&pace=0"
 
 
 def test_review_16_pull_with_a_base_says_which_robot_values_could_not_be_written(tmp_path):
     """The robot's GyroCW 0 cannot go in a .rop: the base's 940 is kept, and the report says so."""
     out = tmp_path / "pb.rop"
     base = DATA / "p3at-tuned.rop"
-    result = run("robot", "pull", str(out), "--base", str(base), port=P3AT)
+    result = run("robot", "pull", str(out), "--base", str(base), port=TUNED_ROBOT)
     assert result.exit_code == 0, result.output
     lines = result.output.splitlines()
     assert "  gyroCW            940          base: the robot's value cannot be written" in lines
@@ -21,12 +25,12 @@ def test_review_16_pull_with_a_base_says_which_robot_values_could_not_be_written
     assert why in lines, result.output
     assert any(x.startswith("not the robot's values (2 keys") for x in lines)
     doc = json.loads(run("robot", "pull", str(tmp_path / "j.rop"), "--base", str(base), "-o", "json",
-                         port=P3AT).output)
+                         port=TUNED_ROBOT).output)
     assert set(doc["not_written"]) == {"gyroCW", "GyroCCW"}
     assert doc["not_written"]["gyroCW"].startswith("the robot reported GyroCW 0: 0 is outside range")
     import p2cfg
 
-    with p2cfg.connect(P3AT) as robot:  # the API says it too
+    with p2cfg.connect(TUNED_ROBOT) as robot:  # the API says it too
         saved = robot.pull(tmp_path / "api.rop", base=base)
     assert saved.not_written == doc["not_written"]
 
@@ -36,7 +40,7 @@ def test_review_03_pull_with_a_crlf_base_keeps_its_line_ends(tmp_path):
     base = tmp_path / "crlf.rop"
     base.write_bytes((DATA / "p3at-factory.rop").read_bytes().replace(b"\n", b"\r\n"))
     out = tmp_path / "out.rop"
-    result = run("robot", "pull", str(out), "--base", str(base), port=P3AT)
+    result = run("robot", "pull", str(out), "--base", str(base), port=FACTORY_ROBOT)
     assert result.exit_code == 0, result.output
     raw = out.read_bytes()
     assert raw.count(b"\r\n") == raw.count(b"\n") == base.read_bytes().count(b"\n")
