@@ -64,7 +64,8 @@ def test_validate_step_annotates_and_fails(tmp_path: Path) -> None:
 
 def test_validate_step_passes_valid_files(tmp_path: Path) -> None:
     result = run_validate_step(tmp_path, str(CASES / "valid"))
-    assert (result.returncode, result.stdout) == (0, "")
+    # issue 22: the summary line, which GitHub shows in the job's log, also on success
+    assert (result.returncode, result.stdout) == (0, "ok: 3 files valid\n")
 
 
 def test_validate_step_never_evaluates_the_input(tmp_path: Path) -> None:

@@ -27,18 +27,21 @@ def text_lines(report: Report, *, quiet: bool = False, color: bool = False) -> I
                 head, _, rest = line.partition(": ")
                 line = f"\x1b[1m{head}:\x1b[0m \x1b[31m{rest}\x1b[0m"
             yield line
-    if quiet:
-        return
+    if not quiet:
+        yield summary_line(report)
+
+
+def summary_line(report: Report) -> str:
+    """The last line of a run: ``ok: N files valid`` or ``N problems in M files (K checked)``."""
     n_files = report.files_checked
     if report.ok:
         w = report.warning_count
         extra = f" ({w} warning{'s' if w != 1 else ''})" if w else ""
-        yield f"ok: {n_files} file{'s' if n_files != 1 else ''} valid{extra}"
-    else:
-        n = report.problem_count
-        bad = len(report.results)
-        yield (f"{n} problem{'s' if n != 1 else ''} in {bad} file{'s' if bad != 1 else ''} "
-               f"({n_files} checked)")
+        return f"ok: {n_files} file{'s' if n_files != 1 else ''} valid{extra}"
+    n = report.problem_count
+    bad = len(report.results)
+    return (f"{n} problem{'s' if n != 1 else ''} in {bad} file{'s' if bad != 1 else ''} "
+            f"({n_files} checked)")
 
 
 def as_json(report: Report) -> dict[str, Any]:
@@ -71,13 +74,15 @@ def _gh_prop(s: str) -> str:
 
 
 def github_lines(report: Report) -> Iterator[str]:
-    """GitHub Actions workflow commands: ``::error file=F,line=L,col=C::message``."""
+    """GitHub Actions workflow commands (``::error file=F,line=L,col=C::message``), then the
+    summary line."""
     for r in report.results:
         for p in r.problems:
             key = p.dotted
             msg = (f"{key}: " if key else "") + p.message
             yield (f"::{p.severity} file={_gh_prop(safe(r.path))},line={p.line},col={p.column}::"
                    f"{_gh_data(safe(msg))}")
+    yield summary_line(report)  # a plain line: the job's log shows it, also when all is well
 
 
 def json_text(report: Report) -> str:

@@ -95,7 +95,14 @@ def test_github_format(monkeypatch):
         "::error file=unknown-key.yaml,line=4,col=3::General settings.RobtRadius: unknown key — did you mean RobotRadius?",
         "::error file=bad-yaml.yaml,line=5,col=13::YAML syntax error: while parsing a flow sequence, did not find"
         " expected ',' or ']'",
+        "2 problems in 2 files (2 checked)",
     ]
+
+
+def test_github_format_prints_the_summary_on_success_too() -> None:
+    """issue 22: nothing at all on success left the job's log empty."""
+    result = run("--format", "github", str(CASES / "valid"))
+    assert (result.exit_code, result.output) == (0, "ok: 3 files valid\n")
 
 
 def test_no_colour_when_not_a_tty(monkeypatch):

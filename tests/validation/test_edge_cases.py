@@ -168,7 +168,7 @@ def test_github_and_json_escape_special_characters(tmp_path):
     result = CliRunner().invoke(cli, ["validate", "--format", "github", str(f)])
     path = str(f).replace("%", "%25").replace(":", "%3A").replace(",", "%2C")
     assert result.output == (f"::error file={path},line=4,col=3::General settings.Bad%25,:\\x0aKey: "
-                             "unknown key\n")
+                             "unknown key\n1 problem in 1 file (1 checked)\n")
     result = CliRunner().invoke(cli, ["validate", "-f", "json", str(f)])
     data = json.loads(result.output)
     assert data["problems"][0]["file"] == str(f)
