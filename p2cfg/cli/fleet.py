@@ -401,6 +401,7 @@ def pull_cmd(fleet_file: str, force: bool, output: str, jobs: int) -> None:
 def _render_audit(result: Any) -> None:
     from p2cfg.text import safe
 
+    verbose = get_app().verbosity > 0
     for res in result.robots:
         head = f"{safe(res.robot.name)}: {res.state}"
         if res.drift:
@@ -413,7 +414,9 @@ def _render_audit(result: Any) -> None:
             click.echo(f"  {safe(res.image)}:{d.line}:{d.column}: {d.name}: robot {live}, image "
                        f"{_cell(d.image)}{unit}")
         for f in res.files:
-            sev = "warning: " if f.severity == "warning" else ""
+            if f.severity == "info" and not verbose:
+                continue  # information (no name file, as is normal in ARIA): -v and JSON
+            sev = "" if f.severity == "error" else f"{f.severity}: "
             key = f"{safe(f.key)}: " if f.key else ""
             click.echo(f"  {safe(f.path)}:{f.line}:{f.column}: {sev}{key}{safe(f.message)}")
         for line in _notes(res):
@@ -437,6 +440,8 @@ def _github_audit(result: Any) -> None:
             click.echo(f"::error file={_gh(res.image, True)},line={d.line},col={d.column}::"
                        + _gh(f"{name}: {d.name} is {live} on the robot, {d.image} in the image"))
         for f in res.files:
+            if f.severity == "info":
+                continue  # not a finding: no annotation
             key = f"{f.key}: " if f.key else ""
             click.echo(f"::{f.severity} file={_gh(f.path, True)},line={f.line},col={f.column}::"
                        + _gh(f"{name}: {key}{f.message}"))

@@ -760,15 +760,17 @@ def _no_subclass(res: AuditResult, image: Any) -> str:
 
 def _no_name_file(res: AuditResult, pdir: Path, where: str, pos: tuple[int, int],
                   typed: bool) -> FileProblem:
-    """The warning for a robot without a name file; ARIA then uses the type file, or (none
-    there either) its built-in defaults, as ``p2cfg lookup`` says."""
+    """The note for a robot without a name file: information beside a type file (normal in
+    ARIA, which then uses the type file alone); a warning when there is no type file either
+    (ARIA then uses its built-in defaults, as ``p2cfg lookup`` says)."""
     from p2cfg.text import safe
 
     uses = "the type file alone" if typed else "its built-in defaults (there is no type file either)"
     return FileProblem(
         where, pos[0], pos[1], f"no name (override) file for robot {safe(res.robot.name)!r} in "
         f"{safe(str(pdir))}; ARIA will use {uses} (p2cfg name NEW --image FILE "
-        "--params-dir DIR creates one)", "name" if where != str(pdir) else "", severity="warning")
+        "--params-dir DIR creates one)", "name" if where != str(pdir) else "",
+        severity="info" if typed else "warning")
 
 
 def _judge_params_file(res: AuditResult, entry: Any, cache: _FileCache) -> None:

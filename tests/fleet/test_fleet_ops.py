@@ -172,16 +172,23 @@ def test_audit_missing_and_disagreeing_params_files(tmp_path: Path, lab_factory,
     lab, fleet = _healthy_lab(tmp_path, lab_factory, run,
                               {"Rover": ("p3dx-sh", "", None), "Scout": ("p3dx-sh", "", None)})
     params = tmp_path / "params"
-    (params / "Rover.yaml").unlink()  # no name file: a warning, as p2cfg validate says
+    (params / "Rover.yaml").unlink()  # no name file: normal in ARIA, information (issue 22)
     (params / "Scout.yaml").write_text("kind: robot-name\nname: Other\n")
     result = run("fleet", "audit", str(fleet))
     assert result.exit_code == 1
     out = result.stdout.splitlines()
     assert out[0] == "Rover: ok"
-    assert "warning: name: no name (override) file for robot 'Rover'" in out[1]
-    assert out[2] == "Scout: invalid"
-    assert out[3] == (f"  {params / 'Scout.yaml'}:2:7: name: the name file says 'Other', the fleet "
+    assert out[1] == "Scout: invalid"
+    assert out[2] == (f"  {params / 'Scout.yaml'}:2:7: name: the name file says 'Other', the fleet "
                       "file and image 'Scout'")
+    assert "no name (override) file" not in result.stdout
+    verbose = run("-v", "fleet", "audit", str(fleet)).stdout.splitlines()
+    assert "info: name: no name (override) file for robot 'Rover'" in verbose[1]
+    doc = json.loads(run("fleet", "audit", str(fleet), "-o", "json").stdout)
+    (note,) = doc["robots"][0]["file_problems"]
+    assert note["severity"] == "info" and note["message"].startswith("no name (override) file")
+    github = run("fleet", "audit", str(fleet), "--format", "github").stdout
+    assert "no name (override) file" not in github
     shutil.rmtree(params)
     gone = run("fleet", "audit", str(fleet), "-o", "json")
     assert gone.exit_code == 1
