@@ -252,6 +252,61 @@ def run_write_rows() -> str:
     return wm.render_table(unexpected)
 
 
+#: the classes of problem a hostile review found (issue 21): one mechanism each, and its tests
+SAFETY_CLASSES = [
+    ("Nothing overwritten: one write guard",
+     "every writer says the kind it writes to `p2cfg.fileio` (`kind=` is required), which runs "
+     "`p2cfg/writeguard.py` under the write lock: same kind, same robot, no two targets that are "
+     "one file, an unreadable old file refused; temporaries are marked and cleaned",
+     "the write matrix below (tests/reliability/test_write_matrix.py, which also fails on a module "
+     "that writes outside fileio), tests/fileio/test_fileio.py (a real `kill -9` mid-write)"),
+    ("Nothing dropped: one merge onto the file there",
+     "`p2cfg/flash/merge.py` reads the old image or `.rop` strictly and keeps every key it does not "
+     "replace (the `rop:` section, FLASH-only keys, comments, CRLF), saying what it kept",
+     "tests/flash/test_review_e9d1daf.py, tests/fleet/test_review_e9d1daf.py (bytes checked after "
+     "each refusal)"),
+    ("Nothing driven further than asked: one check before motion",
+     "`calibrate.check_request` (CLI and `calibrate_robot`) refuses 0, negative, non-finite and "
+     "out-of-range settings before connecting; each step's preconditions are checked against the "
+     "robot before the first motion; a person's Enter (an empty line) starts each drive on a "
+     "terminal; Ctrl-C, SIGTERM, SIGHUP and a broken trace still stop the robot and restore its "
+     "working values",
+     "tests/calibrate/test_review_e9d1daf.py, tests/calibrate/test_attack.py (the motion commands "
+     "a refused run sent: none)"),
+    ("Measurements read one way",
+     "`calibrate.parse_measurement`: a comma only as a thousands separator, no units, no non-ASCII "
+     "digits; each run checked, not only the average",
+     "tests/calibrate/test_review_e9d1daf.py, tests/calibrate/test_attack.py"),
+    ("Values that cannot round-trip refused where they enter",
+     "the schemas: one rule for `.rop` strings (no `;`, no leading, trailing or doubled spaces), "
+     "JSON Schema numbers that exclude NaN and infinities (`validation.schema.validator_class`, "
+     "the fast path too)",
+     "tests/flash/test_review_e9d1daf_values.py, tests/params/test_review_e9d1daf_values.py"),
+    ("The API as safe as the CLI",
+     "`p2cfg/argcheck.py` checks every argument before I/O; the Link numbers CONFIG requests and "
+     "replies, so a queued older reply is never the answer; one lock per `Robot`",
+     "tests/api/test_review_e9d1daf.py (9600-baud pacing on the simulator's virtual clock; "
+     "threads)"),
+    ("The option the user typed wins; one meaning per word",
+     "fleet `Settings.timeout_for`/`baud_rates_for` are the only readers of a fleet file's "
+     "`timeout:`/`baud:`; a fleet file's paths resolve against it; `-o` is the output format "
+     "everywhere; `PushReport.verdict` names what happened; `usage_errors` gives exit 2 where the "
+     "help says so",
+     "tests/fleet/test_review_e9d1daf_options.py, tests/robot/test_review_e9d1daf.py, "
+     "tests/protocol/test_review_e9d1daf.py"),
+]
+
+
+def safety_section() -> str:
+    lines = ["## Safety classes (issue 21)", "",
+             "Each class of problem the hostile review of e9d1daf found has one mechanism that every "
+             "command uses, so that a new command cannot reopen it.  Each review problem has a test "
+             "named after its number (`test_review_NN_...`) that fails on e9d1daf.", "",
+             "| class | mechanism | tested by |", "|---|---|---|"]
+    lines += [f"| {name} | {how} | {tests} |" for name, how, tests in SAFETY_CLASSES]
+    return "\n".join(lines)
+
+
 def deterministic(table: str, fleet_table: str | None = None,
                   concurrency_section: str | None = None, write_table: str | None = None) -> str:
     matrix, _ = _imports()
@@ -304,6 +359,8 @@ def deterministic(table: str, fleet_table: str | None = None,
         "## Hostile inputs",
         "",
         hostile_tables(),
+        "",
+        safety_section(),
         "",
         write_section(write_table),
         "",

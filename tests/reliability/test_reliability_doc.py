@@ -74,3 +74,15 @@ def test_a_lost_update_or_failed_case_is_written_as_unexpected(monkeypatch) -> N
            f"{2 * concurrency.BENCH_ROUNDS}" in section
     assert section.count("UNEXPECTED: exit 0, file changed") == len(concurrency.CASES)
     assert f"lost updates: {2 * concurrency.BENCH_ROUNDS};" in measured[1]
+
+
+def test_safety_classes_name_test_files_that_exist() -> None:
+    """Every test file the doc's safety table names is there (the doc cannot point at nothing)."""
+    import re
+    from pathlib import Path
+
+    root = Path(reliability.__file__).resolve().parents[1]
+    named = {m for _, _, tests in reliability.SAFETY_CLASSES
+             for m in re.findall(r"tests/[\w/]+\.py", tests)}
+    assert len(named) >= 10
+    assert [n for n in sorted(named) if not (root / n).is_file()] == []
