@@ -38,3 +38,12 @@ def params_dir(explicit: str | os.PathLike[str] | None = None) -> Path:
     if env:
         return Path(env)
     return default_params_dir()
+
+
+def shipped_type_file(name: str) -> Path | None:
+    """The shipped robot-type file a bare subclass name (``p3dx-sh``, in any case, as ARIA
+    lower-cases it) stands for, or None: ``name`` is a path, or no shipped type has it."""
+    if not name or any(ch in name for ch in "/\\.:") or name != name.strip():
+        return None
+    candidate = default_params_dir() / f"{name.lower()}.yaml"
+    return candidate if candidate.is_file() else None

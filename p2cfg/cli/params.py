@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from typing import Any
 
@@ -156,6 +157,35 @@ def _data(path: str) -> Any:
     return _read_rop(path) if path.lower().endswith(".rop") else _read(path).data
 
 
+def _shipped_or(path: str) -> str:
+    """``path``, or, for a bare subclass name that is no file here (``p3dx-sh``), the shipped
+    robot-type file, said on stderr: read-only commands take a shipped type by its name."""
+    if os.path.lexists(path):
+        return path
+    from p2cfg.resources import shipped_type_file
+    from p2cfg.text import safe
+
+    shipped = shipped_type_file(path)
+    if shipped is None:
+        return path
+    get_app().info(f"{safe(path)}: the shipped robot-type file {safe(str(shipped))}")
+    return str(shipped)
+
+
+def _not_a_shipped_name(path: str) -> None:
+    """``params set p3dx-sh ...`` (no such file here): the shipped type is only read, never
+    edited, and a new file named so would be no parameter file ARIA reads."""
+    from p2cfg.errors import ArgumentError
+    from p2cfg.resources import shipped_type_file
+
+    if os.path.lexists(path) or shipped_type_file(path) is None:
+        return
+    raise ArgumentError(
+        f"{path!r} names a shipped robot type, whose file p2cfg reads but never edits",
+        hint=f"for one robot: p2cfg params set my-robots/NAME.yaml ...; for the type: copy "
+             f"it first (p2cfg params show {path} > my-robots/{path.lower()}.yaml)")
+
+
 def _read(path: str, *, params_only: bool = False, schema: bool = False) -> Any:
     """Read a file for show/get/diff/plot, warning (stderr) about problems it has.
 
@@ -167,6 +197,7 @@ def _read(path: str, *, params_only: bool = False, schema: bool = False) -> Any:
     from p2cfg import editing
     from p2cfg.text import safe
 
+    path = _shipped_or(path)
     doc = editing.read_param_set(path) if params_only else editing.read_checked(path)
     if schema:
         from p2cfg.validation.runner import check_doc
@@ -219,7 +250,7 @@ def get(file: str, keys: tuple[str, ...], output: str) -> None:
 
     \b
     Examples:
-      p2cfg params get params/p3dx-sh.yaml RobotRadius
+      p2cfg params get p3dx-sh RobotRadius            # a shipped type, by its subclass
       p2cfg params get params/p3dx-sh.yaml 'Laser 2 parameters.LaserX' SonarUnit[0].th
       p2cfg params get params/p3dx-sh.yaml robotradius -o json
       p2cfg params get rover.rop Ticks/mm transVelMax
@@ -272,6 +303,7 @@ def set_(file: str, assignments: tuple[str, ...], dry_run: bool, force: bool) ->
     from p2cfg import editing
     from p2cfg.text import safe
 
+    _not_a_shipped_name(file)
     result = editing.set_values(file, list(assignments), dry_run=dry_run, force=force)
     app = get_app()
     if dry_run:
