@@ -116,3 +116,14 @@ def test_the_error_table_names_every_exception_with_its_exit_code() -> None:
     # the root, and errors a script does not see from these functions (the link translates them)
     not_in_table = {"P2cfgError", "ProtocolError", "LocalProtocolError", "RemoteProtocolError"}
     assert named == exported - not_in_table
+
+
+def test_the_examples_run_in_order_in_one_directory(workdir: Path) -> None:
+    """issue 22: a reader runs the page top to bottom in one directory; no example may trip on
+    a file an earlier one left (Rover.flash.yaml from the pull example, say)."""
+    for index, (code, expected) in enumerate(examples()):
+        out = io.StringIO()
+        with contextlib.redirect_stdout(out):
+            exec(compile(code, f"{DOC}:example-{index + 1}", "exec"), {"__name__": "__docs__"})
+        if expected is not None:
+            assert out.getvalue() == expected, f"example {index + 1}"
