@@ -15,9 +15,11 @@
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import json
 import math
+import os
 import re
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -494,6 +496,8 @@ class EditResult:
     new_text: str
     changes: list[tuple[str, Any, Any]] = field(default_factory=list)  # (key, old, new)
     bom: bool = False  # the file starts with a UTF-8 byte order mark (kept; not in the texts)
+    #: the directory made for a new file (the name file of a new robot directory), if any
+    created_dir: str | None = None
 
     @property
     def changed(self) -> bool:
@@ -647,11 +651,15 @@ def set_values(path: str | Path, assignments: list[str], *, dry_run: bool = Fals
     there, so concurrent runs each apply on top of the others' changes.
     ``force`` replaces a read-only file.
     """
+    missing_dir = _missing_directory(path)
     if dry_run:
-        return plan_set(path, assignments)
+        return dataclasses.replace(plan_set(path, assignments), created_dir=missing_dir)
     from p2cfg.fileio import update_text
     from p2cfg.writeguard import ROBOT_NAME
 
+    if missing_dir is not None:
+        plan_set(path, assignments)  # nothing is made for an edit that is refused
+        Path(missing_dir).mkdir(parents=True, exist_ok=True)
     results: list[EditResult] = []
 
     def transform(current: str | None) -> str:
@@ -660,7 +668,16 @@ def set_values(path: str | Path, assignments: list[str], *, dry_run: bool = Fals
 
     # an edit keeps the file's kind; a new file is a robot-name file
     update_text(path, transform, kind=ROBOT_NAME, edit=True, force=force)
-    return results[-1]
+    return dataclasses.replace(results[-1], created_dir=missing_dir)
+
+
+def _missing_directory(path: str | Path) -> str | None:
+    """The directory a new file at ``path`` needs and that is not there (``my-robots`` for
+    ``my-robots/Rover.yaml``), else None."""
+    parent = Path(path).parent
+    if os.path.lexists(path) or parent.is_dir() or os.path.lexists(parent):
+        return None
+    return str(parent)
 
 
 # -- reading -----------------------------------------------------------------------

@@ -285,8 +285,8 @@ def set_(file: str, assignments: tuple[str, ...], dry_run: bool, force: bool) ->
     locked, so runs at the same time on one file all apply (each on top of
     the others' changes).  A read-only FILE is refused unless --force.  In
     a name (override) file a missing section or key is added; a missing
-    FILE is created as a robot-name file named after it (its directory must
-    exist).  A key in several sections (LaserPort) needs its section.  A
+    FILE is created as a robot-name file named after it, and its directory
+    too if there is none (said on stderr).  A key in several sections (LaserPort) needs its section.  A
     list field (SonarUnit[3].x) is set in an entry the file has: a name
     file holds no SonarUnit entries until you add a whole one.  In a vendor .rop
     file only the value's bytes change (the ';' keeps its column); keys
@@ -306,6 +306,9 @@ def set_(file: str, assignments: tuple[str, ...], dry_run: bool, force: bool) ->
     _not_a_shipped_name(file)
     result = editing.set_values(file, list(assignments), dry_run=dry_run, force=force)
     app = get_app()
+    if result.created_dir is not None:
+        made = "would create" if dry_run else "created"
+        app.info(f"{safe(file)}: {made} directory {safe(result.created_dir)}")
     if dry_run:
         click.echo(safe(result.diff(), keep_newlines=True), nl=False)
         return

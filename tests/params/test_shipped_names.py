@@ -55,3 +55,17 @@ def test_set_never_edits_the_shipped_file_nor_creates_one_of_that_name(tmp_path:
 @pytest.mark.parametrize("name", ["p3dx-sh.yaml", "params/p3dx-sh", "./p3dx-sh", "nosuch", "", " p3dx-sh"])
 def test_only_a_bare_known_subclass_name_is_taken(name: str) -> None:
     assert shipped_type_file(name) is None
+
+
+def test_set_makes_the_directory_of_a_new_name_file_and_says_so(tmp_path: Path) -> None:
+    """issue 22: `params set my-robots/Rover.yaml ...` worked with --dry-run and failed
+    without, in a clone without my-robots/."""
+    dry = run("params", "set", "my-robots/Rover.yaml", "RobotRadius=260", "--dry-run", cwd=tmp_path)
+    assert dry.exit_code == 0 and "my-robots/Rover.yaml: would create directory my-robots" in dry.stderr
+    assert not (tmp_path / "my-robots").exists()
+    refused = run("params", "set", "my-robots/Rover.yaml", "Nosuch=1", cwd=tmp_path)
+    assert refused.exit_code == 1 and not (tmp_path / "my-robots").exists()  # nothing made
+    done = run("params", "set", "my-robots/Rover.yaml", "RobotRadius=260", cwd=tmp_path)
+    assert done.exit_code == 0, done.output
+    assert done.stderr.splitlines()[0] == "my-robots/Rover.yaml: created directory my-robots"
+    assert "RobotRadius: 260.0" in (tmp_path / "my-robots" / "Rover.yaml").read_text()
