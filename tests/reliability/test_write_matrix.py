@@ -161,7 +161,7 @@ def test_review_48_plot_svg_dash_is_stdout(tmp_path: Path, monkeypatch: pytest.M
     assert not (tmp_path / "-").exists()
 
 
-def test_review_25_default_names_avoid_windows_reserved_names() -> None:
+def test_review_old25_default_names_avoid_windows_reserved_names() -> None:
     from p2cfg.flash import default_image_name
     from p2cfg.fleet.ops import _unique_image
 
