@@ -186,26 +186,21 @@ def _not_a_shipped_name(path: str) -> None:
              f"it first (p2cfg params show {path} > my-robots/{path.lower()}.yaml)")
 
 
-def _read(path: str, *, params_only: bool = False, schema: bool = False) -> Any:
+def _read(path: str, *, params_only: bool = False) -> Any:
     """Read a file for show/get/diff/plot, warning (stderr) about problems it has.
 
     Reading goes on as long as the file is a mapping, so a broken file can be
-    inspected; the warnings say what ``p2cfg validate`` would reject (``schema``:
-    its schema problems too, not only the YAML ones).  ``params_only`` refuses
-    files that are not parameter files (layering and drawing need ARIA's keys).
+    inspected; the warnings say what ``p2cfg validate`` would reject (the same check:
+    YAML, schema and kind problems).  ``params_only`` refuses files that are not
+    parameter files (layering and drawing need ARIA's keys).
     """
     from p2cfg import editing
     from p2cfg.text import safe
+    from p2cfg.validation.runner import check_doc
 
     path = _shipped_or(path)
     doc = editing.read_param_set(path) if params_only else editing.read_checked(path)
-    if schema:
-        from p2cfg.validation.runner import check_doc
-
-        found = check_doc(doc)
-    else:
-        found = doc.problems
-    problems = [p for p in found if p.severity == "error"]
+    problems = [p for p in check_doc(doc) if p.severity == "error"]
     app = get_app()
     for problem in problems[:5]:
         where = f"{problem.dotted}: " if problem.path else ""
@@ -427,7 +422,7 @@ def plot(files: tuple[str, ...], compare: tuple[str, ...], svg_path: str | None,
                                "give --svg a file name")
 
     def read(f: str) -> Any:
-        return _read(f, params_only=True, schema=True)
+        return _read(f, params_only=True)
 
     result = draw([read(f) for f in files], [read(f) for f in compare], svg_path=svg_path, force=force,
                   with_checks=check)

@@ -100,9 +100,6 @@ def rop_to_image_parts(rop: RopFile) -> tuple[dict[str, Any], dict[str, Any]]:
         key = e.canonical
         assert key is not None  # a file without errors has only known keys
         spec = table[key]
-        if e.key != key:
-            raise ParamFileError(f"{e.key}: spelled differently from the vendor's {key!r}; "
-                                 "p2cfg set or the vendor tool rewrites it", path=rop.source, line=e.line)
         value = values[key]
         if spec.config is not None and _config_fits(spec.config, value):
             flash[spec.config] = value

@@ -150,7 +150,39 @@ def image_problems(data: Any) -> list[str]:
     for err in sorted(validator.iter_errors(data), key=lambda e: [str(p) for p in e.absolute_path]):
         where = ".".join(str(p) for p in err.absolute_path) or "(top level)"
         out.append(f"{where}: {plain_message(err)}")
+    if not out:
+        out = [f"{'.'.join(str(p) for p in path)}: {message}" for path, message in whole_number_problems(data)]
     return out
+
+
+def whole_number_problems(data: Any) -> list[tuple[tuple[Any, ...], str]]:
+    """``(path, message)`` for each float (``164.0``) where the image schema says integer.
+
+    JSON Schema counts 164.0 as an integer, but a FLASH or ``.rop`` value is a whole number
+    that robot push, ``sim://...?flash=`` and robot convert refuse as a float; validate
+    says so too (one verdict), through :func:`image_problems` and the validation runner.
+    """
+    out: list[tuple[tuple[Any, ...], str]] = []
+    _whole(image_schema(), image_schema(), data, (), out)
+    return out
+
+
+def _whole(root: dict[str, Any], node: Any, value: Any, path: tuple[Any, ...],
+           out: list[tuple[tuple[Any, ...], str]]) -> None:
+    while isinstance(node, dict) and isinstance(node.get("$ref"), str) and node["$ref"].startswith("#/$defs/"):
+        node = root.get("$defs", {}).get(node["$ref"][len("#/$defs/"):])
+    if not isinstance(node, dict):
+        return
+    if node.get("type") == "integer" and isinstance(value, float):
+        whole = f"; write {int(value)}" if value.is_integer() else ""
+        out.append((path, f"{value!r} is not an integer (a FLASH value is a whole number{whole})"))
+    elif isinstance(value, dict):
+        props = node.get("properties", {})
+        for key, item in value.items():
+            _whole(root, props.get(key, node.get("additionalProperties")), item, path + (key,), out)
+    elif isinstance(value, list):
+        for i, item in enumerate(value):
+            _whole(root, node.get("items"), item, path + (i,), out)
 
 
 def iter_fields(names: Iterable[str]) -> list[FieldSpec]:

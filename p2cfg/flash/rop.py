@@ -152,7 +152,9 @@ def build(values: dict[str, Any], *, base: RopFile | None = None) -> str:
     """A ``.rop`` text: ``values`` (by any key spelling) over ``base``, in the vendor's key order.
 
     Keys neither in ``values`` nor in ``base`` are left out (never invented); a
-    base entry keeps its spelling and comment, a new entry gets p2cfg's comment.
+    base entry keeps its comment (and its spelling unless it is set: a set key is written
+    in the vendor's spelling, so ``ticks/MM`` becomes ``Ticks/mm``), a new entry gets
+    p2cfg's comment.
     """
     wanted = {lookup(k).key: v for k, v in values.items()}
     old = {e.canonical: e for e in base.entries} if base is not None else {}
@@ -162,7 +164,7 @@ def build(values: dict[str, Any], *, base: RopFile | None = None) -> str:
         if key in wanted:
             text = value_text(spec, wanted[key])
             if prev is not None:
-                out.append(RopEntry(prev.key, text, prev.comment))
+                out.append(RopEntry(key, text, prev.comment))
             else:
                 out.append(RopEntry(key, text, default_comment(key)))
         elif prev is not None:
@@ -264,6 +266,10 @@ class _Parser:
             self.last = RopEntry(key, value, line=n)
             return
         self.seen[canon] = n
+        if key != canon:
+            self.problem(n, 1, key, "key-spelling", f"spelled differently from the vendor's {canon!r}: "
+                         "ArConfig matches keys without regard to case, so it reads the same; "
+                         "p2cfg params set on this key writes the vendor's spelling", "warning")
         col = len(key) + (len(m.group(2)) if value else 1) + 1
         entry = RopEntry(key, value, (comment[1:] if comment.startswith(" ") else comment,) if semi else (),
                          n, col)
@@ -406,7 +412,8 @@ def set_line(line_text: str, entry: RopEntry, new_value: str) -> str:
 
 
 def apply(rop: RopFile, values: dict[str, Any]) -> str:
-    """The file's text with ``values`` set (by any key spelling); only the values' bytes change.
+    """The file's text with ``values`` set (by any key spelling); only the values' bytes change
+    (and the key's, where the file spells it in another case than the vendor).
 
     A key the file does not have is added in the vendor's key order with
     p2cfg's comment, and the file's own line end (a CRLF file stays CRLF).
@@ -422,8 +429,10 @@ def apply(rop: RopFile, values: dict[str, Any]) -> str:
         spec = lookup(name)
         text = value_text(spec, value)
         entry = rop.entry(spec.key)
-        if entry is not None:
-            lines[entry.line - 1] = set_line(lines[entry.line - 1], entry, text)
+        if entry is not None:  # a key in another case (ticks/MM) gets the vendor's spelling
+            line = lines[entry.line - 1]
+            line = spec.key + line[len(entry.key):] if line.startswith(entry.key) else line
+            lines[entry.line - 1] = set_line(line, entry, text)
             continue
         after = [e for e in rop.entries if order.index(e.canonical or "") < order.index(spec.key)]
         at = _end_of(rop, after[-1]) if after else 0

@@ -323,7 +323,7 @@ def merge(base: dict[str, Any], overlay: dict[str, Any]) -> tuple[dict[str, Any]
         known_units = _unit_count(target.get("SonarUnit"))
         for key, value in sec.items():
             kinfo = cat.key(sname, key)
-            if isinstance(value, list):
+            if _records(value) and _records(target.get(key, [])):
                 target[key] = merge_units(target.get(key, []), value)
             elif (
                 kinfo is not None
@@ -338,7 +338,7 @@ def merge(base: dict[str, Any], overlay: dict[str, Any]) -> tuple[dict[str, Any]
                 target[key] = value
         mtx = [
             u["index"]
-            for u in sec.get("SonarUnit") or ()
+            for u in _as_list(sec.get("SonarUnit"))
             if isinstance(u, dict) and "mtxBoard" in u and isinstance(u.get("index"), int)
         ]
         if mtx:
@@ -355,8 +355,18 @@ def merge(base: dict[str, Any], overlay: dict[str, Any]) -> tuple[dict[str, Any]
 
 def _unit_count(units: Any) -> int:
     """Highest unit number + 1 of a SonarUnit list (0 for none)."""
-    idx = [u["index"] for u in units or () if isinstance(u, dict) and isinstance(u.get("index"), int)]
+    idx = [u["index"] for u in _as_list(units) if isinstance(u, dict) and isinstance(u.get("index"), int)]
     return max(idx) + 1 if idx else 0
+
+
+def _as_list(value: Any) -> list[Any]:
+    """``value`` if it is a list, else no entries (an invalid file is drawn, not crashed on)."""
+    return value if isinstance(value, list) else []
+
+
+def _records(value: Any) -> bool:
+    """True for a list of mappings (SonarUnit-like records, merged by index)."""
+    return isinstance(value, list) and all(isinstance(v, dict) for v in value)
 
 
 def merge_units(base: list[dict[str, Any]], overlay: list[dict[str, Any]]) -> list[dict[str, Any]]:

@@ -90,15 +90,28 @@ def _fleet_problems(doc: YamlDoc) -> list[Problem]:
     return fleet_problems(doc)
 
 
+def _image_problems(doc: YamlDoc) -> list[Problem]:
+    from p2cfg.flash.fields import whole_number_problems
+
+    if not isinstance(doc.data, dict):
+        return []
+    return [Problem(*doc.position(path), path, "not-integer", message)
+            for path, message in whole_number_problems(doc.data)]
+
+
 #: checks a kind needs beyond its schema (what JSON Schema cannot say)
-KIND_CHECKS = {"fleet": _fleet_problems}
+KIND_CHECKS = {"fleet": _fleet_problems, "flash-image": _image_problems}
 
 
 def check_doc(doc: YamlDoc, schema: Schema | None = None, schema_dir: Path | None = None) -> list[Problem]:
-    """Every problem of one parsed document: YAML-level ones, then schema ones."""
+    """Every problem of one parsed document: YAML-level ones, then schema ones, then (for a
+    file judged by its ``kind``) what its kind needs beyond the schema (:data:`KIND_CHECKS`):
+    the one verdict validate and every command that reads the file give."""
     problems = list(doc.problems)
     if not isinstance(doc.data, dict):
         return problems
+    if schema is None and doc.data.get("kind") in KIND_CHECKS:
+        problems += KIND_CHECKS[doc.data["kind"]](doc)
     if schema is None:
         kind = doc.data.get("kind")
         if kind is None:
@@ -206,8 +219,6 @@ def check_file(path: str, schema: Schema | None = None, schema_dir: Path | None 
         return FileResult(path, [Problem(1, 1, (), "unreadable", exc.bare_message)])
     problems = check_doc(doc, schema, schema_dir)
     kind = doc.kind if schema is None or isinstance(doc.data, dict) else None
-    if schema is None and kind in KIND_CHECKS:
-        problems = sorted(problems + KIND_CHECKS[kind](doc), key=lambda p: (p.line, p.column))
     name, pos = (None, (1, 1))
     if kind in KINDS_WITH_NAMES:
         name, pos = robot_name_of(doc, kind, path)

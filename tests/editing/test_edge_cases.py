@@ -159,11 +159,13 @@ def test_created_name_file_validates(tmp_path):
 def test_diff_nan_equals_nan_and_json_is_json(tmp_path):
     a = write(tmp_path, HEAD + "General settings:\n  RobotRadius: .nan\n  RobotWidth: .inf\n", "a.yaml")
     b = write(tmp_path, HEAD + "General settings:\n  RobotRadius: .nan\n  RobotWidth: 5.0\n", "b.yaml")
-    assert invoke("params", "diff", str(a), str(b)).output == "~ General settings.RobotWidth: .inf -> 5.0\n"
+    diff = invoke("params", "diff", str(a), str(b))
+    assert diff.stdout == "~ General settings.RobotWidth: .inf -> 5.0\n"
+    assert "the file does not validate" in diff.stderr  # as validate judges it (attack #5)
     assert CliRunner().invoke(cli, ["params", "diff", "--exit-code", str(a), str(a)]).exit_code == 0
-    out = invoke("params", "diff", "-o", "json", str(a), str(b)).output
+    out = invoke("params", "diff", "-o", "json", str(a), str(b)).stdout
     assert json.loads(out, parse_constant=lambda c: pytest.fail(f"not JSON: {c}")) == [
         {"op": "changed", "key": "General settings.RobotWidth", "a": ".inf", "b": 5.0}]
-    out = invoke("params", "get", "-o", "json", str(a), "RobotRadius").output
+    out = invoke("params", "get", "-o", "json", str(a), "RobotRadius").stdout
     assert json.loads(out, parse_constant=lambda c: pytest.fail(f"not JSON: {c}")) == {
         "General settings.RobotRadius": ".nan"}

@@ -168,6 +168,7 @@ def test_each_grammar_rule_is_reported_at_its_line_and_column():
             "TicksMM 5\n"
             "Sonar1 12a               ; bad digits\n")
     assert problems(text) == [
+        (2, 1, "ticks/mm", "key-spelling", "warning"),  # accepted, as ArConfig does (attack #4)
         (2, 10, "ticks/mm", "range", "error"),
         (3, 1, "Foo", "unknown-key", "error"),
         (5, 10, "RevCount", "type", "error"),
