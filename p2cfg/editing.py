@@ -631,7 +631,8 @@ def _plan_set_rop(p: Path, text: str, assignments: list[str]) -> EditResult:
     for item in assignments:
         key_text, value_text = split_assignment(item, "Ticks/mm=164")
         spec = lookup(key_text)
-        value, bad = spec.parse(value_text.strip())
+        # a string is taken as typed (' AB' is refused, as p2cfg name refuses it, not made 'AB')
+        value, bad = spec.parse(value_text.strip() if spec.kind == "integer" else value_text)
         if bad is not None:
             raise SettingError(f"refused: {spec.key}: {bad}; nothing written")
         values[spec.key] = value
@@ -707,9 +708,15 @@ def read_param_set(path: str | Path) -> YamlDoc:
     from p2cfg.flash.rop import is_rop
 
     if is_rop(path):
+        import shlex
+
+        from p2cfg.text import safe
+
+        shown = safe(shlex.quote(str(path)))
         raise ParamFileError("is a .rop file (the vendor tool's FLASH parameters), not a parameter "
                              "file (kind robot-type or robot-name)", path=str(path),
-                             hint="p2cfg params show FILE.rop or robot show FILE.rop shows it")
+                             hint=f"p2cfg params show {shown} shows it; p2cfg robot show --diff {shown} "
+                             "compares it with a robot")
     doc = read_checked(path)
     kind = doc.data.get("kind")
     if kind not in PARAM_KINDS:

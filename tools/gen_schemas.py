@@ -198,14 +198,18 @@ UNITS: dict[str, str] = {
     "LCDBaud": "baud",
 }
 
+# the largest robot size (mm): 100 m, what params plot draws (p2cfg.params.plot.MAX_MM);
+# anything beyond is a broken file (1e23 typed by mistake), not a robot
+MAX_SIZE_MM = 100_000
+
 # Physical-sense bounds where ARIA gives none: (minimum, maximum, exclusive_minimum)
 PHYSICAL: dict[str, tuple[float | None, float | None, bool]] = {
-    "RobotRadius": (0, None, True),
-    "RobotWidth": (0, None, True),
-    "RobotLength": (0, None, True),
-    "RobotDiagonal": (0, None, False),
-    "RobotLengthFront": (0, None, False),
-    "RobotLengthRear": (0, None, False),
+    "RobotRadius": (0, MAX_SIZE_MM, True),
+    "RobotWidth": (0, MAX_SIZE_MM, True),
+    "RobotLength": (0, MAX_SIZE_MM, True),
+    "RobotDiagonal": (0, MAX_SIZE_MM, False),
+    "RobotLengthFront": (0, MAX_SIZE_MM, False),
+    "RobotLengthRear": (0, MAX_SIZE_MM, False),
     "MaxRVelocity": (0, None, False),
     "MaxVelocity": (0, None, False),
     "MaxLatVelocity": (0, None, False),

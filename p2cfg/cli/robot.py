@@ -311,10 +311,13 @@ def _pull_image(app: AppContext, file: str | None, force: bool, output: str) -> 
 def _pull_rop(app: AppContext, file: str, base: str | None, force: bool, output: str) -> None:
     """``robot pull FILE.rop [--base BASE.rop]``: the keys CONFIG carries, the rest from BASE."""
     from p2cfg.flash.pull import rop_pull
-    from p2cfg.flash.rop import parse, read_valid
+    from p2cfg.flash.rop import is_rop, parse, read_valid
     from p2cfg.text import safe
     from p2cfg.writeguard import robot_identity
 
+    if base is not None and not is_rop(base):
+        raise click.UsageError(f"--base must be a .rop file (the vendor tool's, whose keys CONFIG does "
+                               f"not carry are kept); {safe(base)!r} is not one")
     with usage_errors():  # a bad base is refused before connecting
         base_rop = read_valid(base) if base else None
     with robot_session(app) as (_link, info, config):

@@ -62,6 +62,8 @@ class RopKey:
                     self.maximum is not None and value > self.maximum):
                 return None, f"{value} is outside range [{self.minimum}, {self.maximum}]"
             return value, None
+        if text == "":
+            return None, "empty: a .rop value needs at least one character"
         if self.max_length is not None and len(text) > self.max_length:
             return None, f"{_shown(text)} is {len(text)} characters long; at most {self.max_length}"
         if self.pattern is not None and not re.search(self.pattern, text):

@@ -191,6 +191,7 @@ class _Parser:
             self.problem(1, 1, None, "not-ascii", "a UTF-8 byte-order mark (bytes 0xEF 0xBB 0xBF, as "
                          "Windows Notepad writes) starts the file: .rop files are printable ASCII")
             text = text[len(BOM):]
+        text = self.lone_cr(text)
         lines = text.split("\n")
         if lines and lines[-1] == "":
             lines.pop()
@@ -207,6 +208,21 @@ class _Parser:
         self.finish()
         self.rop.problems.sort(key=lambda p: (p.line, p.column))
         return self.rop
+
+    def lone_cr(self, text: str) -> str:
+        """``text`` with CR-only line ends (old Mac) made LF, said once as one error, so the
+        lines are read as lines (not as one line with control characters and missing keys)."""
+        lone = [m.start() for m in re.finditer(r"\r(?!\n)", text)]
+        if not lone:
+            return text
+        text = re.sub(r"\r(?!\n)", "\n", text)
+        at = lone[0]
+        line = text.count("\n", 0, at) + 1
+        total = text.count("\n") + (0 if text.endswith("\n") else 1)
+        self.problem(line, at - text.rfind("\n", 0, at), None, "cr-only",
+                     f"CR-only line ends (old Mac; {len(lone)} of {total} lines): the vendor's "
+                     "files use LF (mac2unix or an editor converts the file)")
+        return text
 
     def line(self, n: int, line: str) -> None:
         bad = re.search(r"[^\t -~]+", line)

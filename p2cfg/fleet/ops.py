@@ -620,7 +620,10 @@ def _image_of_rop(rop: Any, where: str) -> tuple[Any, Any, list[FileProblem]]:
     if rop.errors:
         return None, None, problems
     values, _flash_only = wanted_from_rop(rop)
-    return Image(values, path=where), _RopPositions(rop), problems
+    # its Type/SubType/Name lines are its identity, as an image's identity block is
+    identity = {k: values[f] for k, f in (("class", "Type"), ("subclass", "SubType"), ("name", "Name"))
+                if isinstance(values.get(f), str) and values[f]}
+    return Image(values, identity, path=where), _RopPositions(rop), problems
 
 
 def load_image(path: Path) -> tuple[Any, Any, list[FileProblem]]:

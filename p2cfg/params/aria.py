@@ -1104,6 +1104,7 @@ def import_file(
         raise ParamFileError("holds no parameters (it is empty, or only comments); nothing imported",
                              path=str(src), hint="ARIA reads nothing from it: check it is the file you "
                              "meant (a copy cut short?)")
+    _refuse_non_finite(result.data, src)
     text = dump_yaml(result.data)
     status = _write_target(target, text.encode("utf-8"), kind=result.data["kind"], force=force)
     notes = list(result.warnings)
@@ -1111,6 +1112,22 @@ def import_file(
     if invalid is not None:
         notes.append(invalid)
     return Converted(str(src), str(target), status, result.data["kind"], notes)
+
+
+def _refuse_non_finite(data: dict[str, Any], src: Path) -> None:
+    """NaN and the infinities (ARIA's ``atof`` reads ``nan``, ``inf``) are refused where they
+    enter, as validate refuses them: no YAML file holds ``.nan``."""
+    for section, body in data.items():
+        for key, value in body.items() if isinstance(body, dict) else ():
+            items = value if isinstance(value, list) else [{"": value}]
+            for item in items:
+                for name, v in item.items() if isinstance(item, dict) else ():
+                    if isinstance(v, float) and not math.isfinite(v):
+                        where = f"{section}/{key}" + (f" {name}" if name else "")
+                        raise ParamFileError(
+                            f"{where}: {v!r} is not a finite number (NaN and infinities are refused); "
+                            "nothing imported", path=str(src),
+                            hint="no robot has such a value: write the number in the .p file")
 
 
 def _invalid_note(data: dict[str, Any], target: Path) -> Note | None:

@@ -120,3 +120,74 @@ def test_attack_4_params_set_writes_the_vendor_spelling_as_the_hint_says(tmp_pat
     assert lines[4].startswith("Ticks/mm 165 ") and lines[4].index(";") == 25
     result = run("validate", str(path))
     assert result.exit_code == 0 and "warning" not in result.stdout
+
+
+# ---------------------------------------------------------------- attack #6: CR-only line ends
+
+
+@pytest.mark.parametrize("every", [True, False])
+def test_attack_6_cr_only_line_ends_are_one_problem_named_so(tmp_path, every):
+    text = (DATA / "p3at-factory.rop").read_text()
+    lines = text.count("\n")
+    text = text.replace("\n", "\r") if every else text.replace("\n", "\r", 1)
+    path = tmp_path / "cr.rop"
+    path.write_bytes(text.encode())
+    result = run("validate", str(path))
+    assert result.exit_code == 1
+    column = text.index("\r") + 1
+    assert result.stdout == (
+        f"{path}:1:{column}: CR-only line ends (old Mac; {lines if every else 1} of {lines} lines): the "
+        "vendor's files use LF (mac2unix or an editor converts the file)\n1 problem in 1 file (1 checked)\n")
+
+
+# ---------------------------------------------------------------- attack #9: --base is a .rop
+
+
+def test_attack_9_pull_base_that_is_no_rop_is_named_so(tmp_path):
+    img = image(tmp_path, lambda d: None)
+    out = tmp_path / "pulled.rop"
+    result = run("--port", "sim://p3at-sh", "robot", "pull", str(out), "--base", str(img))
+    assert result.exit_code == 2
+    assert (f"--base must be a .rop file (the vendor tool's, whose keys CONFIG does not carry are kept); "
+            f"'{img}' is not one") in result.stderr
+    assert "unknown key" not in result.stderr
+    assert not out.exists()
+
+
+# ---------------------------------------------------------------- attack #10: a .rop's SubType
+
+
+def test_attack_10_fleet_audit_reads_the_subclass_of_a_rop_image(tmp_path):
+    shutil.copy(DATA / "p3at-factory.rop", tmp_path / "img.rop")
+    fleet = tmp_path / "fleet.yaml"
+    fleet.write_text("kind: fleet\nversion: 1\nrobots:\n  - name: Robo\n    port: \"sim://p3at-sh?name=Zed\"\n"
+                     "    image: img.rop\n    simulator: true\n")
+    result = run("fleet", "audit", str(fleet))
+    assert "the robot on this port is 'Zed', not 'Robo'" in result.output
+    assert "names no subclass" not in result.output
+    assert "the parameter files were not checked" not in result.output
+
+
+# ---------------------------------------------------------------- attack #11: a string as typed
+
+
+@pytest.mark.parametrize("typed, message", [
+    (" AB", "Name: ' AB' is not allowed: a .rop string holds printable ASCII only"),
+    ("AB ", "Name: 'AB ' is not allowed: a .rop string holds printable ASCII only"),
+    ("", "Name: empty: a .rop value needs at least one character; nothing written"),
+])
+def test_attack_11_params_set_takes_a_rop_string_as_typed(tmp_path, typed, message):
+    path = tmp_path / "x.rop"
+    shutil.copy(DATA / "p3at-factory.rop", path)
+    before = path.read_bytes()
+    result = run("params", "set", str(path), f"Name={typed}")
+    assert result.exit_code == 1
+    assert f"refused: {message}" in result.stderr
+    assert path.read_bytes() == before
+
+
+def test_attack_11_an_integer_may_still_have_spaces_around_it(tmp_path):
+    path = tmp_path / "x.rop"
+    shutil.copy(DATA / "p3at-factory.rop", path)
+    assert run("params", "set", str(path), "Ticks/mm= 165", "Name=A B").exit_code == 0
+    assert "\nTicks/mm 165 " in path.read_text() and "\nName A B " in path.read_text()

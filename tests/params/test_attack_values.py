@@ -84,3 +84,61 @@ def test_attack_5_a_fleet_file_is_judged_with_its_kind_checks_as_validate_does(t
         result = run("params", *args)
         assert "a second robot with the name 'A'" in result.stderr, args
         assert INVALID in result.stderr
+
+
+# ---------------------------------------------------------------- attack #7: aria import of nan
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "-inf"])
+def test_attack_7_aria_import_refuses_a_non_finite_number_and_writes_nothing(tmp_path, value):
+    src = write(tmp_path, "Rov.p", f"Section General settings\nRobotRadius {value}\n")
+    out = tmp_path / "out"
+    result = run("aria", "import", src, "--to", str(out))
+    assert result.exit_code == 1
+    assert (f"General settings/RobotRadius: {float(value)!r} is not a finite number (NaN and infinities "
+            "are refused); nothing imported") in result.stderr
+    assert not (out / "Rov.yaml").exists()
+
+
+def test_attack_7_a_finite_number_still_imports(tmp_path):
+    src = write(tmp_path, "Rov.p", "Section General settings\nRobotRadius 250\n")
+    out = tmp_path / "out"
+    assert run("aria", "import", src, "--to", str(out)).exit_code == 0
+    assert "RobotRadius: 250" in (out / "Rov.yaml").read_text()
+
+
+# ---------------------------------------------------------------- attack #8: a hint that works
+
+
+def test_attack_8_plotting_a_rop_names_commands_that_take_it(tmp_path):
+    rop = tmp_path / "my rover.rop"
+    rop.write_text((REPO / "tests" / "data" / "rop" / "p3at-factory.rop").read_text())
+    result = run("params", "plot", str(rop))
+    assert result.exit_code == 1
+    assert (f"hint: p2cfg params show '{rop}' shows it; p2cfg robot show --diff '{rop}' compares it "
+            "with a robot") in result.stderr
+    assert run("params", "show", str(rop)).exit_code == 0
+    assert run("--port", "sim://p3at-sh", "robot", "show", "--diff", str(rop)).exit_code == 0
+
+
+# ---------------------------------------------------------------- attack #12: sizes have a maximum
+
+
+@pytest.mark.parametrize("key", ["RobotRadius", "RobotWidth", "RobotLength", "RobotDiagonal",
+                                 "RobotLengthFront", "RobotLengthRear"])
+def test_attack_12_a_robot_size_beyond_100_m_fails_validate(tmp_path, key):
+    path = write(tmp_path, "big.yaml", f"kind: robot-name\nname: Rov\nGeneral settings:\n  {key}: 1.0e+300\n")
+    result = run("validate", path)
+    assert result.exit_code == 1
+    assert f"General settings.{key}: 1.0e+300 is greater than the maximum 100000 (mm)" in result.stdout
+    ok = write(tmp_path, "ok.yaml", f"kind: robot-name\nname: Rov\nGeneral settings:\n  {key}: 100000\n")
+    assert run("validate", ok).exit_code == 0
+
+
+def test_attack_12_params_set_refuses_a_huge_size_instead_of_writing_1e23(tmp_path):
+    path = write(tmp_path, "Rov.yaml", "kind: robot-name\nname: Rov\nGeneral settings:\n  RobotRadius: 250\n")
+    before = Path(path).read_text()
+    result = run("params", "set", path, "RobotRadius=99999999999999999999999")
+    assert result.exit_code == 1
+    assert "is greater than the maximum 100000 (mm)" in result.stderr
+    assert Path(path).read_text() == before
