@@ -128,7 +128,7 @@ def _read_rop(path: str) -> dict[str, Any]:
     rop = read_rop(path)
     app = get_app()
     for problem in rop.errors[:5]:
-        where = f"{problem.dotted}: " if problem.path else ""
+        where = f"{safe(problem.dotted)}: " if problem.path else ""
         app.info(f"warning: {safe(path)}:{problem.line}:{problem.column}: {where}{safe(problem.message)}")
     if rop.errors:
         app.info("warning: the file does not validate; run p2cfg validate for the full report")
@@ -203,7 +203,7 @@ def _read(path: str, *, params_only: bool = False) -> Any:
     problems = [p for p in check_doc(doc) if p.severity == "error"]
     app = get_app()
     for problem in problems[:5]:
-        where = f"{problem.dotted}: " if problem.path else ""
+        where = f"{safe(problem.dotted)}: " if problem.path else ""
         app.info(f"warning: {safe(path)}:{problem.line}:{problem.column}: {where}{safe(problem.message)}")
     if len(problems) > 5:
         app.info(f"warning: ... and {len(problems) - 5} more problems")
