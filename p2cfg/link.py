@@ -47,7 +47,7 @@ from p2cfg.protocol import (
 )
 from p2cfg.protocol.connection import CommandReceived, Event
 from p2cfg.protocol.framing import _NeedData
-from p2cfg.protocol.handshake import AUTO_BAUDS, ClientHandshake, FlushInput, Send, SetBaud
+from p2cfg.protocol.handshake import AUTO_BAUDS, ClientHandshake, FlushInput, Phase, Send, SetBaud
 from p2cfg.text import safe
 
 TraceFn = Callable[[str], None]
@@ -66,8 +66,14 @@ REFUSED_RETRY_PAUSE = 0.01
 REFUSED_RETRY_MAX_PAUSE = 0.16
 #: a CONFIG request is re-sent after this long without its answer (or twice the last delay)
 CONFIG_RETRY = 0.35
-#: a CONFIG request still unanswered after this long is taken as lost (its reply, or the
-#: request itself, was garbled); a 9600-baud line full of SIPs answers within ~2.5 s
+#: at most this many CONFIG requests of one call wait for their replies at once
+CONFIG_OUTSTANDING = 2
+#: a CONFIG request is taken as lost (its reply, or the request itself, was garbled past
+#: recognition) once nothing received answers it this long after it was written: the
+#: longer of CONFIG_WINDOW and CONFIG_WINDOW_FACTOR x the slowest of the last replies,
+#: at most CONFIG_LOST_AFTER (a 9600-baud line full of SIPs answers within ~2.5 s)
+CONFIG_WINDOW = 3.0
+CONFIG_WINDOW_FACTOR = 1.5
 CONFIG_LOST_AFTER = 10.0
 
 
@@ -249,8 +255,14 @@ class Link:
         self._config_count = 0
         #: the count and type bytes of a good CONFIG reply (to know a garbled one)
         self._config_header = b""
-        #: how long the last CONFIG reply took (a busy 9600-baud line: seconds)
+        #: how long the last CONFIG reply took at least (from the newest request written
+        #: before it came: a busy 9600-baud line takes seconds); sets the resend wait
         self._config_lag = 0.0
+        #: how long the last CONFIG replies took at most (from the request they were
+        #: matched to); sets how long an unanswered request may still be answered
+        self._config_lags: deque[float] = deque(maxlen=8)
+        #: when the last read began: every byte that had arrived by then has been read
+        self._read_began: float | None = None
         #: until when a refused or reset-before-reply TCP connection is tried again
         self._retry_until: float | None = None
         #: bytes written and read so far (for benchmarks and traces)
@@ -437,6 +449,10 @@ class Link:
         # The port's timeout stays at READ_SLICE: changing it makes pyserial reprogram a real
         # serial port (tcsetattr) on every read, which some USB adapters take badly.  A read
         # returns as soon as a byte arrives; the slice only bounds a silent wait.
+        began = self.clock()
+        if self._read_began is not None:
+            self._expire_config(self._read_began)
+        self._read_began = began
         data = b""
         try:
             while True:
@@ -475,9 +491,9 @@ class Link:
     def _numbered_events(self, data: bytes) -> list[tuple[Event, int]]:
         """The events in ``data``; each CONFIG reply with the number of the request it answers.
 
-        The robot answers CONFIG requests in order, one reply each, so the n-th reply
-        answers the n-th request; a request older than CONFIG_LOST_AFTER when a reply
-        comes is taken as lost (skipped).  0: a reply to no known request.
+        The robot answers CONFIG requests in order, one reply each, so a reply answers
+        the oldest request still waiting (see :meth:`_answered`).  0: a reply to no
+        known request.
         """
         self.conn.receive_data(data)
         out: list[tuple[Event, int]] = []
@@ -511,16 +527,38 @@ class Link:
         return event.wire[3] == PacketType.CONFIG
 
     def _answered(self) -> int:
-        """A CONFIG reply (or a garbled one) came: the number of the request it answers."""
+        """A CONFIG reply (or a garbled one) came: the number of the request it answers.
+
+        The oldest request still waiting: the robot answers in order, and a request
+        whose reply was lost is dropped only once no reply to it can still come
+        (:meth:`_expire_config`), so a reply is never matched to a request newer than
+        its own: at worst to an older one, which costs a resend, never a stale answer.
+        """
         asked = self._config_asked
-        lost = self.clock() - CONFIG_LOST_AFTER
-        while len(asked) > 1 and asked[0][1] < lost:
-            asked.popleft()
         if not asked:
             return 0
+        now = self.clock()
         number, when = asked.popleft()
-        self._config_lag = self.clock() - when
+        self._config_lags.append(now - when)
+        self._config_lag = now - (asked[-1][1] if asked else when)
         return number
+
+    def config_window(self) -> float:
+        """How long after a CONFIG request was written its reply may still come."""
+        slowest = max(self._config_lags, default=0.0)
+        return min(CONFIG_LOST_AFTER, max(CONFIG_WINDOW, CONFIG_WINDOW_FACTOR * slowest))
+
+    def _expire_config(self, read_by: float) -> None:
+        """Drop the requests whose reply would have come by ``read_by`` (every byte that
+        had arrived by then has been read and matched): their reply was lost.
+
+        Time spent not reading does not count: a reply that came while nobody read
+        is still in the port's buffer, and is matched to its request when read.
+        """
+        asked = self._config_asked
+        window = self.config_window()
+        while asked and asked[0][1] + window < read_by:
+            asked.popleft()
 
     # ------------------------------------------------------------ handshake
 
@@ -551,6 +589,7 @@ class Link:
             pass
         self.conn = Connection(Role.HOST)
         self._config_asked.clear()
+        self._read_began = None
         self.open()
 
     def _handshake(self) -> RobotInfo:
@@ -581,8 +620,10 @@ class Link:
                 if (self.bytes_in == 0 and scheme_of(self.url) in ("socket", "rfc2217")
                         and self.clock() < (self._retry_until or 0.0)):
                     raise _ResetBeforeReply(str(exc)) from exc
+                tries = hs.attempts.tries
                 raise HandshakeError(
-                    f"{exc} (after {hs.attempts.tries} tries; received: {hs.attempts.summary()})",
+                    f"{exc} (after {tries} {'try' if tries == 1 else 'tries'}; received: "
+                    f"{self._received(hs)})",
                     hint="the robot or the bridge closed the connection; check that nothing else "
                     "is connected to it and try again",
                 ) from exc
@@ -595,7 +636,7 @@ class Link:
                 actions = hs.on_timeout(now)
         elapsed = self.clock() - start
         if hs.identity is None:
-            raise HandshakeError(self._failure_message(hs), hint=self._failure_hint(hs))
+            raise HandshakeError(self._failure_message(hs, elapsed), hint=self._failure_hint(hs))
         notes = list(dict.fromkeys(hs.attempts.notes))
         self.info = RobotInfo(
             port=self.url,
@@ -610,7 +651,27 @@ class Link:
         )
         return self.info
 
-    def _failure_message(self, hs: ClientHandshake) -> str:
+    def _received(self, hs: ClientHandshake) -> str:
+        """What came before the link dropped: the replies the handshake got, a partial packet."""
+        seen = []
+        done = 3 if hs.identity is not None else hs.expecting if hs.phase is Phase.SYNC else 0
+        if done:
+            names = [f"SYNC{n}" for n in range(done)]
+            listed = ", ".join(names[:-1]) + " and " + names[-1] if done > 1 else names[0]
+            seen.append(f"the {listed} repl{'ies' if done > 1 else 'y'}")
+        pending = self.conn.pending_bytes
+        if pending:
+            what = " of a CONFIG reply" if hs.phase is Phase.CONFIG else ""
+            seen.append(f"the first {pending} bytes{what}")
+        summary = hs.attempts.summary()
+        if summary != "nothing":
+            seen.append(summary)
+        if self.bytes_in and seen:
+            seen.append(f"{self.bytes_in} bytes in all")
+        return ", ".join(seen) if seen else (f"{self.bytes_in} bytes" if self.bytes_in else "nothing")
+
+    def _failure_message(self, hs: ClientHandshake, elapsed: float | None = None) -> str:
+        """What failed; ``elapsed``: how long the handshake took (the timeout, if it ran out)."""
         a = hs.attempts
         where = f"port {self.url}"
         if self.bauds:
@@ -618,15 +679,18 @@ class Link:
         failure = hs.failure or "failed"
         if "tries" not in failure:
             failure += f" after {a.tries} tries"
-        return f"no robot connection on {where}: handshake {failure} in {self.timeout:g} s; received: {a.summary()}"
+        spent = self.timeout if elapsed is None or failure.startswith("timed out") else elapsed
+        return (f"no robot connection on {where}: handshake {failure} in {spent:.3g} s; "
+                f"received: {a.summary()}")
 
     def _failure_hint(self, hs: ClientHandshake) -> str:
         a = hs.attempts
-        if a.garbage_bytes and not a.corrupt and not a.wrong_replies and not self.serial_like:
+        if (a.garbage_bytes and not a.corrupt and not a.wrong_replies and not a.late
+                and not self.serial_like):
             return ("bytes arrived but no P2OS packets: a TCP link has no baud rate, so something "
                     "other than a robot answers there; check the host and port (MobileSim/AMRISim "
                     "listen on 8101)")
-        if a.garbage_bytes and not a.corrupt and not a.wrong_replies:
+        if a.garbage_bytes and not a.corrupt and not a.wrong_replies and not a.late:
             return ("bytes arrived but no packets: usually a baud-rate mismatch; try --baud auto "
                     "or the robot's HostBaud (9600 by default)")
         if a.corrupt:
@@ -640,7 +704,7 @@ class Link:
         if a.sips:
             return ("the robot kept streaming SIPs after CLOSE: another client may still be "
                     "connected; stop it, or power-cycle the controller")
-        if a.echoes and a.echoes * 2 >= a.wrong_replies:
+        if a.echoes >= 3 or (a.echoes and a.echoes * 2 >= a.wrong_replies):
             return ("the replies to SYNC2 were SYNC2 itself, as sent, with no name: the port is "
                     "probably looped back (TX joined to RX, a loopback plug) or an echo server "
                     "answers there; check the cable and the port")
@@ -686,34 +750,36 @@ class Link:
     def request_config(self, timeout: float = 2.0, retry: float = CONFIG_RETRY) -> ConfigPacket:
         """Ask for CONFIG and return the robot's answer to this request.
 
-        Asked again at once when the answer came garbled, and when none came within
-        ``retry`` s or twice the last reply's delay, whichever is longer (on a busy
-        line every extra request queues one more reply ahead of the next answer).
-        A reply to a request written before this call (a late answer to an earlier
-        call, or the extra answer to a request it re-sent) is discarded, never
-        returned: replies are matched to requests in order.  Other events are dropped.
+        A reply is matched to the oldest request still waiting (the robot answers in
+        order), and one matched to a request written before this call (a late answer
+        to an earlier call, or the extra answer to a request re-sent) is discarded,
+        never returned.  Asked again at once when every request of this call is
+        answered garbled or taken as lost, and when none was answered within
+        ``retry`` s or twice the last reply's delay, whichever is longer; at most
+        CONFIG_OUTSTANDING requests of a call wait at once (on a busy line every
+        extra request queues one more reply ahead of the next answer).  Other
+        events are dropped.
         """
         first = self._config_count + 1
         end = self.clock() + timeout
-        wait = max(retry, 2 * self._config_lag)
+        # at least two resends within the timeout, however late the robot answers
+        wait = min(max(retry, 2 * self._config_lag), max(retry, timeout / 3))
         resend = self.clock()
         while True:
             now = self.clock()
             if now >= end:
                 raise LinkTimeout(f"the robot did not send CONFIG within {timeout:g} s")
-            if now >= resend:
+            mine = sum(1 for number, _ in self._config_asked if number >= first)
+            if mine == 0 or (now >= resend and mine < CONFIG_OUTSTANDING):
                 self.send(Command.CONFIG, 1)
                 resend = now + wait
             else:
                 self.keepalive()
-            data = self._read(min(end, resend, now + PULSE_INTERVAL / 2))
+            until = min(end, now + PULSE_INTERVAL / 2)
+            data = self._read(min(until, resend) if resend > now else until)
             for event, answers in self._numbered_events(data):
-                if answers < first:
-                    continue
-                if isinstance(event, ConfigReply):
+                if answers >= first and isinstance(event, ConfigReply):
                     return event.config
-                if all(number < first for number, _ in self._config_asked):
-                    resend = self.clock()  # the last answer awaited came garbled
 
 
 def _close_port(port: Any) -> None:

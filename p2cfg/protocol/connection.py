@@ -209,6 +209,11 @@ class Connection:
     def receive_data(self, data: bytes) -> None:
         self._decoder.feed(data)
 
+    @property
+    def pending_bytes(self) -> int:
+        """Bytes received and held waiting for the rest of a packet."""
+        return self._decoder.pending
+
     def discard_input(self) -> bytes:
         """Forget buffered input (the port was flushed)."""
         return self._decoder.clear()

@@ -17,7 +17,10 @@ describe:
    silence is started again without flushing, so a late reply arriving at
    that moment keeps its first bytes.
 5. Silence: with several baud rates (``--baud auto``) move on to the next
-   rate after two silent tries; with one rate on a serial line, send CLOSE at
+   rate after two silent tries, unless a valid frame came at this rate; garbage
+   soon after leaving a rate is taken as that rate's late reply (sent at that
+   rate, heard at this one): back to it, once, waiting as long as it took; with
+   one rate on a serial line, send CLOSE at
    every other rate after the second silent try (a robot left at another
    rate by HOSTBAUD), and OPEN after the fourth (a robot connected but not
    open, as ARIA does to "dislodge" it).
@@ -107,6 +110,9 @@ class Attempts:
     #: replies that answered an earlier try (the robot answers slowly), and the slowest (s)
     late: int = 0
     latency: float = 0.0
+    #: replies to an earlier try that came within the usual wait (a second answer, as from a
+    #: server that sends everything twice, or one to a try restarted at once): not late
+    duplicates: int = 0
 
     def summary(self) -> str:
         seen = []
@@ -124,6 +130,8 @@ class Attempts:
             seen.append(f"{self.wrong_replies} wrong or unexpected replies{echoed}")
         if self.late:
             seen.append(f"{self.late} late replies (up to {self.latency:.2g} s)")
+        if self.duplicates:
+            seen.append(f"{self.duplicates} replies to tries already answered or restarted")
         return ", ".join(seen) if seen else "nothing"
 
 
@@ -163,8 +171,16 @@ class ClientHandshake:
         self.failure: str = ""
         self.baud_index = 0
         self._silent_here = 0  # silent tries at the current baud
+        #: a valid frame (even a late reply) came at the current baud: the scan stays here
+        self._heard_here = False
+        #: the baud indexes left (--baud auto), each with its requests unanswered then
+        self._left: list[tuple[int, list[tuple[int, float]]]] = []
+        #: baud indexes gone back to because their late replies arrived garbled after leaving
+        self._gone_back: set[int] = set()
         self._corrupt_this_try = 0  # packets with bad checksums since the last SYNC sent
         self._expect = 0
+        #: a SYNC2 went out: a SYNC2 coming back as sent is our own (an echo), at any step
+        self._sync2_sent = False
         self.wait_until = now
         self._config_deadline = 0.0
         self._config_next = 0.0
@@ -177,6 +193,11 @@ class ClientHandshake:
     @property
     def baud(self) -> int | None:
         return self.bauds[self.baud_index] if self.bauds else None
+
+    @property
+    def expecting(self) -> int:
+        """The SYNC number whose reply the handshake waits for (0, 1, 2)."""
+        return self._expect
 
     @property
     def finished(self) -> bool:
@@ -208,6 +229,7 @@ class ClientHandshake:
                 return self._fail(f"gave up after {MAX_TRIES} tries")
             self.attempts.tries += 1
         self._expect = number
+        self._sync2_sent = self._sync2_sent or number == 2
         self._corrupt_this_try = 0
         self.wait_until = min(now + self.reply_timeout, self.deadline)
         self._unanswered.append((number, now))
@@ -228,12 +250,10 @@ class ClientHandshake:
         current = number == self._expect and waiting[-1] == len(self._unanswered) - 1
         sent = self._unanswered[waiting[0]][1]
         del self._unanswered[: waiting[0] + 1]
-        if not current:
-            self.attempts.late += 1
-            self.attempts.latency = max(self.attempts.latency, now - sent)
-            note = "the robot answers late: waited longer for its replies"
-            if note not in self.attempts.notes:
-                self.attempts.notes.append(note)
+        if not current and now - sent < SYNC_REPLY_TIMEOUT:
+            self.attempts.duplicates += 1  # within the usual wait: a second answer, not late
+        elif not current:
+            self._note_late(now - sent)
             self._stretch(now - sent)
         elif len(waiting) > 1:
             self._stretch(now - sent)  # it may be the earlier try's: wait as long for the next
@@ -249,6 +269,52 @@ class ClientHandshake:
 
     def _new_baud(self) -> None:
         self._unanswered.clear()  # replies at the old rate arrive garbled
+        self._heard_here = False
+
+    def _leave_baud(self, now: float) -> list[Action]:
+        """``--baud auto``: move on to the next rate (two silent tries here)."""
+        if self._unanswered:
+            self._left.append((self.baud_index, list(self._unanswered)))
+        self._silent_here = 0
+        self.baud_index = (self.baud_index + 1) % len(self.bauds)
+        rate = self.bauds[self.baud_index]
+        if rate not in self.attempts.bauds_tried:
+            self.attempts.bauds_tried.append(rate)
+        self._new_baud()
+        return [SetBaud(rate)]
+
+    def _late_at_left_baud(self, now: float) -> list[Action]:
+        """Garbage soon after ``--baud auto`` left a rate, before anything valid came here:
+        a rate left had answered late (its reply, sent at that rate, arrives garbled at
+        this one).  Go back to the earliest such rate still within MAX_REPLY_TIMEOUT of its
+        first unanswered try (each rate once), and wait long enough for its replies."""
+        if not self.auto_baud or self._heard_here or self.phase is not Phase.SYNC:
+            return []
+        candidates = [(index, unanswered) for index, unanswered in self._left
+                      if index not in self._gone_back and now - unanswered[0][1] <= MAX_REPLY_TIMEOUT]
+        if not candidates:
+            return []
+        index, unanswered = candidates[0]
+        sent = unanswered[0][1]
+        self._gone_back.add(index)
+        self._left.clear()
+        self._note_late(now - sent)
+        self.baud_index = index
+        self._silent_here = 0
+        self._new_baud()
+        # its replies still on the way answer these tries: late, not wrong
+        self._unanswered = unanswered
+        self._stretch(now - sent)
+        self.conn.discard_input()
+        actions: list[Action] = [SetBaud(self.bauds[index]), FlushInput()]
+        return actions + self._sync(0, now)
+
+    def _note_late(self, latency: float) -> None:
+        self.attempts.late += 1
+        self.attempts.latency = max(self.attempts.latency, latency)
+        note = "the robot answers late: waited longer for its replies"
+        if note not in self.attempts.notes:
+            self.attempts.notes.append(note)
 
     def _restart(self, now: float) -> list[Action]:
         self.conn.discard_input()
@@ -261,7 +327,7 @@ class ClientHandshake:
             return []
         if isinstance(event, Garbage):
             self.attempts.garbage_bytes += len(event.data)
-            return []
+            return self._late_at_left_baud(now)
         if isinstance(event, CorruptFrame):
             self.attempts.corrupt += 1
             self._corrupt_this_try += 1
@@ -270,6 +336,7 @@ class ClientHandshake:
                 self._config_next = min(self._config_next, now)
             return []
         if self.phase is Phase.SYNC:
+            self._heard_here = True
             return self._on_sync_event(event, now)
         if self.phase is Phase.DRAIN:
             if isinstance(event, SipReceived):
@@ -303,7 +370,7 @@ class ClientHandshake:
             return [self._send(Command.CLOSE, 1)]
         if isinstance(event, (SyncEcho, IdentityReply, MalformedPacket, OtherPacket, ConfigReply)):
             self.attempts.wrong_replies += 1
-            if self._expect == 2 and _is_own_sync2(event):
+            if self._sync2_sent and _is_own_sync2(event):
                 self.attempts.echoes += 1
             if isinstance(event, MalformedPacket):
                 self.attempts.notes.append(f"bad reply: {event.reason}")
@@ -360,14 +427,8 @@ class ClientHandshake:
             if note not in self.attempts.notes:
                 self.attempts.notes.append(note)
         if self.auto_baud:
-            if self._silent_here >= 2:
-                self._silent_here = 0
-                self.baud_index = (self.baud_index + 1) % len(self.bauds)
-                rate = self.bauds[self.baud_index]
-                if rate not in self.attempts.bauds_tried:
-                    self.attempts.bauds_tried.append(rate)
-                actions.append(SetBaud(rate))
-                self._new_baud()
+            if self._silent_here >= 2 and not self._heard_here:
+                actions += self._leave_baud(now)
         elif self.bauds:
             if self._silent_here == 2:
                 here = self.baud
@@ -375,7 +436,10 @@ class ClientHandshake:
                     if rate != here:
                         actions += [SetBaud(rate), self._send(Command.CLOSE, 1)]
                 actions.append(SetBaud(here))  # type: ignore[arg-type]
-                self.attempts.notes.append("sent CLOSE at the other baud rates")
+                note = (f"sent CLOSE at the other baud rates to reset a robot left at one of "
+                        f"them (by HOSTBAUD); connecting only at {here}")
+                if note not in self.attempts.notes:
+                    self.attempts.notes.append(note)
         if self._silent_here > 3 or (self.auto_baud and self.attempts.silent > 2 * len(self.bauds)):
             actions.append(self._send(Command.OPEN, 1))
             if "sent OPEN to dislodge a robot connected but not open" not in self.attempts.notes:
