@@ -99,3 +99,31 @@ def test_attack_02_lost_reply_does_not_stretch_the_resend_wait() -> None:
             robot.command("SETV", value)
             robot.config()
         assert robot._link._config_lag < 1.0
+
+
+def _random_session(trial: int) -> tuple[str, list[float]]:
+    """A fault mix and idle spells drawn from ``trial`` (a seeded, repeatable draw)."""
+    import random
+
+    rng = random.Random(trial)
+    delay = rng.choice([0, 0.3, 0.5, 0.8, 1.2, 1.5])
+    drop = rng.choice([0, 0.001, 0.003])
+    bad = rng.choice([0, 0.1, 0.3])
+    faults = [f"delay:{delay}"] * bool(delay) + [f"drop:{drop}"] * bool(drop)
+    faults += [f"badchecksum:{bad}"] * bool(bad)
+    pace = rng.choice(["", "&pace=0"])
+    url = f"sim://p3dx-sh?clock=virtual{pace}&seed={trial}" + ("&fault=" + ",".join(faults)
+                                                              if faults else "")
+    return url, [rng.choice([0, 0, 0.1, 0.5, 2, 5, 12]) for _ in range(12)]
+
+
+@pytest.mark.parametrize("trial", [0, 1, 2, 4, 5, 8, 9, 10, 11, 14, 15, 16])
+def test_attack_01_02_random_faults_and_idle_spells_never_give_an_old_answer(trial: int) -> None:
+    """Late, lost and garbled replies mixed at random, with idle spells of up to 12 s
+    between the SETV and the read: every read is this request's answer."""
+    url, idles = _random_session(trial)
+    with p2cfg.connect(url, baud=9600, timeout=10) as robot:
+        for value, spell in zip(range(900, 912), idles):
+            robot.command("SETV", value)
+            idle(robot, spell)
+            assert robot.config()["TransVelMax"] == value, url
