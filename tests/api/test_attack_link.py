@@ -123,7 +123,7 @@ def test_attack_01_02_random_faults_and_idle_spells_never_give_an_old_answer(tri
     between the SETV and the read: every read is this request's answer."""
     url, idles = _random_session(trial)
     with p2cfg.connect(url, baud=9600, timeout=10) as robot:
-        for value, spell in zip(range(900, 912), idles):
+        for value, spell in zip(range(900, 912), idles, strict=True):
             robot.command("SETV", value)
             idle(robot, spell)
             assert robot.config()["TransVelMax"] == value, url
