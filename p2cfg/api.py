@@ -409,13 +409,7 @@ def _push_result(report: PushReport) -> PushResult:
 
 
 def _baud_rates(baud: int | Sequence[int] | None) -> list[int] | None:
-    if baud is None:
-        return None
-    rates = [baud] if isinstance(baud, int) else list(baud)
-    if not rates or any(isinstance(r, bool) or not isinstance(r, int) or r <= 0 for r in rates):
-        raise SettingError(f"baud must be a positive integer (or several, or None for auto), "
-                           f"not {baud!r}")
-    return rates
+    return argcheck.baud_rates(baud)
 
 
 def connect(

@@ -37,7 +37,10 @@ def timeout(value: object, name: str = "timeout") -> float:
     """Seconds, a real number in TIMEOUT_MIN..TIMEOUT_MAX (as the CLI's ``--timeout``)."""
     seconds = math.nan
     if isinstance(value, (int, float)) and not isinstance(value, bool):
-        seconds = float(value)
+        try:
+            seconds = float(value)
+        except OverflowError:  # an int too large for a float (10**400): out of range too
+            seconds = math.inf
     if not TIMEOUT_MIN <= seconds <= TIMEOUT_MAX:  # NaN is in no range
         raise SettingError(f"{name} must be a number of seconds in {TIMEOUT_MIN:g}..{TIMEOUT_MAX:g} "
                            f"(as --timeout), not {_shown(value)}")
@@ -108,3 +111,32 @@ def positive_int(value: object, name: str, *, optional: bool = False) -> int | N
         raise SettingError(f"{name} must be a positive integer{' (or None)' if optional else ''}, "
                            f"not {_shown(value)}")
     return value
+
+
+def baud_rates(value: object, name: str = "baud") -> list[int] | None:
+    """``None`` (scan the usual rates), one rate, or an iterable of rates: positive integers."""
+    if value is None:
+        return None
+    rates: list[Any] = []
+    if isinstance(value, int):
+        rates = [value]
+    elif isinstance(value, Iterable) and not isinstance(value, (str, bytes, bytearray, Mapping)):
+        rates = list(value)
+    if not rates or any(isinstance(r, bool) or not isinstance(r, int) or r <= 0 for r in rates):
+        raise SettingError(f"{name} must be a positive integer (or several, or None for auto), "
+                           f"not {_shown(value)}")
+    return rates
+
+
+def names(value: object, name: str) -> tuple[str, ...]:
+    """Names: one (text) or an iterable of them; text is one name, never its letters."""
+    if isinstance(value, str):
+        value = (value,)
+    if isinstance(value, (bytes, bytearray, Mapping)) or not isinstance(value, Iterable):
+        raise SettingError(f"{name} must be a robot name or a list of them, such as ['Rover'], "
+                           f"not {_shown(value)}")
+    items = tuple(value)
+    for item in items:
+        if not isinstance(item, str) or not item:
+            raise SettingError(f"{name}: a robot name is text, not {_shown(item)}")
+    return items

@@ -9,7 +9,8 @@ Shape (``schemas/fleet.schema.json`` is the single source of truth)::
         port: socket://10.0.0.5:8101
         image: images/Rover.flash.yaml
 
-Relative paths are relative to the fleet file's directory.  Names and ports
+Relative paths are relative to the fleet file's directory (the real file's, through a
+symlink: :func:`fleet_dir`).  Names and ports
 must be unique: the schema cannot say so, :func:`fleet_problems` does, and the
 validation runner calls it for every ``kind: fleet`` file.
 """
@@ -128,7 +129,7 @@ def _image_problems(doc: Any, data: dict[str, Any], robots: list[Any]) -> list[A
     from p2cfg.writeguard import target_key
     from p2cfg.yamlio import Problem
 
-    base = Path(doc.source).parent
+    base = fleet_dir(doc.source)
     defaults = data.get("defaults")
     images_dir = defaults.get("images", DEFAULT_IMAGES) if isinstance(defaults, dict) else DEFAULT_IMAGES
     if not isinstance(images_dir, str):
@@ -175,7 +176,7 @@ def _port_problems(doc: Any, robots: list[Any]) -> list[Any]:
     from p2cfg.text import safe
     from p2cfg.yamlio import Problem
 
-    base = Path(doc.source).parent
+    base = fleet_dir(doc.source)
     out = []
     for i, entry in enumerate(robots):
         port = entry.get("port") if isinstance(entry, dict) else None
@@ -249,6 +250,15 @@ def resolve_port(url: str, base: Path) -> str:
     return head + "?" + "&".join(pieces)
 
 
+def fleet_dir(source: str | os.PathLike[str]) -> Path:
+    """The directory a fleet file's relative paths are relative to: the directory of the file
+    itself, also when ``source`` is a symlink to it (a link elsewhere does not change what the
+    file names; validate and every fleet command use this one)."""
+    if os.path.islink(source):
+        return Path(os.path.realpath(source)).parent
+    return Path(source).parent
+
+
 def _resolve(base: Path, value: str) -> Path:
     path = Path(os.path.expanduser(value))
     return path if path.is_absolute() else base / path
@@ -292,7 +302,7 @@ def load_fleet(path: str | os.PathLike[str]) -> Fleet:
         raise ParamFileError(label + first.message + more, path=where, line=first.line,
                              column=first.column)
     doc = read_yaml(where)
-    base = Path(where).parent
+    base = fleet_dir(where)
     data = doc.data
     defaults = data.get("defaults") or {}
     images = _resolve(base, defaults.get("images", DEFAULT_IMAGES))

@@ -80,6 +80,15 @@ class Settings:
     progress: ProgressFn | None = None
     typed: frozenset[str] = frozenset()
 
+    def __post_init__(self) -> None:
+        """A wrong setting is a SettingError now, before any robot is opened (attack #5)."""
+        from p2cfg import argcheck
+
+        self.timeout = argcheck.timeout(self.timeout)
+        self.baud_rates = argcheck.baud_rates(self.baud_rates, "baud_rates")
+        argcheck.positive_int(self.jobs, "jobs")
+        argcheck.callback(self.progress, "progress")
+
     def timeout_for(self, robot: FleetRobot) -> float:
         if "timeout" in self.typed or robot.timeout is None:
             return self.timeout
@@ -89,6 +98,17 @@ class Settings:
         if "baud" in self.typed:
             return self.baud_rates
         return robot.baud_rates(self.baud_rates)
+
+
+def _settings(settings: object) -> Settings:
+    """``settings`` (None: the defaults), checked: a Settings, nothing else."""
+    from p2cfg.errors import SettingError
+
+    if settings is None:
+        return Settings()
+    if not isinstance(settings, Settings):
+        raise SettingError(f"settings must be a p2cfg.fleet.Settings (or None), not {settings!r:.60}")
+    return settings
 
 
 # ---------------------------------------------------------------- results
@@ -337,7 +357,7 @@ def _identify(settings: Settings, judge: Any) -> Any:
 
 def status(fleet: FleetLike, settings: Settings | None = None) -> FleetResult[RobotResult]:
     """Identify every robot: is it there, and is it the one the fleet file names?"""
-    settings = settings or Settings()
+    settings = _settings(settings)
     fleet = as_fleet(fleet)
     return _run("status", fleet, fleet.robots, RobotResult, _identify(settings, identity_state),
                 settings)
@@ -454,13 +474,17 @@ def _update(res: PullResult, transform: Any, *, force: bool) -> None:
 def pull(fleet: FleetLike, settings: Settings | None = None, *, force: bool = False,
          date: str = "", tool: str = "p2cfg fleet pull") -> FleetResult[PullResult]:
     """Back up every robot's CONFIG values to its image; never a partial or a wrong robot's."""
+    from p2cfg import argcheck
     from p2cfg.flash import pull_text
     from p2cfg.flash.rop import is_rop
     from p2cfg.validation.runner import check_doc
     from p2cfg.writeguard import distinct_targets
     from p2cfg.yamlio import load_yaml
 
-    settings = settings or Settings()
+    settings = _settings(settings)
+    argcheck.flag(force, "force")
+    argcheck.text(date, "date")
+    argcheck.text(tool, "tool")
     fleet = as_fleet(fleet)
     distinct_targets((f"{r.name}'s image", r.image) for r in fleet.robots)  # before any write
 
@@ -496,12 +520,17 @@ def pull(fleet: FleetLike, settings: Settings | None = None, *, force: bool = Fa
 # ---------------------------------------------------------------- push
 
 
-def push(fleet: FleetLike, settings: Settings | None = None, *, only: tuple[str, ...] = (),
+def push(fleet: FleetLike, settings: Settings | None = None, *, only: tuple[str, ...] | list[str] | str = (),
          dry_run: bool = False, force: bool = False) -> FleetResult[PushResult]:
     """Push each robot's image as working values, verified per robot (see ``robot push``)."""
-    settings = settings or Settings()
+    from p2cfg import argcheck
+
+    settings = _settings(settings)
+    names = argcheck.names(only, "only")
+    argcheck.flag(dry_run, "dry_run")
+    argcheck.flag(force, "force")
     fleet = as_fleet(fleet)
-    robots = fleet.select(only)
+    robots = fleet.select(names)
 
     def work(robot: FleetRobot, clock: StopClock) -> PushResult:
         from p2cfg.flash import IMAGE_KIND, Wanted
@@ -796,7 +825,7 @@ def _audit_state(res: AuditResult) -> str:
 
 def audit(fleet: FleetLike, settings: Settings | None = None) -> FleetResult[AuditResult]:
     """Identity, CONFIG against the image key by key, parameter files, name file and image."""
-    settings = settings or Settings()
+    settings = _settings(settings)
     fleet = as_fleet(fleet)
     cache = _FileCache()
 
@@ -866,7 +895,7 @@ def check_init_args(ports: tuple[str, ...] | list[str], ranges: tuple[str, ...] 
 
 def discover(ports: list[str], settings: Settings | None = None) -> FleetResult[RobotResult]:
     """Identify the robot on each port (for ``fleet init``)."""
-    settings = settings or Settings()
+    settings = _settings(settings)
     robots = [FleetRobot(name="", port=p, image=Path()) for p in ports]
 
     def judge(robot: FleetRobot, info: Any) -> tuple[str, list[str]]:

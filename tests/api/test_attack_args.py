@@ -1,0 +1,29 @@
+"""Hostile tester, round 2: connect()'s baud and timeout (attack #6)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+import p2cfg
+from p2cfg.errors import SettingError
+
+URL = "sim://p3dx-sh?pace=0"
+
+
+@pytest.mark.parametrize("baud", [9600.0, math.nan, "9600", [9600.0], b"x", {9600: 1}, True, 0])
+def test_attack_6_connect_refuses_a_baud_that_is_not_integers(baud: object) -> None:
+    with pytest.raises(SettingError, match="baud must be a positive integer"):
+        p2cfg.connect(URL, baud=baud)
+
+
+@pytest.mark.parametrize("timeout", [10**400, -(10**400)], ids=["1e400", "-1e400"])
+def test_attack_6_connect_refuses_a_huge_timeout_as_a_setting_error(timeout: int) -> None:
+    with pytest.raises(SettingError, match=r"timeout must be a number of seconds in 0.1..600"):
+        p2cfg.connect(URL, timeout=timeout)
+
+
+def test_attack_6_connect_still_takes_rates_as_int_list_or_generator() -> None:
+    for baud in (9600, [9600, 38400], (r for r in [9600])):
+        p2cfg.connect(URL, baud=baud).close()
