@@ -38,7 +38,8 @@ def _parse_listen(value: str) -> tuple[str, int]:
                    "model is refused.")
 @click.option("--name", default=None, metavar="NAME",
               help="Robot name (default: the --flash file's Name, else p2cfg-sim); with --count N "
-                   "the robots are NAME-1 ... NAME-N.")
+                   "the robots are NAME-1 ... NAME-N (19 characters at most, the -N included; a longer "
+                   "name is refused).")
 @click.option("--flash", "flash", default=None, metavar="FILE",
               type=click.Path(dir_okay=False),
               help="FLASH to start from: an image (YAML of CONFIG field names and values) or a "
@@ -120,7 +121,7 @@ def sim(listen: str, use_pty: bool, model: str | None, name: str | None, flash: 
     physics = _physics(wheel_scale, wheel_diff, track_scale, gyro_scale)
     robots = _make_robots(model, count, name=name, flash=flash, faults=fault_set_specs, seed=seed,
                           trace=trace if trace_flag or app.trace else None,
-                          keep_working=keep_working, physics=physics, truth=truth)
+                          keep_working=keep_working, physics=physics, truth=truth, log=log)
     server = SimServer(log=log, relisten_delay=relisten_delay)
     if _serve(server, robots, log, use_pty=use_pty, host=host, port=port, next_free=next_free):
         log("stopped")
@@ -132,6 +133,24 @@ def _check_port_block(port: int, count: int, use_pty: bool) -> None:
         raise click.BadParameter(
             f"{count} robots from port {port} need ports up to {port + count - 1}; the highest "
             "TCP port is 65535", param_hint="--count")
+
+
+def _check_name_length(base: str, count: int, *, given: bool, log: Callable[[str], None]) -> None:
+    """Names the controller holds whole (attack #4): NAME-N past its 19 characters is a usage
+    error (the cut would leave robots of one name); one robot's long name is cut, and said."""
+    from p2cfg.flash.rename import MAX_NAME
+
+    if count == 1:
+        if len(base) > MAX_NAME:
+            log(f"the name {base!r} is {len(base)} characters; the controller holds {MAX_NAME}: "
+                f"the robot is named {base[:MAX_NAME]!r}")
+        return
+    suffix = f"-{count}"
+    if len(base) + len(suffix) > MAX_NAME:
+        raise click.BadParameter(
+            f"with --count {count} the robots are named {base}-1 ... {base}{suffix}, but a robot name "
+            f"has at most {MAX_NAME} characters: give a name of at most {MAX_NAME - len(suffix)}",
+            param_hint="--name" if given else "--count")
 
 
 def _stderr_printers(app: Any) -> tuple[Callable[[str], None], Callable[[str], None]]:
@@ -160,7 +179,8 @@ def _physics(wheel_scale: float, wheel_diff: float, track_scale: float, gyro_sca
 
 def _make_robots(model: str | None, count: int, *, name: str | None, flash: str | None,
                  faults: list[str], seed: int, trace: Callable[[str], None] | None,
-                 keep_working: bool, physics: Any, truth: str | None) -> list[Any]:
+                 keep_working: bool, physics: Any, truth: str | None,
+                 log: Callable[[str], None] | None = None) -> list[Any]:
     """``count`` simulated robots; with several, numbered names (NAME-1 ..., NAME the --name,
     else the --flash file's Name, else p2cfg-sim), seeds, serials and truth files."""
     from p2cfg.sim.models import DEFAULT_NAME, load_flash_image
@@ -168,6 +188,7 @@ def _make_robots(model: str | None, count: int, *, name: str | None, flash: str 
 
     image = load_flash_image(flash) if flash is not None else None
     base = name or (image and str(image.values.get("Name") or image.name or "")) or DEFAULT_NAME
+    _check_name_length(base, count, given=name is not None, log=log or (lambda _text: None))
     robots: list[Any] = []
     for i in range(count):
         robots.append(SimRobot(
