@@ -29,8 +29,8 @@ def identify(output: str) -> None:
       p2cfg --port socket://127.0.0.1:8101 identify -o json
       p2cfg --port 'sim://p3dx-sh?name=Rover' identify
 
-    Exit codes: 0 identified, 3 no robot answered (the message says what was
-    tried and what came back).
+    Exit codes: 0 identified, 2 a port URL p2cfg cannot open as written, 3 no
+    robot answered (the message says what was tried and what came back).
     """
     from p2cfg.api import connect
 

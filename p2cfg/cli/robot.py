@@ -630,8 +630,8 @@ def push(file: str, dry_run: bool, force: bool, output: str) -> None:
 
     Exit codes: 0 every value verified, 1 refused before sending, refused by
     the robot, a read-only, flash-only or absent field that differs, or the
-    link lost mid-push (a --dry-run exits as the push would), 3 no robot
-    answered.
+    link lost mid-push (a --dry-run exits as the push would), 2 a port URL
+    p2cfg cannot open as written, 3 no robot answered.
     """
     from p2cfg.flash import cf_tool, read_wanted
     from p2cfg.text import safe

@@ -292,7 +292,7 @@ def load_fleet(path: str | os.PathLike[str]) -> Fleet:
     result = check_file(where)
     # a bad port is that robot's failure, reported by the fleet command (validate: an error)
     errors = [p for p in result.problems if p.severity == "error" and p.code != BAD_PORT]
-    if result.kind != KIND and not errors:
+    if result.kind is not None and result.kind != KIND:  # its own errors are not the point
         raise ParamFileError(f"not a fleet file (kind: {result.kind}); expected kind: {KIND}",
                              path=where)
     if errors:

@@ -200,7 +200,8 @@ def _model_for(model: str | None, image: FlashImage | None) -> str:
 
         where = image.path if image is not None and image.path else "the FLASH image"
         raise ArgumentError(
-            f"{where} is a {own} image (its SubType), but the model asked for is {model}",
+            f"{where} is {'an' if own[:1].lower() in 'aeiou' else 'a'} {own} image (its SubType), "
+            f"but the model asked for is {model}",
             hint=f"ask for model {own} (sim://{own}?flash=FILE, sim --model {own}), or leave the "
             "model out to boot the image's own")
     return model

@@ -27,3 +27,18 @@ def test_attack_6_connect_refuses_a_huge_timeout_as_a_setting_error(timeout: int
 def test_attack_6_connect_still_takes_rates_as_int_list_or_generator() -> None:
     for baud in (9600, [9600, 38400], (r for r in [9600])):
         p2cfg.connect(URL, baud=baud).close()
+
+
+@pytest.mark.parametrize("command", [["identify"], ["robot", "push"]])
+def test_attack_8_help_lists_exit_2_that_a_bad_port_url_gives(command: list[str], tmp_path) -> None:
+    from click.testing import CliRunner
+
+    from p2cfg.cli import cli
+
+    runner = CliRunner()
+    image = str(tmp_path / "x.flash.yaml")
+    assert runner.invoke(cli, ["--port", URL, "robot", "pull", image]).exit_code == 0
+    args = ["--port", "ftp://x", *command] + ([image] if command[-1] == "push" else [])
+    assert runner.invoke(cli, args).exit_code == 2
+    helped = " ".join(runner.invoke(cli, [*command, "--help"]).output.split())
+    assert "2 a port URL p2cfg cannot open as written" in helped

@@ -137,3 +137,15 @@ def test_attack_5_fleet_settings_are_checked_when_made(kwargs: dict) -> None:
 def test_attack_5_fleet_settings_argument_must_be_settings(two: Path) -> None:
     with pytest.raises(SettingError, match="settings must be a p2cfg.fleet.Settings"):
         fleet.status(two, {"timeout": 1})
+
+
+# ---------------------------------------------------------------- attack #8
+
+
+def test_attack_8_fleet_audit_of_a_broken_flash_image_says_it_is_not_a_fleet_file(tmp_path: Path) -> None:
+    image = tmp_path / "x.flash.yaml"
+    image.write_text("kind: flash-image\n")
+    got = CliRunner().invoke(cli, ["fleet", "audit", str(image)])
+    assert got.exit_code != 0
+    assert f"{image}: not a fleet file (kind: flash-image); expected kind: fleet" in got.output
+    assert "missing required key" not in got.output

@@ -38,3 +38,12 @@ def test_attack_4_one_robots_long_name_is_cut_and_said() -> None:
     assert _robots(1, "ABCDEFGHIJKLMNOPQRSTUV", notes) == ["ABCDEFGHIJKLMNOPQRS"]
     assert notes == ["the name 'ABCDEFGHIJKLMNOPQRSTUV' is 22 characters; the controller holds 19: "
                      "the robot is named 'ABCDEFGHIJKLMNOPQRS'"]
+
+
+def test_attack_8_an_amigo_sh_image_not_a_amigo_sh_image(tmp_path) -> None:
+    image = tmp_path / "am.flash.yaml"
+    runner = CliRunner()
+    assert runner.invoke(cli, ["--port", "sim://amigo-sh?pace=0", "robot", "pull", str(image)]).exit_code == 0
+    got = runner.invoke(cli, ["sim", "--model", "p3dx-sh", "--flash", str(image)])
+    assert got.exit_code == 2, got.output
+    assert f"{image} is an amigo-sh image (its SubType), but the model asked for is p3dx-sh" in got.output
