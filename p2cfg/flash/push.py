@@ -303,7 +303,8 @@ def plan_push(wanted: dict[str, Value], live: dict[str, Value]) -> Plan:
         if not spec.settable:
             step.status = STATUS_NOT_SETTABLE
             step.note = "read-only" if spec.read_only else (
-                f"{spec.command_name} {spec.command} not used in a push" if spec.command else "FLASH only")
+                f"FLASH only: {spec.command_name} {spec.command} does not set it" if spec.command
+                else "FLASH only")
             continue
         found = _range_problems(spec, value, live)
         if found:

@@ -42,3 +42,22 @@ def test_attack_8_help_lists_exit_2_that_a_bad_port_url_gives(command: list[str]
     assert runner.invoke(cli, args).exit_code == 2
     helped = " ".join(runner.invoke(cli, [*command, "--help"]).output.split())
     assert "2 a port URL p2cfg cannot open as written" in helped
+
+
+def test_attack_8_a_flash_only_field_has_one_reason_in_the_table_and_the_error(tmp_path) -> None:
+    from click.testing import CliRunner
+
+    from p2cfg.cli import cli
+
+    image = tmp_path / "g.flash.yaml"
+    runner = CliRunner()
+    assert runner.invoke(cli, ["--port", URL, "robot", "pull", str(image)]).exit_code == 0
+    text = image.read_text()
+    assert "  GyroType: 0 " in text
+    image.write_text(text.replace("  GyroType: 0 ", "  GyroType: 1 ", 1))
+    got = runner.invoke(cli, ["--port", URL, "robot", "push", str(image)])
+    assert got.exit_code == 1
+    assert "not-settable (FLASH only: GYRO 58 does not set it)" in got.output
+    assert "push incomplete: flash-only (no client command sets it; the vendor's cf tool does): GyroType" \
+        in got.output
+    assert "not used in a push" not in got.output
