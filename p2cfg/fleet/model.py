@@ -198,6 +198,7 @@ def check_port(url: str) -> None:
     from p2cfg.errors import PortURLError
     from p2cfg.link import _check_address, normalize_url, scheme_of
 
+    check_blank(url)
     url = normalize_url(url)
     if scheme_of(url) == "serial":
         return  # a device: whether it exists depends on the machine
@@ -211,6 +212,15 @@ def check_port(url: str) -> None:
         raise PortURLError(f"cannot open {url!r}: {exc}") from exc
     except serial.SerialException:  # pragma: no cover - only opening fails this way
         pass
+
+
+def check_blank(url: str) -> None:
+    """A blank port (spaces only) is a PortURLError in words, before anything tries to open it."""
+    from p2cfg.errors import PortURLError
+
+    if not url.strip():
+        raise PortURLError("the port is blank: no port URL",
+                           hint="give a port URL: /dev/ttyUSB0, socket://HOST:PORT or sim://MODEL")
 
 
 def _check_sim(url: str) -> None:

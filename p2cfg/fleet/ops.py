@@ -267,8 +267,10 @@ class FleetResult(Generic[RR]):
 def session(robot: FleetRobot, settings: Settings, clock: StopClock) -> Iterator[tuple[Any, Any, Any]]:
     """A connected link to ``robot``, its RobotInfo and CONFIG; CLOSE on the way out."""
     from p2cfg.flash.push import with_config
+    from p2cfg.fleet.model import check_blank
     from p2cfg.link import Link
 
+    check_blank(robot.url)
     timeout = settings.timeout_for(robot)
     with Link(robot.url, baud_rates=settings.baud_rates_for(robot), timeout=timeout,
               clock=clock) as link:

@@ -149,3 +149,20 @@ def test_attack_8_fleet_audit_of_a_broken_flash_image_says_it_is_not_a_fleet_fil
     assert got.exit_code != 0
     assert f"{image}: not a fleet file (kind: flash-image); expected kind: fleet" in got.output
     assert "missing required key" not in got.output
+
+
+def test_attack_8_a_blank_fleet_port_is_said_in_words_by_validate(tmp_path: Path) -> None:
+    path = tmp_path / "fleet.yaml"
+    path.write_text('kind: fleet\nrobots:\n  - name: A\n    port: "  "\n')
+    got = CliRunner().invoke(cli, ["validate", str(path)])
+    assert got.exit_code == 1, got.output
+    assert f"{path}:4:11: robots[0].port: the port is blank: no port URL" in got.output
+    assert "\\u" not in got.output and "^[" not in got.output
+
+
+def test_attack_8_a_blank_fleet_port_is_that_robots_invalid_state_in_words(tmp_path: Path) -> None:
+    path = tmp_path / "fleet.yaml"
+    path.write_text('kind: fleet\nrobots:\n  - name: A\n    port: "  "\n')
+    got = CliRunner().invoke(cli, ["fleet", "status", str(path)])
+    assert got.exit_code == 1, got.output
+    assert "A: invalid\n  the port is blank: no port URL\n" in got.output
