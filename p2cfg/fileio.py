@@ -97,7 +97,7 @@ def write_text(path: str | os.PathLike[str], text: str | bytes, *, kind: str,
 
 def update_text(path: str | os.PathLike[str], transform: Callable[[str | None], str], *,
                 kind: str, identity: dict[str, str] | None = None, force: bool = False,
-                edit: bool = False) -> str:
+                edit: bool = False, force_robot: bool | None = None) -> str:
     """Apply ``transform`` to the latest content of ``path`` and write the result.
 
     ``transform`` gets the file's text (``None`` when it does not exist; bytes
@@ -106,7 +106,8 @@ def update_text(path: str | os.PathLike[str], transform: Callable[[str | None], 
     every change an earlier updater made; it may raise to write nothing.  An
     unchanged result is not written.  Returns the new text.
 
-    ``kind``, ``identity`` and ``force`` are the guard's (see :func:`write_text`),
+    ``kind``, ``identity``, ``force`` and ``force_robot`` are the guard's (see
+    :func:`write_text`, :func:`p2cfg.writeguard.guard_target`),
     judged before ``transform`` runs; ``edit``: ``transform`` changes the file
     that is there, whatever its kind (a new file is of ``kind``).
     """
@@ -117,7 +118,7 @@ def update_text(path: str | os.PathLike[str], transform: Callable[[str | None], 
         check_writable(target, force=True)  # before reading: a FIFO would block; no links
         old = _read_locked(target)
         guard_target(target, None if old is None else _encode(old), kind=kind, identity=identity,
-                     force=force, edit=edit)
+                     force=force, edit=edit, force_robot=force_robot)
         new = transform(old)
         if new != old:
             _write_locked(target, _encode(new), force=force, mode=None)
@@ -267,11 +268,11 @@ def _write_locked(target: Path, data: bytes, *, force: bool, mode: int | None) -
 def clean_stale(directory: Path, target: Path | None = None) -> list[str]:
     """Remove the temporary files a killed run left in ``directory``; the names removed.
 
-    Called with the directory's lock held: no run is writing there, so every
-    p2cfg temporary file older than now is stale (``target``: only its own, for
-    the lock-file fallback, where runs on other files of the directory go on).
-    Also removes the unmarked ``.NAME.XXXXXXXX.tmp`` of older versions, for
-    a ``NAME`` that is there.
+    Called with the directory's lock held.  Only p2cfg's own marked temporary
+    files (``.NAME.p2cfg-PID-XXXXXXXX.tmp``) whose run (PID) is no longer running
+    on this host are removed (``target``: only its own, for the lock-file
+    fallback, where runs on other files of the directory go on).  An unmarked
+    ``.NAME.XXXXXXXX.tmp`` is never touched: it may be the user's (attack #1).
     """
     now = time.time()
     removed: list[str] = []
@@ -279,12 +280,11 @@ def clean_stale(directory: Path, target: Path | None = None) -> list[str]:
         entries = list(os.scandir(directory))
     except OSError:
         return removed
-    names = {e.name for e in entries}
     for entry in entries:
         name = entry.name
         if not (name.startswith(".") and name.endswith(".tmp")):
             continue
-        owner = _temp_owner(name, names)
+        owner = _temp_owner(name)
         if owner is None or (target is not None and owner != target.name):
             continue
         with contextlib.suppress(OSError):
@@ -294,17 +294,31 @@ def clean_stale(directory: Path, target: Path | None = None) -> list[str]:
     return removed
 
 
-def _temp_owner(name: str, names: set[str]) -> str | None:
-    """The file a temporary file named ``name`` was for (``None``: not p2cfg's)."""
-    body = name[1:-len(".tmp")]
-    if TMP_MARK in body:
-        owner, _, tail = body.rpartition(TMP_MARK)
-        pid, dash, _rand = tail.partition("-")
-        return owner if owner and pid.isdigit() and dash else None
-    owner, dot, rand = body.rpartition(".")  # the unmarked names of older versions
-    if dot and len(rand) == 8 and rand.replace("_", "").isalnum() and owner in names:
-        return owner
-    return None
+def _temp_owner(name: str) -> str | None:
+    """The file a temporary file named ``name`` was for, if p2cfg made it (``.NAME.p2cfg-PID-XXXXXXXX.tmp``)
+    and the run that made it (PID, on this host) is no longer running; else ``None``.
+
+    Never an unmarked name: ``.thesis.tex.20261221.tmp`` is the user's (attack #1).
+    """
+    owner, mark, tail = name[1:-len(".tmp")].rpartition(TMP_MARK)
+    pid, dash, rand = tail.partition("-")
+    if not (owner and mark and pid.isdigit() and dash and len(rand) == 8
+            and rand.replace("_", "").isalnum()):
+        return None
+    return owner if _dead(int(pid)) else None
+
+
+def _dead(pid: int) -> bool:
+    """Whether no process ``pid`` runs on this host (this process counts as running)."""
+    if pid == os.getpid() or pid <= 0:
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    except (OSError, OverflowError):
+        return False
+    return False
 
 
 def _write_all(fd: int, data: bytes) -> None:

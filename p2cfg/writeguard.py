@@ -10,11 +10,12 @@ write lock, and refuses (:class:`p2cfg.fileio.WriteRefused`, exit code 2):
   ``--force`` or not;
 * a file of another kind whose name does not say the writer's kind
   (``fleet pull`` never replaces ``ci.yml`` or ``params/Rover.yaml``), ``--force``
-  or not;
+  or not; no ``*.yaml`` name says a kind: a YAML file is of the writer's kind only
+  if its ``kind:`` says so;
 * unless ``force``: a file of another kind under a name of the writer's kind, a
   file of the writer's kind that cannot be read (it may hold what the new file
-  would lose), or one that belongs to another robot (subclass differs, or
-  neither name nor serial number match).
+  would lose), or one that belongs to another robot (subclass differs, or the
+  serial numbers, where both are known, else the names, differ).
 
 :func:`distinct_targets` refuses two targets of one run that are one file.
 """
@@ -22,6 +23,7 @@ write lock, and refuses (:class:`p2cfg.fileio.WriteRefused`, exit code 2):
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
@@ -97,13 +99,21 @@ def kind_of(path: str | os.PathLike[str], raw: bytes) -> tuple[str, dict[str, st
     said = name_kind(path)
     if said == ROP:
         return _rop_kind(path, raw)
-    if b"<svg" in raw[:4096].lower():
-        return SVG, {}, ""
-    if said == SVG:
-        return "other", {}, ""
+    if said == SVG:  # a drawing: named *.svg and an SVG document (attack #3)
+        return (SVG if is_svg_document(raw) else "other"), {}, ""
     if said == ARIA:
         return ARIA, {}, ""
     return _yaml_kind(path, raw, said)
+
+
+_SVG_PROLOG = re.compile(rb"(?:\s+|<\?xml.*?\?>|<!--.*?-->|<!DOCTYPE[^>]*>)*<svg[\s>/]", re.S)
+
+
+def is_svg_document(raw: bytes) -> bool:
+    """Whether ``raw`` is an SVG document: ``<svg`` first, after an optional XML
+    declaration, comments, a doctype and white space (``<svg`` further on, in a
+    README or an image's comment, is not)."""
+    return _SVG_PROLOG.match(raw.removeprefix(b"\xef\xbb\xbf")[:65536]) is not None
 
 
 def kind_written(path: str | os.PathLike[str], data: bytes) -> str:
@@ -167,16 +177,22 @@ def image_identity(image: Any) -> dict[str, str]:
 def other_robot(mine: dict[str, str], theirs: dict[str, str]) -> str | None:
     """Why ``theirs`` is another robot than ``mine`` (``None``: the same, or cannot tell).
 
-    The same robot: the same subclass, and the same name or serial number.
+    The same robot: the same subclass, and the same serial number where both are
+    known (a serial that differs is another robot, whatever its name: attack #5),
+    else the same name.
     """
     def differs(key: str) -> bool:
         return key in mine and key in theirs and mine[key].lower() != theirs[key].lower()
 
     if differs("subclass"):
         return f"subclass {theirs['subclass']!r}, this robot's is {mine['subclass']!r}"
-    if differs("name") and (differs("serial") or "serial" not in mine or "serial" not in theirs):
-        serial = f", serial {theirs['serial']!r}" if "serial" in theirs else ""
-        return f"robot {theirs['name']!r}{serial}, this robot is {mine['name']!r}"
+    if "serial" in mine and "serial" in theirs:
+        if not differs("serial"):
+            return None
+        named = f"robot {theirs['name']!r}, " if "name" in theirs else ""
+        return f"{named}serial {theirs['serial']!r}, this robot's is {mine['serial']!r}"
+    if differs("name"):
+        return f"robot {theirs['name']!r}, this robot is {mine['name']!r}"
     return None
 
 
@@ -201,20 +217,23 @@ def check_owner(mine: dict[str, str], theirs: dict[str, Any], *, what: str, forc
 
 def guard_target(path: str | os.PathLike[str], old: bytes | None, *, kind: str,
                  identity: dict[str, str] | None = None, force: bool = False,
-                 edit: bool = False) -> None:
+                 edit: bool = False, force_robot: bool | None = None) -> None:
     """Raise WriteRefused unless ``kind`` may replace ``old`` (the bytes at ``path``).
 
     ``old`` ``None``: no file there (then only the name is checked).  ``edit``: the
     writer changes the file that is there in its own kind (``params set``), so any
     kind may be there.  ``identity`` (see :func:`robot_identity`): the robot the
-    new file is for; a file of the same kind for another robot needs ``force``.
+    new file is for; a file of the same kind for another robot needs ``force``
+    (``force_robot``, if given: ``fleet pull`` never replaces another robot's image,
+    its ``--force`` is for other things; attack #6).
     """
     if old is None and edit and not name_allows(path, kind):
         _refuse_new(path, kind)
     if old is None or not edit:
         check_name(path, kind)
     if old is not None and not edit:
-        _judge(path, old, kind=kind, identity=identity, force=force)
+        _judge(path, old, kind=kind, identity=identity, force=force,
+               force_robot=force_robot)
 
 
 def _refuse_new(path: str | os.PathLike[str], kind: str) -> None:
@@ -229,7 +248,7 @@ def _refuse_new(path: str | os.PathLike[str], kind: str) -> None:
 
 
 def _judge(path: str | os.PathLike[str], old: bytes, *, kind: str,
-           identity: dict[str, str] | None, force: bool) -> None:
+           identity: dict[str, str] | None, force: bool, force_robot: bool | None) -> None:
     """Refuse replacing ``old`` (an existing file's bytes) with a file of ``kind``."""
     from p2cfg.fileio import WriteRefused
     from p2cfg.text import safe
@@ -240,10 +259,12 @@ def _judge(path: str | os.PathLike[str], old: bytes, *, kind: str,
         return
     if there == kind:
         other = other_robot(identity, ident) if identity else None
-        if other is not None and not force:
+        if other is not None and not (force if force_robot is None else force_robot):
+            hint = ("give another file name, or --force to replace it" if force_robot is None
+                    else "give this robot another image file name (--force never replaces another "
+                    "robot's image here)")
             raise WriteRefused(f"is {what(kind)} of another robot ({safe(other)}); not replacing it",
-                               path=where, hint="give another file name, or --force to replace it",
-                               reason="other-robot")
+                               path=where, hint=hint, reason="other-robot")
         return
     if there == "unreadable":
         noun = {ROP: "the .rop", FLASH: "the image"}.get(str(name_kind(path)), "the file")
@@ -261,10 +282,10 @@ def _judge(path: str | os.PathLike[str], old: bytes, *, kind: str,
 
 
 def _name_says(path: str | os.PathLike[str], kind: str) -> bool:
-    """Whether the name says ``kind`` (``*.yaml`` says every YAML kind but a FLASH image):
-    only then may ``--force`` replace a file of another kind there."""
-    said = name_kind(path)
-    return said == kind or (said == "yaml" and kind in YAML_KINDS and kind != FLASH)
+    """Whether the name says ``kind`` (``x.flash.yaml``, ``x.rop``, ``x.svg``, ``x.p``):
+    only then may ``--force`` replace a file of another kind there.  ``*.yaml`` says
+    no kind: a YAML file is of a kind only if its content says so (attack #4)."""
+    return name_kind(path) == kind
 
 
 # -- one run, many targets ------------------------------------------------------------

@@ -141,6 +141,8 @@ def _rename_lines(result: Any) -> None:
         click.echo(f"params: renamed {safe(str(result.params_old))} -> {safe(result.params_new)}")
     elif result.params_action == "created":
         click.echo(f"params: created {safe(result.params_new)}")
+    elif result.params_action == "updated":
+        click.echo(f"params: {safe(result.params_new)} is the name file of both names; its name: changed")
     else:
         click.echo(f"params: {safe(result.params_new)} already exists; kept")
     for message in result.messages:

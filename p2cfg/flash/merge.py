@@ -12,7 +12,8 @@ do not replace:
   a robot value the ``.rop`` cannot hold (GyroCW 0) leaves the old value, and
   the report says so;
 * a FLASH image: its ``rop:`` section (what ``robot convert`` kept of a
-  ``.rop``), its ``comment`` and line ends (:func:`image_onto`); it is written
+  ``.rop``; a robot value that ``.rop`` cannot hold leaves the old value, as
+  above), its ``comment`` and line ends (:func:`image_onto`); it is written
   anew, so one with ``#`` comments p2cfg did not write is refused unless ``force``.
 
 The functions return notes (what was kept, what is not the robot's) for the report.
@@ -92,16 +93,37 @@ def image_onto(new: Image, old: Image, old_text: str, *, force: bool = False) ->
             f"anew and would drop them; {LEFT_ALONE}", path=old.path, line=line,
             hint="move the notes to the image's comment: key (a pull keeps it), or give --force "
             "to drop them")
-    rop, notes = _kept_rop(old.rop, new.values)
+    values, kept = _keep_unwritable(new.values, old) if old.rop else (new.values, [])
+    rop, notes = _kept_rop(old.rop, values)
+    notes += kept
     if old.comment is not None:
         notes.append("kept from the image there: its comment")
     if foreign:
         notes.append(f"dropped {len(foreign)} comment lines p2cfg did not write (--force)")
-    text = render_image(new.values, identity=new.identity, source=new.source, comment=old.comment,
+    text = render_image(values, identity=new.identity, source=new.source, comment=old.comment,
                         rop=rop or None)
     if old_text.split("\n", 1)[0].endswith("\r"):  # a CRLF image stays CRLF
         text = text.replace("\n", "\r\n")
     return text, notes
+
+
+def _keep_unwritable(values: dict[str, Any], old: Image) -> tuple[dict[str, Any], list[str]]:
+    """The robot's ``values`` onto a converted image (``old`` has a ``rop:`` section): a
+    value a ``.rop`` cannot hold (GyroCW 0) leaves the old one (of its ``rop:`` section or
+    its values), as a ``.rop`` pull does (attack #7); and notes saying so."""
+    from .keys import by_config
+
+    out, notes = dict(values), []
+    held = dict(old.rop.get("values") or {})
+    for key, spec in by_config().items():
+        why = spec.check(values[key]) if key in values else None
+        before = held.get(spec.key, old.values.get(key))
+        if why is None or before is None or spec.check(before) is not None:
+            continue
+        out[key] = before
+        notes.append(f"not the robot's values: {key}: {why}, which a .rop cannot hold; kept "
+                     f"{before!r} from the image there (fleet audit will report it)")
+    return out, notes
 
 
 def _kept_rop(section: dict[str, Any], values: dict[str, Any]) -> tuple[dict[str, Any], list[str]]:

@@ -115,6 +115,35 @@ def _check_new_name_file(new: str, new_path: Path, image: Image) -> None:
         )
 
 
+def _check_old_name_file(path: Path, old: str) -> None:
+    """Refuse (exit 2) to rename or remove ``path`` unless it is the robot-name file of
+    ``old`` (``kind: robot-name``, ``name: OLD``): a workflow ``Wf.yaml`` is not (attack #2)."""
+    from p2cfg.fileio import WriteRefused
+    from p2cfg.text import safe
+    from p2cfg.yamlio import read_yaml
+
+    try:
+        data = read_yaml(path).data
+    except ParamFileError:
+        data = None
+    kind = data.get("kind") if isinstance(data, dict) else None
+    named = data.get("name") if isinstance(data, dict) else None
+    if kind == "robot-name" and isinstance(named, str) and named.casefold() == old.casefold():
+        return
+    why = (f"is the name file of {safe(str(named))!r}" if kind == "robot-name"
+           else "is not a robot-name file (no 'kind: robot-name')")
+    raise WriteRefused(f"{why}, not {safe(old)!r}'s; not renaming or removing it (nothing changed)",
+                       path=str(path), reason="kind",
+                       hint="move it out of the params directory, or give another --params-dir")
+
+
+def _one_file(a: Path, b: Path) -> bool:
+    """Whether ``a`` and ``b`` are one file (the guard's case-folded target key)."""
+    from p2cfg.writeguard import target_key
+
+    return target_key(a) == target_key(b)
+
+
 def _read_name_file(path: Path) -> str:
     """The old name file's text, byte for byte (its line endings kept)."""
     from p2cfg.yamlio import read_yaml
@@ -223,9 +252,15 @@ def _rename_override(image: Image, new: str, pdir: Path, image_path: str, *,
             candidate = None  # the old name could not name a file: nothing to rename
         if candidate is not None and candidate.is_file():
             old_path = candidate
+    if old_path is not None:
+        _check_old_name_file(old_path, str(old))
     result = RenameResult(old, new, image_path, str(old_path) if old_path else None, str(new_path))
     if old_path is not None:
         old_text = _read_name_file(old_path)
+        if _one_file(old_path, new_path):  # Rover.yaml -> rover.yaml where case folds (attack #10)
+            write_text(old_path, _override_text(new, old_text), kind=ROBOT_NAME, force=force)
+            result.params_old, result.params_new, result.params_action = None, str(old_path), "updated"
+            return result
         if os.path.lexists(new_path) and not force:
             raise ParamFileError(
                 "already exists; not replacing it with the renamed override file",

@@ -12,7 +12,7 @@ raises.
 from __future__ import annotations
 
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from concurrent.futures import Future
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -435,7 +435,8 @@ def _update(res: PullResult, transform: Any, *, force: bool) -> None:
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         identity = robot_identity(res.info) if res.info is not None else None
-        update_text(path, seen, kind=kind, identity=identity, force=force)
+        # --force: fewer fields, read-only, foreign comments; never another robot's image
+        update_text(path, seen, kind=kind, identity=identity, force=force, force_robot=False)
     except OSError as exc:
         res.state, res.error = INVALID, safe(str(ParamFileError(
             f"cannot create the directory: {exc.strerror or exc}", path=str(path.parent))))
@@ -916,15 +917,30 @@ def check_init_target(out: str, *, force: bool = False) -> None:
     check_target(out, kind=FLEET, force=force, new_only=not force)
 
 
-def _unique_image(name: str, used: set[str]) -> str:
+def _another_robots(directory: Path, info: Any) -> Callable[[str], bool]:
+    """Whether a file in ``directory`` is there and is another robot's image than ``info``'s."""
+    from p2cfg.writeguard import kind_of, other_robot, robot_identity
+
+    def theirs(file: str) -> bool:
+        try:
+            _kind, ident, _why = kind_of(directory / file, (directory / file).read_bytes())
+        except (OSError, P2cfgError):
+            return False
+        return bool(ident) and other_robot(robot_identity(info), ident) is not None
+
+    return theirs
+
+
+def _unique_image(name: str, used: set[str], theirs: Callable[[str], bool] = lambda f: False) -> str:
     """``<name>.flash.yaml``, or ``<name>-2.flash.yaml``...: never one file for two names
-    (compared case-folded, as a case-folding file system would)."""
+    (compared case-folded, as a case-folding file system would), nor a file that is
+    there and is another robot's image (``theirs``; attack #6)."""
     from p2cfg.flash import default_image_name
     from p2cfg.flash.image import IMAGE_SUFFIX
 
     file = default_image_name(name)
     stem, n = file[: -len(IMAGE_SUFFIX)], 2
-    while file.casefold() in used:
+    while file.casefold() in used or theirs(file):
         file, n = f"{stem}-{n}{IMAGE_SUFFIX}", n + 1
     used.add(file.casefold())
     return file
@@ -962,7 +978,8 @@ def init(out: str, found: FleetResult[RobotResult], *, images: str | None = None
             continue
         seen[ident.name] = res.robot.port
         result.entries.append(Entry(
-            ident.name, res.robot.port, f"{image_dir}/{_unique_image(ident.name, files)}",
+            ident.name, res.robot.port,
+            f"{image_dir}/{_unique_image(ident.name, files, _another_robots(base / image_dir, res.info))}",
             ident.robot_class, ident.subclass, res.info.serial, res.info.simulator[0]))
     if result.problems or not result.entries or found.interrupted:
         return result

@@ -138,11 +138,12 @@ def test_pull_refuses_a_read_only_or_odd_target(tmp_path: Path) -> None:
     from p2cfg.fleet.ops import write_file
 
     target = tmp_path / "ro.yaml"
-    target.write_text("old\n")
+    old = "kind: fleet\nrobots: []\n"  # a fleet file (a YAML file of no kind is never replaced)
+    target.write_text(old)
     os.chmod(target, 0o444)
     with pytest.raises(ParamFileError, match="read-only"):
         write_file(target, "new\n")
-    assert target.read_text() == "old\n"
+    assert target.read_text() == old
     write_file(target, "new\n", force=True)
     assert target.read_text() == "new\n"
     fifo = tmp_path / "fifo.yaml"

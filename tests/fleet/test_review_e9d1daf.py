@@ -27,7 +27,9 @@ def _fleet(tmp_path: Path, image: str, port: str = "sim://p3at-sh?name=Rover&pac
 def _rover_rop(tmp_path: Path, name: str = "p3at-factory.rop") -> Path:
     rop = tmp_path / "images" / "Rover.rop"
     rop.parent.mkdir(exist_ok=True)
-    rop.write_text((DATA / name).read_text().replace("Name Pioneer3AT ", "Name Rover      "))
+    # the simulator's name and serial: this robot's file (a serial that differs is another's)
+    rop.write_text((DATA / name).read_text().replace("Name Pioneer3AT ", "Name Rover      ")
+                   .replace("SerNum 3AT0412 ", "SerNum SIM0001 "))
     return rop
 
 

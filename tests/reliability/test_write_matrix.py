@@ -217,13 +217,14 @@ def test_review_50_a_killed_write_leaves_a_temporary_file_the_next_run_removes(t
             proc.stdout.close()
     stray = [p.name for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
     assert len(stray) == 1 and stray[0].startswith(".Rover.yaml.p2cfg-"), stray
-    legacy = tmp_path / ".Rover.yaml.ab_cd123.tmp"  # the unmarked name of older versions
+    legacy = tmp_path / ".Rover.yaml.ab_cd123.tmp"  # unmarked: may be the user's, kept (attack #1)
     legacy.write_text("x")
     mine = tmp_path / ".notes.tmp"  # not p2cfg's: kept
     mine.write_text("x")
     code, out = invoke(["params", "set", str(target), "RobotRadius=260"])
     assert code == 0, out
-    assert sorted(p.name for p in tmp_path.iterdir()) == [".notes.tmp", "Rover.yaml"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".Rover.yaml.ab_cd123.tmp", ".notes.tmp",
+                                                           "Rover.yaml"]
     assert wm.NAME_TEXT != target.read_text() and "RobotRadius: 260" in target.read_text()
 
 

@@ -251,7 +251,9 @@ def _fleet_init() -> list[Cell]:
                            "--force")),
         Cell("fleet init", CASES[2], None, "n/a: a fleet file is no robot's"),
         Cell("fleet init", CASES[3], 2, "is read-only", lambda d: run(_ro(fleet(d, "x.flash.yaml")))),
-        Cell("fleet init", CASES[4], 1, "already exists", lambda d: run(write(d / "fleet.yaml", "kind: [\n"))),
+        # a YAML file whose content does not say its kind is never replaced (attack #4)
+        Cell("fleet init", CASES[4], 2, "is a file p2cfg did not write; p2cfg never replaces it",
+             lambda d: run(write(d / "fleet.yaml", "kind: [\n"), "--force")),
         Cell("fleet init", CASES[5], 0, "", lambda d: run(
             d / "fleet.yaml", ports=(sim(name="A%3BB"), sim(name="A_B"))), changed=True,
             content="images/A_B-2.flash.yaml"),
@@ -333,8 +335,8 @@ def _aria_import() -> list[Cell]:
              at(lambda p: write(p, FLEET_TEXT % "x.flash.yaml"), "--force")),
         Cell("aria import", CASES[2], None, "n/a: parameter files are no robot's image"),
         Cell("aria import", CASES[3], 1, "exists and differs", at(lambda p: write(p, NAME_TEXT, 0o444))),
-        Cell("aria import", CASES[4], 2, "is a file p2cfg did not write, not a robot-name",
-             at(lambda p: write(p, "kind: [\n"))),
+        Cell("aria import", CASES[4], 2, "is a file p2cfg did not write; p2cfg never replaces it",
+             at(lambda p: write(p, "kind: [\n"), "--force")),
         Cell("aria import", CASES[5], 2, "are one file", at(lambda p: None, sources=("Rover.p", "Rover.p"))),
     ]
 
