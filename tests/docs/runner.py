@@ -132,8 +132,10 @@ def output_matches(expected: tuple[str, ...], actual: str) -> bool:
 
 
 def _rop(source: str, name: str) -> str:
-    """A vendor .rop file of the tests' data, made out for a p3dx-sh called ``name``."""
+    """A vendor .rop file of the tests' data, made out for a p3dx-sh called ``name`` with the
+    simulator's serial number (a serial that differs is another robot's)."""
     text = (DATA / "rop" / source).read_text(encoding="utf-8")
+    text = re.sub(r"^SerNum \S+", lambda m: f"{'SerNum SIM0001':<{len(m.group(0))}}", text, flags=re.M)
     text = re.sub(r"^SubType \S+", lambda m: f"{'SubType p3dx-sh':<{len(m.group(0))}}", text,
                   flags=re.M)
     return re.sub(r"^Name \S+", lambda m: f"{'Name ' + name:<{len(m.group(0))}}", text, flags=re.M)
