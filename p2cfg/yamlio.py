@@ -630,7 +630,8 @@ def _compose(doc: YamlDoc, text: str) -> Any:
         doc.problems.append(Problem(1, 1, (), "syntax", f"YAML syntax error: {exc}"))
         return None
     if root is None:
-        doc.problems.append(Problem(1, 1, (), "empty", "empty file: expected a mapping with a 'kind' key"))
+        what = "empty file" if not text.strip() else "no YAML content (only comments or blank lines)"
+        doc.problems.append(Problem(1, 1, (), "empty", f"{what}: expected a mapping with a 'kind' key"))
     return root
 
 

@@ -237,8 +237,11 @@ def pull(file: str | None, base: str | None, force: bool, output: str) -> None:
 
     FILE defaults to <name>.flash.yaml in the current directory, the name
     taken from the robot and made safe for a file name.  An existing file is
-    not replaced without --force; '-' writes the image to stdout.  Fields the
-    robot did not send are left out and listed under source.absent.
+    not replaced without --force; with it, this robot's file there keeps what
+    the new one would drop (a .rop's other keys and comments; an image's rop:
+    section and comment), and the report says so.  '-' writes the image to
+    stdout.  Fields the robot did not send are left out and listed under
+    source.absent.
 
     FILE.rop writes the vendor tool's file (ARCOScf's layout).  CONFIG carries
     only some of its keys: with --base, the others are kept from BASE.rop
@@ -290,11 +293,12 @@ def _pull_image(app: AppContext, file: str | None, force: bool, output: str) -> 
         pass
     pulled = image_pull(info, config, file or None, tool=f"p2cfg {__version__} robot pull")
     target, image, problems = pulled.path, pulled.image, pulled.problems
+    kept: list[str] = []
     if target == "-":
         sys.stdout.write(pulled.text)
         sys.stdout.flush()
     else:
-        pulled.write(force=force)
+        kept = pulled.write(force=force)
     if output == "json":
         echo_json({"file": target, "robot": info.as_dict(), "fields": len(image.values),
                    "absent": image.absent, "problems": problems,
@@ -305,6 +309,8 @@ def _pull_image(app: AppContext, file: str | None, force: bool, output: str) -> 
         click.echo(f"wrote {safe(target)}: {len(image.values)} CONFIG fields from {_robot_line(info)}")
         if image.absent:
             click.echo(f"absent ({len(image.absent)}, not sent by this firmware): " + ", ".join(image.absent))
+        for note in kept:
+            click.echo(f"  {safe(note)}")
     _exit_if(problems)
 
 
@@ -340,6 +346,8 @@ def _pull_rop(app: AppContext, file: str, base: str | None, force: bool, output:
     text = f"wrote {safe(file)}: {counts['robot']} keys from {_robot_line(info)}"
     if base:
         text += f", {counts['base']} from {safe(base)}"
+    elif saved.kept_from:
+        text += f", {counts['base']} kept from the file there (this robot's; nothing dropped)"
     click.echo(text)
     for key, src in pull.sources.items():
         note = ": the robot's value cannot be written" if key in pull.not_written else ""

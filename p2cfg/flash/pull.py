@@ -13,7 +13,7 @@ from typing import Any
 
 from .convert import RopPull, rop_from_config
 from .fields import image_problems
-from .image import Image, _parse_text, default_image_name, pull_text, write_new
+from .image import Image, _parse_text, default_image_name, pull_text, write_onto
 from .rop import RopFile
 from .vendor import vendor_step
 
@@ -34,12 +34,56 @@ class ImagePull:
     #: what does not validate in the robot's values (the image is written anyway)
     problems: list[str]
 
-    def write(self, *, force: bool = False) -> None:
+    def write(self, *, force: bool = False) -> list[str]:
         """Write :attr:`text` to :attr:`path` atomically; an existing file only with ``force``
-        (and never one the write guard refuses, :mod:`p2cfg.writeguard`)."""
-        from p2cfg.writeguard import image_identity
+        (and never one the write guard refuses, :mod:`p2cfg.writeguard`).  This robot's
+        image there keeps its ``rop:`` section and comment (as ``fleet pull``,
+        :func:`p2cfg.flash.merge.image_onto`); returns notes saying what was kept."""
+        from p2cfg.writeguard import image_identity, other_robot
 
-        write_new(self.path, self.text, force=force, identity=image_identity(self.image))
+        notes: list[str] = []
+
+        def make(old_text: str | None) -> str:
+            old = _old_image(old_text, self.path)
+            if old is None or other_robot(image_identity(self.image), image_identity(old)):
+                return self.text
+            from .merge import image_onto
+
+            text, said = image_onto(self.image, old, old_text or "", force=True)
+            notes[:] = said
+            return text
+
+        write_onto(self.path, make, force=force, identity=image_identity(self.image))
+        return notes
+
+
+def _old_image(old_text: str | None, path: str) -> Image | None:
+    """The image there, if it reads (one that does not is replaced: ``--force``)."""
+    from p2cfg.errors import P2cfgError
+
+    from .merge import existing_image
+
+    if old_text is None:
+        return None
+    try:
+        return existing_image(old_text, path)
+    except P2cfgError:
+        return None
+
+
+def _old_rop(old_text: str | None, path: str) -> RopFile | None:
+    """The ``.rop`` there, if it reads (one that does not is replaced: ``--force``)."""
+    from p2cfg.errors import P2cfgError
+
+    from .merge import existing_rop
+
+    if old_text is None:
+        return None
+    try:
+        rop: RopFile = existing_rop(old_text, path)
+    except P2cfgError:
+        return None
+    return rop
 
 
 def image_pull(info: Any, config: Any, path: str | None, *, tool: str) -> ImagePull:
@@ -61,6 +105,8 @@ class RopSave:
     pull: RopPull
     #: how to apply the file with the vendor tool
     vendor_step: str
+    #: the file there that was the base (``robot pull --force`` onto this robot's ``.rop``)
+    kept_from: str | None = None
 
 
 def rop_pull(config: Any, path: str, *, base: RopFile | None, port: str | None,
@@ -74,14 +120,27 @@ def rop_pull(config: Any, path: str, *, base: RopFile | None, port: str | None,
     ``identity`` (:func:`p2cfg.writeguard.robot_identity`): a base or a file at ``path``
     of another robot is refused unless ``force``.
     """
-    from p2cfg.writeguard import check_owner
+    from p2cfg.writeguard import _ident, check_owner, other_robot
 
     if base is not None and identity:
         values = base.values
         check_owner(identity, {"name": values.get("Name"), "subclass": values.get("SubType"),
                                "serial": values.get("SerNum")},
                     what=f"the base {base.source}", force=force)
-    pull = rop_from_config(dict(config.values), base=base)
-    write_new(path, pull.text, force=force, identity=identity)
+    made: list[RopPull] = []
+    kept: list[str] = []
+
+    def make(old_text: str | None) -> str:
+        # this robot's .rop there, replaced with --force, is the base (attack #8): nothing dropped
+        old = _old_rop(old_text, path) if base is None else None
+        if old is not None and identity and other_robot(identity, _ident(
+                old.values.get("Name"), old.values.get("SubType"), old.values.get("SerNum"))):
+            old = None  # another robot's (replaced with --force): nothing of it is kept
+        made[:] = [rop_from_config(dict(config.values), base=base if old is None else old)]
+        kept[:] = [path] if old is not None else []
+        return made[0].text
+
+    write_onto(path, make, force=force, identity=identity)
+    pull = made[0]
     step = vendor_step(path, port=port, have=len(pull.sources), p2cfg_sim=p2cfg_sim)
-    return RopSave(path, pull, step)
+    return RopSave(path, pull, step, kept[0] if kept else None)

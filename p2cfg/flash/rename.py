@@ -95,6 +95,16 @@ def _check_new_name_file(new: str, new_path: Path, image: Image) -> None:
 
     own = str(image.values.get("SubType") or image.identity.get("subclass") or "").lower()
     kind = _kind_of(new_path)
+    if kind not in (None, "robot-name", "robot-type") and new.lower() not in BUILTIN_SUBTYPES \
+            and new.lower() != own:  # a fleet file, a workflow: no type file (attack #9)
+        from p2cfg.fileio import WriteRefused
+        from p2cfg.writeguard import what as kind_words
+
+        said = "a file p2cfg did not write" if kind == "unreadable" else kind_words(str(kind))
+        raise WriteRefused(f"is {said}, not a robot-name file; p2cfg never replaces it with the "
+                           "robot's name file, not even with --force (nothing changed)",
+                           path=str(new_path), reason="kind",
+                           hint="choose another robot name, or another --params-dir")
     if new.lower() in BUILTIN_SUBTYPES or new.lower() == own or kind not in (None, "robot-name"):
         what = f"{safe(new)!r} is the name of a robot type (subclass)"
         if kind not in (None, "robot-name"):

@@ -221,3 +221,66 @@ def test_attack_7_fleet_pull_into_a_converted_image_keeps_values_a_rop_cannot_ho
     code, out = invoke(["robot", "convert", str(conv), str(tmp_path / "back.rop")])
     assert code == 0, out
     assert "gyroCW 940 " in (tmp_path / "back.rop").read_text()
+
+
+@pytest.mark.parametrize("new,data,said", [("fleet", b"kind: fleet\nrobots: []\n", "is a fleet file"),
+                                           ("ci", CI, "is a file p2cfg did not write")])
+def test_attack_9_name_says_what_the_file_for_the_new_name_is(tmp_path: Path, new: str, data: bytes,
+                                                              said: str) -> None:
+    image = _image(tmp_path / "r.flash.yaml")
+    pd = tmp_path / "pd"
+    pd.mkdir()
+    (pd / f"{new}.yaml").write_bytes(data)
+    before = image.read_bytes()
+    code, out = invoke(["name", new, "--image", str(image), "--params-dir", str(pd), "--force"])
+    assert code == 2 and f"{said}, not a robot-name file" in out, out
+    assert "type file" not in out and "subclass" not in out
+    assert (pd / f"{new}.yaml").read_bytes() == data and image.read_bytes() == before
+
+
+def test_attack_9_params_set_on_a_comment_only_file_does_not_call_it_empty(tmp_path: Path) -> None:
+    readme = tmp_path / "README.md"
+    readme.write_bytes(b"# Readme\n")
+    code, out = invoke(["params", "set", str(readme), "RobotRadius=260"])
+    assert code != 0 and "empty file" not in out and "only comments" in out, out
+    assert readme.read_bytes() == b"# Readme\n"
+
+
+FACTORY_ROBOT = wm.sim("p3at-sh", "Pioneer3AT", "&serial=3AT0412")
+
+
+def test_attack_8_robot_pull_force_onto_this_robots_rop_drops_nothing(tmp_path: Path) -> None:
+    import shutil
+
+    rop = tmp_path / "f.rop"
+    shutil.copy(wm.ROP_DATA / "p3at-factory.rop", rop)
+    before = rop.read_text()
+    code, out = invoke(["--port", FACTORY_ROBOT, "robot", "pull", str(rop), "--force"])
+    assert code == 0, out
+    assert "65 kept from the file there (this robot's; nothing dropped)" in out
+    after = rop.read_text()
+    assert after.count("\n") == before.count("\n")
+    for key in ("Home1 ", "Sonar1 12345678", "BattConv ", "gyroCW 940 "):
+        assert key in after, key
+
+
+def test_attack_8_robot_pull_force_onto_this_robots_converted_image_keeps_its_rop_section(
+        tmp_path: Path) -> None:
+    conv = tmp_path / "conv.flash.yaml"
+    code, out = invoke(["robot", "convert", str(wm.ROP_DATA / "p3at-factory.rop"), str(conv)])
+    assert code == 0, out
+    rop_part = conv.read_text()[conv.read_text().index("\nrop:"):]
+    code, out = invoke(["--port", FACTORY_ROBOT, "robot", "pull", str(conv), "--force"])
+    assert code == 0, out
+    assert "kept from the image there: its rop: section" in out
+    assert conv.read_text().endswith(rop_part) and "  GyroCW: 940 " in conv.read_text()
+
+
+def test_attack_8_robot_pull_force_onto_another_robots_rop_keeps_nothing_of_it(tmp_path: Path) -> None:
+    import shutil
+
+    rop = tmp_path / "f.rop"
+    shutil.copy(wm.ROP_DATA / "p3at-factory.rop", rop)  # serial 3AT0412; the simulator's SIM0001
+    code, out = invoke(["--port", wm.sim("p3at-sh", "Pioneer3AT"), "robot", "pull", str(rop), "--force"])
+    assert code == 0 and "kept from the file there" not in out, out
+    assert "Home1 " not in rop.read_text()
