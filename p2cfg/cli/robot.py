@@ -259,7 +259,7 @@ def pull(file: str | None, base: str | None, force: bool, output: str) -> None:
       p2cfg --port /dev/ttyUSB0 robot pull rover.rop --base factory.rop
       p2cfg --port socket://127.0.0.1:8101 robot pull - > amrisim.flash.yaml
 
-    A fleet file or a robot-type file is never replaced, and a BASE.rop of another robot (SubType, or Name and SerNum, differ) is
+    A fleet file or a robot-type file is never replaced, and a BASE.rop of another robot (SubType, or SerNum, or Name where a SerNum is missing, differ) is
     refused without --force.
 
     Exit codes: 0 written, 1 file exists, the base is another robot's or the
