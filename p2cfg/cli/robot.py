@@ -409,7 +409,9 @@ def convert(source: str, target: str, force: bool, output: str) -> None:
     carry and the file's own comments go to the image's rop: section, so a
     .rop in the vendor layout converted to YAML and back is byte-identical.
     A value a .rop cannot hold (GyroCW 0 from a robot without a gyro) is
-    left out of OUT.rop, with the reason.  No robot is needed.
+    left out of OUT.rop, with the reason.  No robot is needed.  An OUT that
+    exists is replaced only with --force, and the keys it held that IN does
+    not have are listed as dropped.
 
     \b
     Examples:
@@ -421,20 +423,30 @@ def convert(source: str, target: str, force: bool, output: str) -> None:
     """
     from p2cfg.flash import vendor_step
     from p2cfg.flash.convert import converted
-    from p2cfg.flash.image import write_new
+    from p2cfg.flash.image import write_onto
+    from p2cfg.flash.merge import dropped_keys
     from p2cfg.flash.rop import is_rop
     from p2cfg.text import safe
 
     with usage_errors():
         done = converted(source, target)
-    write_new(target, done.text, force=force, identity=done.identity)
+    dropped: list[str] = []
+
+    def make(old_text: str | None) -> str:
+        dropped[:] = dropped_keys(old_text, done.text, target)
+        return str(done.text)
+
+    write_onto(target, make, force=force, identity=done.identity)
     keys, left_out = done.count, done.left_out
     step = vendor_step(target, port=get_app().port, have=keys) if is_rop(target) else None
     if output == "json":
         echo_json({**outcome(True), "in": source, "out": target, "keys": keys, "left_out": left_out,
-                   "vendor_step": step})
+                   "vendor_step": step, "dropped": dropped})
         return
     click.echo(f"wrote {safe(target)} ({keys} {'keys' if is_rop(target) else 'values'} from {safe(source)})")
+    if dropped:
+        click.echo(f"dropped from the file that was there (--force; {len(dropped)} keys IN does not "
+                   f"have): {safe(', '.join(dropped))}")
     if left_out:
         _echo_by_reason(f"left out ({len(left_out)} keys, not written; p2cfg never invents a value):",
                         left_out)

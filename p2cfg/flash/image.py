@@ -237,17 +237,12 @@ def write_onto(path: str | os.PathLike[str], make: Any, *, force: bool = False,
     """As :func:`write_new`, but the text is ``make(old_text)`` (``None``: no file there),
     run under the write lock, so a file of this robot replaced with ``force`` can give
     what the new one would drop (attack #8).  Returns the text written."""
-    from p2cfg.errors import ParamFileError
-    from p2cfg.fileio import update_text
+    from p2cfg.fileio import check_target, locked, update_text
 
-    def transform(old_text: str | None) -> str:
-        if old_text is not None and not force:
-            raise ParamFileError("already exists; not overwriting it", path=str(path),
-                                 hint="give --force to replace it, or another file name")
-        text: str = make(old_text)
-        return text
-
-    return update_text(path, transform, kind=_kind_of_path(path), identity=identity, force=force)
+    kind = _kind_of_path(path)
+    with locked(path):  # re-entrant: update_text takes it again
+        check_target(path, kind=kind, identity=identity, force=force, new_only=not force)
+        return update_text(path, make, kind=kind, identity=identity, force=force)
 
 
 def _kind_of_path(path: str | os.PathLike[str]) -> str:

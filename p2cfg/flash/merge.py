@@ -195,3 +195,25 @@ def rop_notes(made: Any, *, kept_from: str) -> list[str]:
                      "never invents a value")
     notes += [f"not written: {key}: {why}" for key, why in made.missing.items() if key not in uncarried]
     return notes
+
+
+def dropped_keys(old_text: str | None, new_text: str, where: str) -> list[str]:
+    """The keys the file there (``old_text``) holds that ``new_text``, replacing it with
+    ``--force``, does not (its values and ``rop:`` values; ``[]`` if it does not read):
+    what a forced replacement drops, for the report (attack #8)."""
+    if old_text is None:
+        return []
+    new = _keys(new_text, where)
+    return [k for k in _keys(old_text, where) if k not in new]
+
+
+def _keys(text: str, where: str) -> list[str]:
+    from .rop import is_rop
+
+    try:
+        if is_rop(where):
+            return list(existing_rop(text, where).values)
+        image = existing_image(text, where)
+    except ParamFileError:
+        return []
+    return [*image.values, *(image.rop.get("values") or {})]

@@ -284,3 +284,14 @@ def test_attack_8_robot_pull_force_onto_another_robots_rop_keeps_nothing_of_it(t
     code, out = invoke(["--port", wm.sim("p3at-sh", "Pioneer3AT"), "robot", "pull", str(rop), "--force"])
     assert code == 0 and "kept from the file there" not in out, out
     assert "Home1 " not in rop.read_text()
+
+
+def test_attack_8_robot_convert_force_says_what_it_drops(tmp_path: Path) -> None:
+    out_file = tmp_path / "x.flash.yaml"
+    code, out = invoke(["robot", "convert", str(wm.ROP_DATA / "p3at-factory.rop"), str(out_file)])
+    assert code == 0 and "dropped" not in out, out
+    code, out = invoke(["robot", "convert", str(wm.ROP_DATA / "p3at-partial.rop"), str(out_file),
+                        "--force"])
+    assert code == 0, out
+    assert "dropped from the file that was there (--force; 96 keys IN does not have): " in out
+    assert "Home1" in out and "SerialNumber" in out
