@@ -237,8 +237,11 @@ def pull(file: str | None, base: str | None, force: bool, output: str) -> None:
 
     FILE defaults to <name>.flash.yaml in the current directory, the name
     taken from the robot and made safe for a file name.  An existing file is
-    not replaced without --force; '-' writes the image to stdout.  Fields the
-    robot did not send are left out and listed under source.absent.
+    not replaced without --force; with it, this robot's file there keeps what
+    the new one would drop (a .rop's other keys and comments; an image's rop:
+    section and comment), and the report says so.  '-' writes the image to
+    stdout.  Fields the robot did not send are left out and listed under
+    source.absent.
 
     FILE.rop writes the vendor tool's file (ARCOScf's layout).  CONFIG carries
     only some of its keys: with --base, the others are kept from BASE.rop
@@ -256,7 +259,7 @@ def pull(file: str | None, base: str | None, force: bool, output: str) -> None:
       p2cfg --port /dev/ttyUSB0 robot pull rover.rop --base factory.rop
       p2cfg --port socket://127.0.0.1:8101 robot pull - > amrisim.flash.yaml
 
-    A fleet file or a robot-type file is never replaced, and a BASE.rop of another robot (SubType, or Name and SerNum, differ) is
+    A fleet file or a robot-type file is never replaced, and a BASE.rop of another robot (SubType, or SerNum, or Name where a SerNum is missing, differ) is
     refused without --force.
 
     Exit codes: 0 written, 1 file exists, the base is another robot's or the
@@ -290,11 +293,12 @@ def _pull_image(app: AppContext, file: str | None, force: bool, output: str) -> 
         pass
     pulled = image_pull(info, config, file or None, tool=f"p2cfg {__version__} robot pull")
     target, image, problems = pulled.path, pulled.image, pulled.problems
+    kept: list[str] = []
     if target == "-":
         sys.stdout.write(pulled.text)
         sys.stdout.flush()
     else:
-        pulled.write(force=force)
+        kept = pulled.write(force=force)
     if output == "json":
         echo_json({"file": target, "robot": info.as_dict(), "fields": len(image.values),
                    "absent": image.absent, "problems": problems,
@@ -305,6 +309,8 @@ def _pull_image(app: AppContext, file: str | None, force: bool, output: str) -> 
         click.echo(f"wrote {safe(target)}: {len(image.values)} CONFIG fields from {_robot_line(info)}")
         if image.absent:
             click.echo(f"absent ({len(image.absent)}, not sent by this firmware): " + ", ".join(image.absent))
+        for note in kept:
+            click.echo(f"  {safe(note)}")
     _exit_if(problems)
 
 
@@ -343,6 +349,8 @@ def _pull_rop(app: AppContext, file: str, base: str | None, force: bool, output:
     text = f"wrote {safe(file)}: {counts['robot']} keys from {_robot_line(info)}"
     if base:
         text += f", {counts['base']} from {safe(base)}"
+    elif saved.kept_from:
+        text += f", {counts['base']} kept from the file there (this robot's; nothing dropped)"
     click.echo(text)
     for key, src in pull.sources.items():
         note = ": the robot's value cannot be written" if key in pull.not_written else ""
@@ -404,7 +412,9 @@ def convert(source: str, target: str, force: bool, output: str) -> None:
     carry and the file's own comments go to the image's rop: section, so a
     .rop in the vendor layout converted to YAML and back is byte-identical.
     A value a .rop cannot hold (GyroCW 0 from a robot without a gyro) is
-    left out of OUT.rop, with the reason.  No robot is needed.
+    left out of OUT.rop, with the reason.  No robot is needed.  An OUT that
+    exists is replaced only with --force, and the keys it held that IN does
+    not have are listed as dropped.
 
     \b
     Examples:
@@ -416,20 +426,30 @@ def convert(source: str, target: str, force: bool, output: str) -> None:
     """
     from p2cfg.flash import vendor_step
     from p2cfg.flash.convert import converted
-    from p2cfg.flash.image import write_new
+    from p2cfg.flash.image import write_onto
+    from p2cfg.flash.merge import dropped_keys
     from p2cfg.flash.rop import is_rop
     from p2cfg.text import safe
 
     with usage_errors():
         done = converted(source, target)
-    write_new(target, done.text, force=force, identity=done.identity)
+    dropped: list[str] = []
+
+    def make(old_text: str | None) -> str:
+        dropped[:] = dropped_keys(old_text, done.text, target)
+        return str(done.text)
+
+    write_onto(target, make, force=force, identity=done.identity)
     keys, left_out = done.count, done.left_out
     step = vendor_step(target, port=get_app().port, have=keys) if is_rop(target) else None
     if output == "json":
         echo_json({**outcome(True), "in": source, "out": target, "keys": keys, "left_out": left_out,
-                   "vendor_step": step})
+                   "vendor_step": step, "dropped": dropped})
         return
     click.echo(f"wrote {safe(target)} ({keys} {'keys' if is_rop(target) else 'values'} from {safe(source)})")
+    if dropped:
+        click.echo(f"dropped from the file that was there (--force; {len(dropped)} keys IN does not "
+                   f"have): {safe(', '.join(dropped))}")
     if left_out:
         _echo_by_reason(f"left out ({len(left_out)} keys, not written; p2cfg never invents a value):",
                         left_out)

@@ -232,6 +232,19 @@ def write_new(path: str | os.PathLike[str], text: str, *, force: bool = False,
                new_only=not force)
 
 
+def write_onto(path: str | os.PathLike[str], make: Any, *, force: bool = False,
+               identity: dict[str, str] | None = None) -> str:
+    """As :func:`write_new`, but the text is ``make(old_text)`` (``None``: no file there),
+    run under the write lock, so a file of this robot replaced with ``force`` can give
+    what the new one would drop (attack #8).  Returns the text written."""
+    from p2cfg.fileio import check_target, locked, update_text
+
+    kind = _kind_of_path(path)
+    with locked(path):  # re-entrant: update_text takes it again
+        check_target(path, kind=kind, identity=identity, force=force, new_only=not force)
+        return update_text(path, make, kind=kind, identity=identity, force=force)
+
+
 def _kind_of_path(path: str | os.PathLike[str]) -> str:
     from p2cfg.writeguard import FLASH, ROP
 

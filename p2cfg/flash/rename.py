@@ -95,6 +95,16 @@ def _check_new_name_file(new: str, new_path: Path, image: Image) -> None:
 
     own = str(image.values.get("SubType") or image.identity.get("subclass") or "").lower()
     kind = _kind_of(new_path)
+    if kind not in (None, "robot-name", "robot-type") and new.lower() not in BUILTIN_SUBTYPES \
+            and new.lower() != own:  # a fleet file, a workflow: no type file (attack #9)
+        from p2cfg.fileio import WriteRefused
+        from p2cfg.writeguard import what as kind_words
+
+        said = "a file p2cfg did not write" if kind == "unreadable" else kind_words(str(kind))
+        raise WriteRefused(f"is {said}, not a robot-name file; p2cfg never replaces it with the "
+                           "robot's name file, not even with --force (nothing changed)",
+                           path=str(new_path), reason="kind",
+                           hint="choose another robot name, or another --params-dir")
     if new.lower() in BUILTIN_SUBTYPES or new.lower() == own or kind not in (None, "robot-name"):
         what = f"{safe(new)!r} is the name of a robot type (subclass)"
         if kind not in (None, "robot-name"):
@@ -113,6 +123,35 @@ def _check_new_name_file(new: str, new_path: Path, image: Image) -> None:
             hint="choose a robot name that is not a subclass name (e.g. add a suffix: "
             f"{safe(new)}-1)",
         )
+
+
+def _check_old_name_file(path: Path, old: str) -> None:
+    """Refuse (exit 2) to rename or remove ``path`` unless it is the robot-name file of
+    ``old`` (``kind: robot-name``, ``name: OLD``): a workflow ``Wf.yaml`` is not (attack #2)."""
+    from p2cfg.fileio import WriteRefused
+    from p2cfg.text import safe
+    from p2cfg.yamlio import read_yaml
+
+    try:
+        data = read_yaml(path).data
+    except ParamFileError:
+        data = None
+    kind = data.get("kind") if isinstance(data, dict) else None
+    named = data.get("name") if isinstance(data, dict) else None
+    if kind == "robot-name" and isinstance(named, str) and named.casefold() == old.casefold():
+        return
+    why = (f"is the name file of {safe(str(named))!r}" if kind == "robot-name"
+           else "is not a robot-name file (no 'kind: robot-name')")
+    raise WriteRefused(f"{why}, not {safe(old)!r}'s; not renaming or removing it (nothing changed)",
+                       path=str(path), reason="kind",
+                       hint="move it out of the params directory, or give another --params-dir")
+
+
+def _one_file(a: Path, b: Path) -> bool:
+    """Whether ``a`` and ``b`` are one file (the guard's case-folded target key)."""
+    from p2cfg.writeguard import target_key
+
+    return target_key(a) == target_key(b)
 
 
 def _read_name_file(path: Path) -> str:
@@ -223,9 +262,15 @@ def _rename_override(image: Image, new: str, pdir: Path, image_path: str, *,
             candidate = None  # the old name could not name a file: nothing to rename
         if candidate is not None and candidate.is_file():
             old_path = candidate
+    if old_path is not None:
+        _check_old_name_file(old_path, str(old))
     result = RenameResult(old, new, image_path, str(old_path) if old_path else None, str(new_path))
     if old_path is not None:
         old_text = _read_name_file(old_path)
+        if _one_file(old_path, new_path):  # Rover.yaml -> rover.yaml where case folds (attack #10)
+            write_text(old_path, _override_text(new, old_text), kind=ROBOT_NAME, force=force)
+            result.params_old, result.params_new, result.params_action = None, str(old_path), "updated"
+            return result
         if os.path.lexists(new_path) and not force:
             raise ParamFileError(
                 "already exists; not replacing it with the renamed override file",
