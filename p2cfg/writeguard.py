@@ -128,6 +128,9 @@ def _rop_kind(path: str | os.PathLike[str], raw: bytes) -> tuple[str, dict[str, 
 
     rop = parse(decode(raw), str(path))
     if rop.errors:
+        said = _yaml_kind(path, raw, None)[0]
+        if said not in ("other", "unreadable"):
+            return said, {}, ""  # a YAML file that says its kind, under a .rop name
         first = rop.errors[0]
         key = f"{first.path[0]}: " if first.path else ""
         return "unreadable", {}, f"{key}{first.message}"
@@ -272,7 +275,9 @@ def _judge(path: str | os.PathLike[str], old: bytes, *, kind: str,
                            "(nothing written)", path=where, reason="unreadable",
                            hint="fix it or move it away, or give --force to replace it")
     said = "a file p2cfg did not write" if there == "other" else what(there)
-    if there in PRECIOUS or not _name_says(path, kind):
+    # a file whose content says another kind is that kind whatever its name (a workflow
+    # named x.flash.yaml): --force replaces only what says no kind, under the writer's name
+    if there in PRECIOUS or there != "other" or not _name_says(path, kind):
         raise WriteRefused(f"is {said}; p2cfg never replaces it with {what(kind)}, "
                            "not even with --force", path=where, hint="give another file name",
                            reason="kind")

@@ -295,3 +295,25 @@ def test_attack_8_robot_convert_force_says_what_it_drops(tmp_path: Path) -> None
     assert code == 0, out
     assert "dropped from the file that was there (--force; 96 keys IN does not have): " in out
     assert "Home1" in out and "SerialNumber" in out
+
+
+@pytest.mark.parametrize("name", ["w.flash.yaml", "w.rop"])
+@pytest.mark.parametrize("argv", [["robot", "pull"], ["robot", "convert"]])
+def test_reattack_1_force_never_replaces_a_file_whose_content_says_another_kind(
+        tmp_path: Path, name: str, argv: list[str]) -> None:
+    """A workflow named like an image (or a .rop): its content says its kind, whatever the
+    name; --force replaces only a file that says no kind (re-attack of the guard fixes)."""
+    target = tmp_path / name
+    data = b"kind: workflow\nsteps: [a]\n"
+    target.write_bytes(data)
+    if argv[1] == "convert":
+        source = wm.image(tmp_path / "src.flash.yaml") if name.endswith(".rop") else \
+            tmp_path / "src.rop"
+        if name.endswith(".flash.yaml"):
+            source.write_bytes((wm.REPO / "tests" / "data" / "rop" / "p3at-factory.rop").read_bytes())
+        cmd = [*argv, str(source), str(target), "--force"]
+    else:
+        cmd = ["--port", wm.sim(), *argv, str(target), "--force"]
+    code, out = invoke(cmd)
+    assert code == 2 and "not even with --force" in out, out
+    assert target.read_bytes() == data

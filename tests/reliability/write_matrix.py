@@ -203,7 +203,7 @@ def _robot_pull_rop() -> list[Cell]:
     return [
         Cell("robot pull FILE.rop --base", CASES[0], 0, "wrote", refresh, changed=True,
              content="Ticks/mm 128"),
-        Cell("robot pull FILE.rop --base", CASES[1], 1, "already exists",
+        Cell("robot pull FILE.rop --base", CASES[1], 2, "is a FLASH image; p2cfg never replaces it",
              lambda d: run(write(d / "Rover.rop", image(d / "Rover.flash.yaml").read_text()))),
         Cell("robot pull FILE.rop --base", CASES[2], 1, "is another robot's (subclass 'p3at-sh'",
              lambda d: run(d / "new.rop", "--base", str(ROP_DATA / "p3at-factory.rop"))),
