@@ -342,16 +342,18 @@ def _pull_rop(app: AppContext, file: str, base: str | None, force: bool, output:
                    "keys": len(pull.sources),
                    "partial": pull.partial, "sources": pull.sources, "values": values,
                    "missing": pull.missing, "not_written": pull.not_written, "vendor_step": step,
-                   "problems": problems})
+                   "replaced": saved.replaced, "problems": problems})
         _exit_if(problems)
         return
     counts = {src: sum(1 for s in pull.sources.values() if s == src) for src in ("robot", "base")}
     text = f"wrote {safe(file)}: {counts['robot']} keys from {_robot_line(info)}"
     if base:
         text += f", {counts['base']} from {safe(base)}"
-    elif saved.kept_from:
+    elif saved.kept_from and counts["base"]:
         text += f", {counts['base']} kept from the file there (this robot's; nothing dropped)"
     click.echo(text)
+    if saved.replaced:
+        click.echo(safe(saved.replaced))
     for key, src in pull.sources.items():
         note = ": the robot's value cannot be written" if key in pull.not_written else ""
         click.echo(f"  {key:<17} {_val(values[key]):<12} {src}{note}")

@@ -45,7 +45,9 @@ class ImagePull:
 
         def make(old_text: str | None) -> str:
             old = _old_image(old_text, self.path)
-            if old is None or other_robot(image_identity(self.image), image_identity(old)):
+            other = other_robot(image_identity(self.image), image_identity(old)) if old else None
+            if old is None or other:
+                notes[:] = [note] if (note := replaced_note(old_text, old is None, other)) else []
                 return self.text
             from .merge import image_onto
 
@@ -55,6 +57,19 @@ class ImagePull:
 
         write_onto(self.path, make, force=force, identity=image_identity(self.image))
         return notes
+
+
+def replaced_note(old_text: str | None, unreadable: bool, other: str | None) -> str | None:
+    """What a ``--force`` pull says when it replaces a file it could not build on: one that
+    does not read, or another robot's (nothing of either is kept); None otherwise."""
+    if old_text is None or not old_text.strip():
+        return None
+    if other:
+        return f"replaced (--force) another robot's file ({other}): nothing of it was kept"
+    if unreadable:
+        return ("replaced (--force) the file there, which does not read: nothing of it was kept "
+                "(its FLASH-only keys and comments are gone)")
+    return None
 
 
 def _old_image(old_text: str | None, path: str) -> Image | None:
@@ -107,6 +122,8 @@ class RopSave:
     vendor_step: str
     #: the file there that was the base (``robot pull --force`` onto this robot's ``.rop``)
     kept_from: str | None = None
+    #: what ``--force`` replaced whole (a file that does not read, another robot's), if any
+    replaced: str | None = None
 
 
 def rop_pull(config: Any, path: str, *, base: RopFile | None, port: str | None,
@@ -129,13 +146,17 @@ def rop_pull(config: Any, path: str, *, base: RopFile | None, port: str | None,
                     what=f"the base {base.source}", force=force)
     made: list[RopPull] = []
     kept: list[str] = []
+    replaced: list[str] = []
 
     def make(old_text: str | None) -> str:
         # this robot's .rop there, replaced with --force, is the base (attack #8): nothing dropped
         old = _old_rop(old_text, path) if base is None else None
-        if old is not None and identity and other_robot(identity, _ident(
-                old.values.get("Name"), old.values.get("SubType"), old.values.get("SerNum"))):
+        other = other_robot(identity, _ident(old.values.get("Name"), old.values.get("SubType"),
+                                             old.values.get("SerNum"))) if old and identity else None
+        if other:
             old = None  # another robot's (replaced with --force): nothing of it is kept
+        note = replaced_note(old_text, old is None and not other, other) if base is None else None
+        replaced[:] = [note] if note else []
         made[:] = [rop_from_config(dict(config.values), base=base if old is None else old)]
         kept[:] = [path] if old is not None else []
         return made[0].text
@@ -143,4 +164,4 @@ def rop_pull(config: Any, path: str, *, base: RopFile | None, port: str | None,
     write_onto(path, make, force=force, identity=identity)
     pull = made[0]
     step = vendor_step(path, port=port, have=len(pull.sources), p2cfg_sim=p2cfg_sim)
-    return RopSave(path, pull, step, kept[0] if kept else None)
+    return RopSave(path, pull, step, kept[0] if kept else None, replaced[0] if replaced else None)

@@ -317,3 +317,23 @@ def test_reattack_1_force_never_replaces_a_file_whose_content_says_another_kind(
     code, out = invoke(cmd)
     assert code == 2 and "not even with --force" in out, out
     assert target.read_bytes() == data
+
+
+def test_reattack_2_force_says_when_it_replaces_a_file_it_could_not_build_on(tmp_path: Path) -> None:
+    """robot pull --force onto this robot's .rop that does not read (one bad value) replaced it
+    whole without a word: 65 FLASH-only keys gone; now it says so (text and JSON)."""
+    rop = tmp_path / "f.rop"
+    text = (wm.REPO / "tests" / "data" / "rop" / "p3at-factory.rop").read_text()
+    rop.write_text(text.replace("FreeSpace 0 ", "FreeSpace 99999 ", 1))
+    port = "sim://p3at-sh?name=Pioneer3AT&serial=3AT0412&pace=0"
+    code, out = invoke(["--port", port, "robot", "pull", str(rop), "--force"])
+    assert code == 0, out
+    assert ("replaced (--force) the file there, which does not read: nothing of it was kept "
+            "(its FLASH-only keys and comments are gone)") in out.splitlines()
+    other = tmp_path / "g.rop"
+    other.write_text(text)
+    code, out = invoke(["--port", "sim://p3at-sh?name=Other&serial=X1&pace=0", "robot", "pull",
+                        str(other), "--force", "-o", "json"])
+    import json
+
+    assert json.loads(out)["replaced"].startswith("replaced (--force) another robot's file (")
