@@ -411,6 +411,10 @@ def _store_pull(res: PullResult, text: str, image: Any, *, force: bool) -> None:
             return old_text
         merged, notes = image_onto(image, old, old_text, force=force)
         res.problems += notes
+        again = existing_image(merged, res.image)
+        if again.values == old.values and again.identity == old.identity:
+            res.state = UNCHANGED  # what it keeps (GyroCW 940 over the robot's 0) is there already
+            return old_text
         return merged
 
     _update(res, transform, force=force)

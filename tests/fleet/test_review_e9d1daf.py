@@ -88,6 +88,12 @@ def test_review_04_fleet_pull_keeps_the_rop_section_of_a_converted_image(tmp_pat
     back = tmp_path / "back.rop"
     assert run("robot", "convert", str(image), str(back)).exit_code == 0
     assert "Home1 " in back.read_text() and "Ticks/mm 128 " in back.read_text()
+    # re-attack: a second pull of the same robot changes nothing, so it writes nothing (it
+    # rewrote the date every time: every pull showed in git)
+    pulled = image.read_bytes()
+    code, robot = _pull(_fleet(tmp_path, "images/Rover.flash.yaml"))
+    assert code == 0 and robot["state"] == "unchanged", robot
+    assert image.read_bytes() == pulled
 
 
 def test_review_04_an_image_that_does_not_read_is_refused_and_left_alone(tmp_path):
