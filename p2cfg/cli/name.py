@@ -143,6 +143,8 @@ def _rename_lines(result: Any) -> None:
         click.echo(f"params: created {safe(result.params_new)}")
     elif result.params_action == "updated":
         click.echo(f"params: {safe(result.params_new)} is the name file of both names; its name: changed")
+    elif result.params_action == "taken-over":
+        click.echo(f"params: updated {safe(result.params_new)} (it named another robot)")
     else:
         click.echo(f"params: {safe(result.params_new)} already exists; kept")
     for message in result.messages:

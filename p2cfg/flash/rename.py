@@ -65,7 +65,7 @@ class RenameResult:
     image: str
     params_old: str | None = None
     params_new: str = ""
-    params_action: str = ""  # renamed | created | updated | kept
+    params_action: str = ""  # renamed | created | updated | taken-over | kept
     messages: list[str] = field(default_factory=list)
 
 
@@ -280,10 +280,35 @@ def _rename_override(image: Image, new: str, pdir: Path, image_path: str, *,
         write_text(new_path, _override_text(new, old_text), kind=ROBOT_NAME, force=force)
         result.params_action = "renamed"
     elif new_path.exists():
-        result.params_action = "kept"
+        _keep_or_update(new_path, new, result, force=force)
     else:
         if not pdir.is_dir():
-            raise ParamFileError("the params directory does not exist", path=str(pdir))
+            raise ParamFileError("the params directory does not exist", path=str(pdir),
+                                 hint=f"create it first (mkdir -p {pdir}), or give the right "
+                                 "--params-dir")
         write_text(new_path, _override_text(new, None), kind=ROBOT_NAME, new_only=True)
         result.params_action = "created"
     return result
+
+
+def _keep_or_update(path: Path, new: str, result: RenameResult, *, force: bool) -> None:
+    """An existing name file for ``new``: kept when it names ``new`` (or no one); one that
+    names another robot is refused, or with ``force`` gets its ``name:`` line changed."""
+    from p2cfg.fileio import write_text
+    from p2cfg.writeguard import ROBOT_NAME
+    from p2cfg.yamlio import read_yaml
+
+    try:
+        data = read_yaml(path).data
+    except ParamFileError:
+        data = None
+    named = data.get("name") if isinstance(data, dict) else None
+    if not isinstance(named, str) or named.casefold() == new.casefold():
+        result.params_action = "kept"
+        return
+    if not force:
+        _check_old_name_file(path, new)  # refuses: it is the name file of another robot
+    write_text(path, _override_text(new, _read_name_file(path)), kind=ROBOT_NAME, force=force)
+    result.params_action = "taken-over"
+    result.messages.append(f"{path} was the name file of {named!r}; --force changed its name: "
+                           f"line to {new!r} and kept the rest")

@@ -97,3 +97,31 @@ def test_real_controller_gets_the_vendor_tool(run, tmp_path):
     assert result.exit_code == 0
     assert "The robot itself is unchanged: p2cfg cannot write a controller's FLASH.\n" in result.output
     assert "To rename it, enter this value with ARCOScf (ARCOS firmware):\n  Name  Scout\n" in result.output
+
+
+def test_attack_rename_refuses_a_new_name_file_that_names_another_robot(run, tmp_path):
+    """re-attack: an existing Scout.yaml whose ``name:`` says another robot was kept without
+    a word, so the renamed robot silently loaded another robot's values."""
+    image = pull(run, tmp_path)
+    pdir = tmp_path / "params"
+    pdir.mkdir()
+    other = "kind: robot-name\nname: Other  # kept\nGeneral settings:\n  RobotRadius: 260.0\n"
+    (pdir / "Scout.yaml").write_text(other)
+    before = image.read_bytes()
+    result = run("name", "Scout", "--image", str(image), "--params-dir", str(pdir))
+    assert result.exit_code == 2, result.output
+    assert "is the name file of 'Other', not 'Scout'" in result.output
+    assert "nothing changed" in result.output
+    assert (pdir / "Scout.yaml").read_text() == other and image.read_bytes() == before
+    forced = run("name", "Scout", "--image", str(image), "--params-dir", str(pdir), "--force")
+    assert forced.exit_code == 0, forced.output
+    assert f"params: updated {pdir / 'Scout.yaml'}" in forced.output
+    assert (pdir / "Scout.yaml").read_text() == other.replace("Other", "Scout")
+
+
+def test_attack_rename_into_a_missing_params_dir_says_how_to_make_it(run, tmp_path):
+    image = pull(run, tmp_path)
+    result = run("name", "Scout", "--image", str(image), "--params-dir", str(tmp_path / "nope"))
+    assert result.exit_code != 0
+    assert "the params directory does not exist" in result.output
+    assert "mkdir" in result.output
