@@ -29,8 +29,16 @@ def _imports(path: Path) -> set[str]:
 
 
 def _graph() -> dict[str, set[str]]:
-    mods = {f"p2cfg.params.{f.stem}": f for f in PARAMS.glob("*.py") if f.stem != "__init__"}
-    return {m: {d for d in _imports(f) if d in mods and d != m} for m, f in mods.items()}
+    """Module to the modules it imports; a subpackage (``aria/``) is one module, its files' imports together."""
+    mods = {f"p2cfg.params.{f.stem}": [f] for f in PARAMS.glob("*.py") if f.stem != "__init__"}
+    mods |= {f"p2cfg.params.{d.name}": sorted(d.glob("*.py")) for d in PARAMS.iterdir()
+             if (d / "__init__.py").is_file()}
+
+    def node(name: str) -> str:
+        return ".".join(name.split(".")[:3])
+
+    return {m: {node(d) for f in files for d in _imports(f) if node(d) in mods and node(d) != m}
+            for m, files in mods.items()}
 
 
 def _cycles(graph: dict[str, set[str]]) -> list[set[str]]:
