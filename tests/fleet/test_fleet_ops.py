@@ -96,7 +96,8 @@ def test_pull_writes_whole_images_only_for_the_right_robots(tmp_path: Path, lab_
 def test_a_pull_never_replaces_an_image_with_fewer_fields(tmp_path: Path) -> None:
     from p2cfg.flash import Image
     from p2cfg.fleet.model import FleetRobot
-    from p2cfg.fleet.ops import PullResult, _store_pull
+    from p2cfg.fleet.pull import _store_pull
+    from p2cfg.fleet.results import PullResult
 
     path = tmp_path / "R.flash.yaml"
     path.write_text("kind: flash-image\nflash: {Name: R, TransVelMax: 750, RotVelMax: 100}\n")

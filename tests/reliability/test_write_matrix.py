@@ -88,7 +88,7 @@ def test_review_02_pull_refuses_two_targets_that_are_one_file_before_writing(tmp
 
 
 def test_review_02_fleet_init_gives_two_names_two_files() -> None:
-    from p2cfg.fleet.ops import _unique_image
+    from p2cfg.fleet.discover import _unique_image
 
     used: set[str] = set()
     assert [_unique_image(n, used) for n in ("A;B", "A_B", "a_b")] == [
@@ -163,7 +163,7 @@ def test_review_48_plot_svg_dash_is_stdout(tmp_path: Path, monkeypatch: pytest.M
 
 def test_review_old25_default_names_avoid_windows_reserved_names() -> None:
     from p2cfg.flash import default_image_name
-    from p2cfg.fleet.ops import _unique_image
+    from p2cfg.fleet.discover import _unique_image
 
     assert default_image_name("CON") == "CON_.flash.yaml"
     assert default_image_name("lpt1.x") == "lpt1_.x.flash.yaml"
