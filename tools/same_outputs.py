@@ -17,7 +17,8 @@ through the library API:
 * ``fleet init|status|pull|audit|push`` over ``sim://`` robots, text and JSON,
   and the same through ``p2cfg.fleet``;
 * ``calibrate`` on the simulator (virtual clock, fixed measurements), text and
-  ``-o json``, and ``p2cfg.calibrate_robot``.
+  ``-o json``, and ``p2cfg.calibrate_robot``;
+* ``params show|show --effective|diff|get|set`` and ``p2cfg.load_params``.
 
 Each case records its exit code, stdout, stderr and every file under the work
 directory afterwards, in OUT_DIR/<case>.txt.  The work directory is always
@@ -242,6 +243,44 @@ def fleet_cases(rec: Recorder) -> None:
     rec.api("check_init_args", lambda: check_init_args([], [], None))
 
 
+def params_cases(rec: Recorder) -> None:
+    w = rec.work / "params"
+    w.mkdir()
+    os.chdir(w)
+    rec.root = w
+    shutil.copytree(REPO / "params", w / "types")
+    shutil.copy2(REPO / "tests/data/aria/lab/Rover.p", w / "Rover.p")
+    rec.cli("name-file", ["aria", "import", "Rover.p", "--to", "names", "--kind", "robot-name"], files=False)
+    types = sorted(str(p.relative_to(w)) for p in (w / "types").glob("*.yaml"))
+    for t in types[:12]:
+        for out in ("text", "json"):
+            rec.cli(f"show-{_safe(t)}-{out}", ["params", "show", t, "-o", out], files=False)
+    pairs = list(zip(types, types[1:], strict=False))[:20]
+    for a, b in pairs:
+        for out in ("text", "json"):
+            rec.cli(f"diff-{_safe(a)}-{_safe(b)}-{out}", ["params", "diff", a, b, "-o", out], files=False)
+    for out in ("text", "json"):
+        rec.cli(f"effective-{out}", ["params", "show", "--effective", "types/p3dx-sh.yaml",
+                                     "names/Rover.yaml", "-o", out], files=False)
+        rec.cli(f"effective-odd-{out}", ["params", "show", "--effective", "names/Rover.yaml",
+                                         "types/p3dx-sh.yaml", "types/p3at-sh.yaml", "-o", out], files=False)
+        rec.cli(f"get-{out}", ["params", "get", "types/p3dx-sh.yaml", "RobotRadius", "SonarUnit[3].x",
+                               "-o", out], files=False)
+        rec.cli(f"diff-name-{out}", ["params", "diff", "types/p3dx-sh.yaml", "names/Rover.yaml", "-o", out],
+                files=False)
+    rec.cli("set", ["params", "set", "types/p3dx-sh.yaml", "RobotRadius=251", "SonarUnit[3].x=77"])
+    rec.cli("set-new", ["params", "set", "names/Rover.yaml", "MaxVelocity=900", "-o", "json"])
+    rec.cli("set-bad", ["params", "set", "types/p3dx-sh.yaml", "RobotRadius=abc", "-o", "json"])
+
+    def api() -> Any:
+        import p2cfg
+
+        ps = p2cfg.load_params(str(w / "types/p3dx-sh.yaml"), str(w / "names/Rover.yaml"))
+        return {"params": dict(ps), "notes": getattr(ps, "notes", None)}
+
+    rec.api("load_params", api)
+
+
 def calibrate_cases(rec: Recorder) -> None:
     w = rec.work / "cal"
     w.mkdir()
@@ -300,7 +339,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("out")
     ap.add_argument("--aria-dir", default="/work/shared/aria-params")
-    ap.add_argument("--only", choices=["aria", "fleet", "calibrate"], action="append")
+    ap.add_argument("--only", choices=["aria", "fleet", "calibrate", "params"], action="append")
     args = ap.parse_args()
     out = Path(args.out).resolve()
     if out.exists():
@@ -308,13 +347,15 @@ def main() -> int:
     (out / "work").mkdir(parents=True)
     OUT[0] = str(out)
     rec = Recorder(out)
-    only = args.only or ["aria", "fleet", "calibrate"]
+    only = args.only or ["aria", "fleet", "calibrate", "params"]
     if "aria" in only:
         aria_cases(rec, Path(args.aria_dir))
     if "fleet" in only:
         fleet_cases(rec)
     if "calibrate" in only:
         calibrate_cases(rec)
+    if "params" in only:
+        params_cases(rec)
     print(f"{rec.n} cases recorded in {out}", file=sys.stderr)
     return 0
 
