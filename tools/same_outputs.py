@@ -18,7 +18,8 @@ through the library API:
   and the same through ``p2cfg.fleet``;
 * ``calibrate`` on the simulator (virtual clock, fixed measurements), text and
   ``-o json``, and ``p2cfg.calibrate_robot``;
-* ``params show|show --effective|diff|get|set`` and ``p2cfg.load_params``.
+* ``params show|show --effective|diff|get|set`` and ``p2cfg.load_params``;
+* ``command`` (replies as text and JSON, ``--expect``, ``--sips``) and ``console`` on the simulator.
 
 Each case records its exit code, stdout, stderr and every file under the work
 directory afterwards, in OUT_DIR/<case>.txt.  The work directory is always
@@ -281,6 +282,23 @@ def params_cases(rec: Recorder) -> None:
     rec.api("load_params", api)
 
 
+def command_cases(rec: Recorder) -> None:
+    w = rec.work / "command"
+    w.mkdir()
+    os.chdir(w)
+    rec.root = w
+    port = ["--port", "sim://p3dx-sh?clock=virtual&pace=0&name=Rover"]
+    runs = [["CONFIG", "--expect", "CONFIG"], ["ENCODER", "1", "--expect", "ENCODER"],
+            ["IOREQUEST", "1", "--expect", "IO"], ["--sips", "2", "PULSE"], ["SONAR", "0"],
+            ["SETV", "500", "--expect", "0x20"], ["CONFIG", "--expect", "BOGUS"],
+            ["CONFIG", "--expect", "SIP", "--sips", "1"], ["ENCODER", "1", "--expect", "240"]]
+    for i, args in enumerate(runs):
+        for out in ("text", "json"):
+            rec.cli(f"command-{i}-{out}", [*port, "command", *args, "-o", out], files=False)
+    rec.cli("console", [*port, "console", "--sip-interval", "0"],
+            "CONFIG\nENCODER 1\nIOREQUEST 1\nhelp SONAR\nquit\n", files=False)
+
+
 def calibrate_cases(rec: Recorder) -> None:
     w = rec.work / "cal"
     w.mkdir()
@@ -339,7 +357,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("out")
     ap.add_argument("--aria-dir", default="/work/shared/aria-params")
-    ap.add_argument("--only", choices=["aria", "fleet", "calibrate", "params"], action="append")
+    ap.add_argument("--only", choices=["aria", "fleet", "calibrate", "params", "command"], action="append")
     args = ap.parse_args()
     out = Path(args.out).resolve()
     if out.exists():
@@ -347,7 +365,7 @@ def main() -> int:
     (out / "work").mkdir(parents=True)
     OUT[0] = str(out)
     rec = Recorder(out)
-    only = args.only or ["aria", "fleet", "calibrate", "params"]
+    only = args.only or ["aria", "fleet", "calibrate", "params", "command"]
     if "aria" in only:
         aria_cases(rec, Path(args.aria_dir))
     if "fleet" in only:
@@ -356,6 +374,8 @@ def main() -> int:
         calibrate_cases(rec)
     if "params" in only:
         params_cases(rec)
+    if "command" in only:
+        command_cases(rec)
     print(f"{rec.n} cases recorded in {out}", file=sys.stderr)
     return 0
 
