@@ -115,7 +115,8 @@ def command(
     Exit codes: 0 sent (and the reply arrived), 1 refused (nothing sent), 2
     usage error, 3 no robot answered, or no reply within --wait.
     """
-    from p2cfg.commandtable import lookup, parse_bytes, parse_packet_type, prepare
+    from p2cfg.commandtable import lookup, parse_bytes, prepare
+    from p2cfg.replies import parse_packet_type
 
     app = get_app()
     if list_:
@@ -177,9 +178,9 @@ def _print_table(name: str | None, output: str) -> None:
 def _run(app: Any, prepared: Any, wanted: Any, sips: int | None,
          wait: float | None, emit: Any = None) -> dict[str, Any]:
     """Connect, send, wait for what was asked; each text line goes to ``emit`` at once."""
-    from p2cfg.commandtable import event_lines, event_to_dict, packet_type_of
     from p2cfg.link import Link
     from p2cfg.protocol import Command, ConfigReply
+    from p2cfg.replies import event_lines, event_to_dict, packet_type_of
     from p2cfg.text import safe
 
     def say(*text: str) -> None:
@@ -227,9 +228,9 @@ def _run(app: Any, prepared: Any, wanted: Any, sips: int | None,
 
 def _watch_sips(link: Any, sips: int, timeout: float, say: Any) -> list[dict[str, Any]]:
     """Wait for ``sips`` SIPs, saying each as it arrives; their JSON form."""
-    from p2cfg.commandtable import event_lines, event_to_dict
     from p2cfg.errors import LinkTimeout
     from p2cfg.protocol import SipReceived
+    from p2cfg.replies import event_lines, event_to_dict
 
     got: list[Any] = []
     start = link.clock()

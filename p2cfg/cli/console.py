@@ -97,8 +97,8 @@ class Console:
             self.out.flush()
 
     def _show(self, event: Any, now: float) -> None:
-        from p2cfg.commandtable import event_lines
         from p2cfg.protocol import SipReceived
+        from p2cfg.replies import event_lines
 
         if isinstance(event, SipReceived):
             if self.sip_interval <= 0:

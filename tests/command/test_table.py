@@ -16,11 +16,11 @@ from p2cfg.commandtable import (
     lookup,
     names,
     parse_bytes,
-    parse_packet_type,
     prepare,
 )
 from p2cfg.errors import EXIT_USAGE, RefusedCommand
 from p2cfg.protocol import Arg, Command
+from p2cfg.replies import parse_packet_type
 
 
 def test_numbers_and_names_are_unique() -> None:

@@ -11,9 +11,9 @@ from typing import Any
 
 import pytest
 
-from p2cfg.commandtable import event_to_dict
 from p2cfg.protocol import encode_two_bytes
 from p2cfg.protocol.connection import OtherPacket
+from p2cfg.replies import event_to_dict
 from p2cfg.sim.kinematics import DIFF_CONV, STEP, Drive, Limits, ramp, track_mm
 from p2cfg.sim.models import MODELS
 from p2cfg.sim.robot import ESTOP_FLAG, IO_ANALOG, SimRobot
