@@ -23,8 +23,10 @@ through the library API:
 
 Each case records its exit code, stdout, stderr and every file under the work
 directory afterwards, in OUT_DIR/<case>.txt.  The work directory is always
-OUT_DIR/work, so the paths printed are the same from run to run; timestamps
-and durations are masked.  Not a test: a tool for before/after comparisons.
+OUT_DIR/work, so the paths printed are the same from run to run; OUT_DIR, the
+repository's path, timestamps and durations are masked (so a checkout of
+another commit, run with ``PYTHONPATH=CHECKOUT python CHECKOUT/tools/...``,
+compares too).  Not a test: a tool for before/after comparisons.
 """
 
 from __future__ import annotations
@@ -48,7 +50,7 @@ OUT = ["<unset>"]
 
 
 def mask(text: str) -> str:
-    text = text.replace(OUT[0], "<OUT>")
+    text = text.replace(OUT[0], "<OUT>").replace(str(REPO), "<REPO>")
     text = DATES.sub("<DATE>", text)
     text = DURATION.sub(r'"\1\2": <T>', text)
     return SECONDS.sub("<T>", text)
