@@ -90,7 +90,7 @@ class Recorder:
         from p2cfg.cli import cli
 
         result = CliRunner().invoke(cli, args, input=stdin)
-        parts = [f"$ p2cfg {' '.join(args)}", f"exit {result.exit_code}",
+        parts = [mask(f"$ p2cfg {' '.join(args)}"), f"exit {result.exit_code}",
                  "--- stdout", mask(result.stdout), "--- stderr", mask(result.stderr)]
         if result.exception is not None and not isinstance(result.exception, SystemExit):
             parts.append(f"--- exception {type(result.exception).__name__}: {result.exception}")
