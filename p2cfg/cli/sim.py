@@ -26,6 +26,21 @@ def _parse_listen(value: str) -> tuple[str, int]:
     return host, number
 
 
+def _health_options(func: Any) -> Any:
+    """One option per health fault of :data:`p2cfg.sim.health.OPTIONS` (``sonar_dead`` ->
+    ``--sonar-dead``; on/off faults are flags), the names the ``sim://`` URL takes."""
+    from p2cfg.sim.health import FLAGS_OPTIONS, OPTIONS
+
+    for name, (metavar, text) in reversed(OPTIONS.items()):
+        flag = "--" + name.replace("_", "-")
+        if name in FLAGS_OPTIONS:
+            func = click.option(flag, name, is_flag=True, default=None, help=f"Health: {text}.")(func)
+        else:
+            func = click.option(flag, name, default=None, metavar=metavar.replace("|", "/") or None,
+                                help=f"Health: {text}.")(func)
+    return func
+
+
 @click.command("sim")
 @click.option("--listen", "listen", default="127.0.0.1:8101", show_default=True, metavar="HOST:PORT",
               help="TCP address to serve on (loopback unless you name another address; "
@@ -74,11 +89,12 @@ def _parse_listen(value: str) -> tuple[str, int]:
 @click.option("--truth", "truth", default=None, metavar="FILE", type=click.Path(dir_okay=False),
               help="Append the true pose to FILE at every SIP cycle, one JSON line "
                    '{"t": s, "x": mm, "y": mm, "th": deg} (with --count N: FILE.1 ... FILE.N).')
+@_health_options
 @handle_errors
 def sim(listen: str, use_pty: bool, model: str | None, name: str | None, flash: str | None,
         faults: tuple[str, ...], count: int, seed: int, trace_flag: bool, keep_working: bool,
         wheel_scale: float, wheel_diff: float, track_scale: float, gyro_scale: float,
-        truth: str | None, next_free: bool, relisten_delay: float) -> None:
+        truth: str | None, next_free: bool, relisten_delay: float, **health_options: Any) -> None:
     """Serve simulated P2OS robots on TCP or a pseudo-terminal until Ctrl-C or SIGTERM.
 
     The first line of standard output is the address the robot listens on
@@ -92,6 +108,13 @@ def sim(listen: str, use_pty: bool, model: str | None, name: str | None, flash: 
       garbage:R|N  badchecksum:R|N  drop:R|N  delay:SECONDS  silent  connected
       baud:RATE  disconnect:handshake|config|command|motion  ignore:CMD
       stall:MM  bump:MM
+
+    \b
+    Health (what p2cfg doctor reads; the sim:// URL takes the same names,
+    battery=10.4&estop=1): --battery VOLTS --estop --stall left|right|both
+    --bumpers HEX --invert-bumps --sonar-dead N,N --sonar-stuck N --open-space
+    --gyro-fault --temperature C --encoder-dead left|right --faultflags HEX
+    --big-packets 0 --stale-close
 
     \b
     Physics: with --wheel-scale/--wheel-diff/--track-scale/--gyro-scale the
@@ -108,8 +131,10 @@ def sim(listen: str, use_pty: bool, model: str | None, name: str | None, flash: 
       p2cfg sim --count 4 --fault delay:0.3 --trace
       p2cfg sim --wheel-scale 1.03 --wheel-diff 0.01 --track-scale 0.97 --truth truth.jsonl
       p2cfg sim --listen 127.0.0.1:8101 --next-free --relisten-delay 0.08
+      p2cfg sim --model powerbot-sh --battery 21.5 --estop --bumpers 1000
     """
     from p2cfg.sim.faults import parse_faults
+    from p2cfg.sim.health import parse_health
     from p2cfg.sim.server import SimServer
 
     app = get_app()
@@ -119,9 +144,12 @@ def sim(listen: str, use_pty: bool, model: str | None, name: str | None, flash: 
     fault_set_specs = list(faults)
     parse_faults(fault_set_specs)  # report a bad spec before anything opens
     physics = _physics(wheel_scale, wheel_diff, track_scale, gyro_scale)
+    health = parse_health((k, "1" if v is True else str(v)) for k, v in health_options.items()
+                          if v is not None)
     robots = _make_robots(model, count, name=name, flash=flash, faults=fault_set_specs, seed=seed,
                           trace=trace if trace_flag or app.trace else None,
-                          keep_working=keep_working, physics=physics, truth=truth, log=log)
+                          keep_working=keep_working, physics=physics, truth=truth, log=log,
+                          health=health)
     server = SimServer(log=log, relisten_delay=relisten_delay)
     if _serve(server, robots, log, use_pty=use_pty, host=host, port=port, next_free=next_free):
         log("stopped")
@@ -180,9 +208,11 @@ def _physics(wheel_scale: float, wheel_diff: float, track_scale: float, gyro_sca
 def _make_robots(model: str | None, count: int, *, name: str | None, flash: str | None,
                  faults: list[str], seed: int, trace: Callable[[str], None] | None,
                  keep_working: bool, physics: Any, truth: str | None,
-                 log: Callable[[str], None] | None = None) -> list[Any]:
+                 log: Callable[[str], None] | None = None, health: Any = None) -> list[Any]:
     """``count`` simulated robots; with several, numbered names (NAME-1 ..., NAME the --name,
     else the --flash file's Name, else p2cfg-sim), seeds, serials and truth files."""
+    import dataclasses
+
     from p2cfg.sim.models import DEFAULT_NAME, load_flash_image
     from p2cfg.sim.robot import SimRobot
 
@@ -195,6 +225,7 @@ def _make_robots(model: str | None, count: int, *, name: str | None, flash: str 
             model, name=f"{base}-{i + 1}" if count > 1 else name, flash=image, faults=faults, seed=seed + i,
             serial=f"SIM{i + 1:04d}", trace=trace, keep_working=keep_working,
             physics=physics, truth=(f"{truth}.{i + 1}" if count > 1 else truth) if truth else None,
+            health=dataclasses.replace(health) if health is not None else None,
         ))
     return robots
 
@@ -232,5 +263,7 @@ def _announce(lines: list[str], robots: list[Any], log: Callable[[str], None]) -
     sys.stdout.flush()
     for line, robot in zip(lines, robots, strict=False):
         ident = robot.identity
+        health = robot.health.describe()
         log(f"{line}: {ident.robot_class} {ident.subclass} {ident.name!r}"
-            + (f" faults {robot.faults.describe()}" if robot.faults.active else ""))
+            + (f" faults {robot.faults.describe()}" if robot.faults.active else "")
+            + (f" health {health}" if health else ""))

@@ -22,6 +22,10 @@ URL grammar::
     truth=PATH    append the true pose to PATH at every SIP cycle (JSON lines)
     clock=virtual run on simulated time: nothing waits, time jumps to the next event
                   (the link keeps time by the port; for tests and benchmarks)
+    battery=VOLTS, estop=1, stall=left|right, bumpers=HEX, invert_bumps=1,
+    sonar_dead=N[,N...], sonar_stuck=N, open_space=1, gyro_fault=1, temperature=C,
+    encoder_dead=left|right, faultflags=HEX, big_packets=0, stale_close=1
+                  health faults (p2cfg.sim.health), the same names as p2cfg sim options
     FIELD=VALUE   any CONFIG field (TransVelMax=900, RotKP=40, ...), any case
 
 (The physics options are explained in :mod:`p2cfg.sim.kinematics`.)
@@ -63,6 +67,8 @@ from serial.serialutil import (  # type: ignore[attr-defined]
 from p2cfg.errors import P2cfgError
 from p2cfg.sim import track
 from p2cfg.sim.faults import parse_faults
+from p2cfg.sim.health import OPTIONS as HEALTH_OPTIONS
+from p2cfg.sim.health import parse_health
 from p2cfg.sim.kinematics import Physics
 from p2cfg.sim.robot import SimRobot, garble
 
@@ -141,6 +147,7 @@ def _parse_url(url: str) -> tuple[SimRobot, bool, VirtualClock | None]:
     faults: list[str] = []
     robot_id = None
     physics: dict[str, float] = {}
+    health: list[tuple[str, str]] = []
     clock: VirtualClock | None = None
     try:
         for key, value in urllib.parse.parse_qsl(parts.query, keep_blank_values=True):
@@ -167,6 +174,8 @@ def _parse_url(url: str) -> tuple[SimRobot, bool, VirtualClock | None]:
                 kwargs["keep_working"] = value == "1"
             elif k == "robot":
                 robot_id = value
+            elif k in HEALTH_OPTIONS:
+                health.append((k, value))
             elif k in PHYSICS_OPTIONS:
                 physics[k] = _float_option(k, value)
             elif k == "truth":
@@ -183,9 +192,13 @@ def _parse_url(url: str) -> tuple[SimRobot, bool, VirtualClock | None]:
                 raise SerialException(f"sim:// robot={robot_id!r} is not a shared robot (see share())")
             if faults:
                 parse_faults(faults, into=robot.faults)
+            if health:
+                parse_health(health, into=robot.health)
             return robot, pace, clock or _clocks.get(robot_id)
         if physics:
             kwargs["physics"] = Physics(**physics)
+        if health:
+            kwargs["health"] = parse_health(health)
         robot = SimRobot(model, overrides=overrides or None, faults=faults or None, **kwargs)
     except P2cfgError as exc:
         raise SerialException(str(exc)) from exc

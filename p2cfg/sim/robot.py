@@ -47,9 +47,9 @@ Behaviour (spec §3-§6):
   after every SIP until 0.  ENCODERpac (0x90): int32 left, int32 right, the
   distance each wheel travelled times TicksMM (when the working TicksMM is 0,
   the model's FLASH default, which is 128 for every built-in model; 128 if
-  that is 0 too).  IOpac (0xF0): the one DIGIN and DIGOUT byte the SIP
-  reports (DIGOUT 30 sets outputs: high byte mask, low byte values) and
-  :data:`IO_ANALOG` (4 channels, all 0: nothing attached).
+  that is 0 too).  IOpac (0xF0), in the manual's layout: DIGIN, the raw
+  FRONTBUMPS, REARBUMPS and IRS bytes, DIGOUT (DIGOUT 30 sets outputs: high
+  byte mask, low byte values) and :data:`IO_ANALOG` (:mod:`p2cfg.sim.sensors`).
 * Physics (:class:`p2cfg.sim.kinematics.Physics`): the SIP pose is the
   controller's odometry; with ``physics`` the wheels and the wheel track differ
   from what the FLASH TicksMM and RevCount assume, and the working TicksMM,
@@ -59,8 +59,11 @@ Behaviour (spec §3-§6):
   "th": deg}`` at every SIP cycle (``th`` counter-clockwise, not wrapped).
 * Firmware gyro: with GyroType 2, 3 or 4 the heading comes from the gyro (on at
   the start of a session); GYRO (58) 0 turns it off, 1 on, and FAULTFLAGS bit 4
-  shows it off.  With other GyroType values GYRO is ignored (client-side gyro
-  packets are not simulated).
+  shows it off.  With GyroType 1 (a client-side gyro) GYRO 1 sends a GYROpac
+  (0x98) after every SIP until GYRO 0.
+* Health faults (:mod:`p2cfg.sim.health`: battery, e-stop, stalls, bumpers,
+  sonar, gyro, temperature, encoders, fault flags, CONFIG size, stale close)
+  change what the sensors report (:mod:`p2cfg.sim.sensors`).
 * ``stall:MM`` and ``bump:MM`` faults stop the robot once its wheels have
   travelled MM mm in a session and set the STALL/BUMPERS bits (both wheels
   stalled; the first front bumper) until the next motion command.
@@ -97,6 +100,7 @@ from p2cfg.protocol import (
 from p2cfg.protocol.framing import MAX_BODY
 from p2cfg.protocol.packets import IDENTIFIER_LEN, _write
 from p2cfg.sim.faults import FaultSet, parse_faults
+from p2cfg.sim.health import STALE_CLOSE_WAIT, Health
 from p2cfg.sim.kinematics import Calibration, Drive, Limits, Physics, track_mm
 from p2cfg.sim.models import (
     BAUD_RATES,
@@ -112,31 +116,28 @@ from p2cfg.sim.models import (
     load_flash_image,
     model_spec,
 )
+from p2cfg.sim.sensors import ESTOP_FLAG, GYRO_OFF_FLAG, IO_ANALOG, Sensors
+
+__all__ = ["ESTOP_FLAG", "GYRO_OFF_FLAG", "IO_ANALOG", "SimRobot", "garble"]
 
 TraceFn = Callable[[str], None]
 
 #: seconds without a valid packet at a new HOSTBAUD rate before falling back
 BAUD_FALLBACK = 0.5
-#: sonar readings per SIP (the array is reported round-robin)
-SONAR_PER_SIP = 16
-SONAR_RANGE = 5000
 VEL2_DIVISOR = 20
-#: SIP FLAGS bit set by E_STOP until the next motion command
-ESTOP_FLAG = 0x20
 #: STALL/BUMPERS bits: left (low byte bit 0) and right (high byte bit 0) wheel stalled
 STALL_BITS = 0x0101
 #: STALL/BUMPERS bit of the first front bumper (high byte bit 1)
 FRONT_BUMPER_BIT = 0x0200
-#: FAULTFLAGS bit 4: the gyro is off (or faulty)
-GYRO_OFF_FLAG = 0x10
 #: GyroType values whose firmware integrates the gyro into the heading
 FIRMWARE_GYROS = (2, 3, 4)
-#: analog channels in the IOpac (nothing attached)
-IO_ANALOG: tuple[int, ...] = (0, 0, 0, 0)
 #: encoder ticks per mm when neither the working nor the FLASH TicksMM is set
 FALLBACK_TICKS_MM = 128
 ENCODER_PACKET = 0x90
 IO_PACKET = 0xF0
+GYRO_PACKET = 0x98
+#: CONFIG data bytes that keep the packet's count byte under 128 (big_packets=0)
+SHORT_CONFIG = 124
 # motion commands: dropped while the motors are off; each clears the e-stop flag
 _MOTION = frozenset((8, 9, 11, 12, 13, 21, 22, 32))
 
@@ -269,7 +270,7 @@ def _boot_values(spec: ModelSpec, image: FlashImage | None, *, serial: str | Non
     return values
 
 
-class SimRobot:
+class SimRobot(Sensors):
     """One simulated controller.  Not thread-safe: transports serialise calls."""
 
     def __init__(
@@ -288,6 +289,7 @@ class SimRobot:
         keep_working: bool = False,
         physics: Physics | None = None,
         truth: str | None = None,
+        health: Health | None = None,
     ) -> None:
         #: keep working values across CLOSE (RESET still restores FLASH): whether real
         #: controllers do is not documented, so the simulator can do either
@@ -301,6 +303,13 @@ class SimRobot:
         #: the working values (what CONFIG reports)
         self.working: dict[str, Value] = dict(values)
         self.faults: FaultSet = faults if isinstance(faults, FaultSet) else parse_faults(faults)
+        #: the health faults (p2cfg.sim.health); all off by default
+        self.health = health or Health()
+        self.health.check_model(self.spec.subclass, self.spec.sonar_num)
+        #: stale_close: refusing syncs as after a client left without CLOSE (at start too)
+        self.stale = self.health.stale_close
+        self._stale_refused = False
+        self._stale_until: float | None = None
         self.rng = random.Random(seed)
         self.trace = trace
         self.label = label
@@ -335,6 +344,8 @@ class SimRobot:
         self._baud_deadline: float | None = None
         self._prev_baud: int | None = None
         self._sonar_next = 0
+        #: readings each sonar disc has given (its noise follows them)
+        self._sonar_reads: dict[int, int] = {}
 
     def _init_motion(self, physics: Physics | None, truth: str | None) -> None:
         """The drive, its physics and truth file, and the robot at rest at the origin."""
@@ -386,11 +397,12 @@ class SimRobot:
         #: ENCODER / IOREQUEST streams: 0 off, >1 one packet after every SIP
         self.encoder_stream = 0
         self.io_stream = 0
+        self.gyro_stream = 0
         self.digout = 0xFF
         self.sonar_flags = 0
         self.bump_stall: int | None = None
         self.gyro_range: int | None = None
-        self.gyro_on = self.firmware_gyro
+        self.gyro_on = self.firmware_gyro and not self.health.gyro_fault
         self.stall_bumpers = 0
 
     def _restore_working(self) -> None:
@@ -402,11 +414,12 @@ class SimRobot:
     def config_bytes(self) -> bytes:
         """The data of the CONFIG packet the robot would send now (fields that fit)."""
         out = bytearray()
+        limit = MAX_BODY - 1 if self.health.big_packets else SHORT_CONFIG
         for name, kind in CONFIG_FIELDS:
             if name not in self.working:
                 break
             raw = _write(kind, self.working[name])
-            if len(out) + len(raw) > MAX_BODY - 1:
+            if len(out) + len(raw) > limit:
                 break
             out += raw
         return bytes(out)
@@ -585,7 +598,7 @@ class SimRobot:
         self._last_valid = now
         self._watchdog_tripped = False
         self._baud_deadline = None
-        if cmd in self.faults.ignore:
+        if cmd in self.faults.ignore or (self.stale and self._stale(cmd, ev.sync, now)):
             self.conn.state = before
             return
         if ev.sync:
@@ -599,6 +612,19 @@ class SimRobot:
             self._disconnect("command", now)
             return
         self._dispatch(cmd, arg, before, now)
+
+    def _stale(self, cmd: int, sync: bool, now: float) -> bool:
+        """stale_close: whether to ignore this packet.  A CLOSE starts the close loop,
+        which ends STALE_CLOSE_WAIT later; until then no sync is answered."""
+        if self._stale_until is not None and now >= self._stale_until:
+            self.stale = False
+            self._log("stale_close: close loop done, answering syncs again")
+            return False
+        if cmd == 2 and self._stale_until is None:
+            self._stale_until = now + STALE_CLOSE_WAIT
+        elif sync:
+            self._stale_refused = True
+        return True
 
     def _on_sync(self, n: int, arg: Any, before: State, now: float) -> None:
         if arg is not None:
@@ -705,8 +731,9 @@ class SimRobot:
             self._set_field(accel if value > 0 else decel, min(abs(value), int(self.working[top])))
 
     def _cmd_enable(self, cmd: int, value: int, now: float) -> None:
-        """ENABLE: motors on (not 0) or off (0, which halts the robot)."""
-        self.motors_enabled = value != 0
+        """ENABLE: motors on (not 0) or off (0, which halts the robot); with the e-stop
+        button pressed (estop=1) the motors cannot be enabled."""
+        self.motors_enabled = value != 0 and not self.health.estop
         if not self.motors_enabled:
             self.drive.halt()
 
@@ -765,7 +792,9 @@ class SimRobot:
     def _cmd_gyro(self, cmd: int, value: int, now: float) -> None:
         """GYRO: firmware gyro 0 off, 1 on."""
         if self.firmware_gyro and value in (0, 1):
-            self.gyro_on = value == 1
+            self.gyro_on = value == 1 and not self.health.gyro_fault
+        elif self.flash.get("GyroType", 0) == 1 and value >= 0:  # client gyro: GYROpacs
+            self.gyro_stream = value
 
     _SESSION_COMMANDS: ClassVar[dict[int, Callable[[SimRobot, State, float], None]]] = {
         0: _cmd_pulse, 1: _cmd_open, 2: _cmd_close, 18: _cmd_config, 253: _cmd_reset,
@@ -839,8 +868,13 @@ class SimRobot:
 
     def link_reset(self, now: float) -> None:
         """A new link (TCP client, re-opened port after a drop): a fresh session, with the
-        FLASH values unless the robot keeps working values (``keep_working``)."""
+        FLASH values unless the robot keeps working values (``keep_working``).  With
+        stale_close, a link that ends open leaves the robot refusing the next one."""
         self.start(now)
+        if self.health.stale_close and self.conn.state is State.OPEN:
+            self.stale, self._stale_refused, self._stale_until = True, False, None
+        elif self.stale and self._stale_refused:
+            self.stale = False
         self.conn = Connection(Role.ROBOT)
         self.disconnected = False
         self.disconnect_reason = ""
@@ -893,52 +927,12 @@ class SimRobot:
             return
         self._emit(wire, now, reply=True)
 
-    def sip_fields(self) -> dict[str, int]:
-        drive = self.drive
-        x, y, th = drive.sip_pose()
-        left, right = drive.wheel_velocities()
-        flags = (1 if self.motors_enabled else 0) | self.sonar_flags
-        if self.estop:
-            flags |= ESTOP_FLAG
-        gyro_off = self.firmware_gyro and not self.gyro_on
-        return {
-            "stall_bumpers": self.stall_bumpers,
-            "fault_flags": GYRO_OFF_FLAG if gyro_off else 0,
-            "x": x, "y": y, "th": th,
-            "battery": 130, "flags": flags,
-            "left_vel": left, "right_vel": right,
-            "digin": 0xFF, "digout": self.digout, "battery_x10": 130,
-            "rot_vel": round(drive.w * 10), "temperature": -127,
-        }
-
-    def encoder_bytes(self) -> bytes:
-        """The data of an ENCODERpac now: int32 left, int32 right ticks, LE."""
-        left, right = self.drive.encoders()
-        return left.to_bytes(4, "little", signed=True) + right.to_bytes(4, "little", signed=True)
-
-    def io_bytes(self) -> bytes:
-        """The data of an IOpac now: DIGIN bytes, DIGOUT bytes, analog u16 channels."""
-        fields = self.sip_fields()
-        out = bytearray((1, fields["digin"], 1, fields["digout"], len(IO_ANALOG)))
-        for value in IO_ANALOG:
-            out += value.to_bytes(2, "little")
-        return bytes(out)
-
     def _send_encoder(self, now: float, *, reply: bool) -> None:
         self._emit(self.conn.send(SendPacket(ENCODER_PACKET, self.encoder_bytes())), now,
                    reply=reply)
 
     def _send_io(self, now: float, *, reply: bool) -> None:
         self._emit(self.conn.send(SendPacket(IO_PACKET, self.io_bytes())), now, reply=reply)
-
-    def _sonar(self) -> list[tuple[int, int]]:
-        n = self.spec.sonar_num
-        if not n or not self.sonar_flags:
-            return []
-        count = min(n, SONAR_PER_SIP)
-        start = self._sonar_next
-        self._sonar_next = (start + count) % n
-        return [((start + i) % n, SONAR_RANGE) for i in range(count)]
 
     def _write_truth(self, now: float) -> None:
         if self.truth_path is None:
@@ -970,3 +964,5 @@ class SimRobot:
             self._send_encoder(now, reply=False)
         if self.io_stream:
             self._send_io(now, reply=False)
+        if self.gyro_stream and not self.health.gyro_fault:
+            self._emit(self.conn.send(SendPacket(GYRO_PACKET, self.gyro_bytes())), now, reply=False)

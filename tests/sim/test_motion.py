@@ -343,7 +343,8 @@ def test_ioreq_1_gives_one_io_packet_with_the_sip_digital_bytes() -> None:
     (packet,) = _packets(host.send(IOREQUEST, 1), 0xF0)
     sip = _last_sip(host, 0.1)
     assert packet["type"] == "IO" and packet["code"] == 0xF0
-    assert packet["digin"] == [sip.fields["digin"]] == [0xFF]
+    # nDigIn 4: DIGIN, then the raw FRONTBUMPS, REARBUMPS and IRS bytes (idle high)
+    assert packet["digin"] == [sip.fields["digin"], 0xFF, 0xFF, 0xFF] == [0xFF] * 4
     assert packet["digout"] == [sip.fields["digout"]] == [0xFF]
     assert packet["analog"] == list(IO_ANALOG) and len(IO_ANALOG) == 4
     assert _packets(host.run(1.0), 0xF0) == []

@@ -22,6 +22,7 @@ from p2cfg.protocol import (
 )
 from p2cfg.sim import faults as faults_mod
 from p2cfg.sim.faults import FAULTS, parse_faults
+from p2cfg.sim.health import Health
 from p2cfg.sim.models import MODELS, flash_defaults, known_models, load_flash_image, model_spec
 from p2cfg.sim.robot import SimRobot, garble
 
@@ -89,7 +90,7 @@ def test_sip_matches_amrisim_bytes_at_rest(request: pytest.FixtureRequest) -> No
 
     robot_side = read_capture(_capture_path(request))["<"]
     amr_sip = robot_side[4][:89]
-    robot = SimRobot("p3dx-sh")
+    robot = SimRobot("p3dx-sh", health=Health(open_space=True))  # AMRISim has no map here
     host = VirtualHost(robot)
     host.handshake()
     host.raw.clear()
