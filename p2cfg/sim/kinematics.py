@@ -29,8 +29,9 @@ The model, kept simple on purpose:
   (:data:`DIFF_CONV`), so ARIA's own ``(vR - vL) * DiffConvFactor / 2``
   gives back the rotational velocity the SIP reports.
 
-Reported values (:meth:`Drive.sip_pose`): XPOS and YPOS are millimetres in
-the low 15 bits (ARIA masks with ``0x7FFF`` and follows the wrap), THPOS is
+Reported values (:meth:`Drive.sip_pose`): XPOS and YPOS are millimetres as
+16-bit two's complement, as AMRISim sends them (-64 mm is 0xFFC0; ARIA masks
+with ``0x7FFF`` and Player with 0x0FFF, and both follow the wrap), THPOS is
 4096 units per turn in ``-2048..2047``.  All models report millimetres, also
 those whose ARIA parameter files scale positions (``DistConvFactor`` other
 than 1 on old P2OS/PSOS robots).
@@ -73,8 +74,8 @@ from dataclasses import dataclass
 STEP = 0.01
 #: THPOS units per full turn (ARIA AngleConvFactor 0.001534 rad)
 THPOS_PER_TURN = 4096
-#: ARIA uses the low 15 bits of XPOS and YPOS
-XY_MASK = 0x7FFF
+#: XPOS and YPOS go out as 16-bit two's complement (ARIA reads the low 15 bits)
+XY_MASK = 0xFFFF
 #: a position goal closer than this (mm, degrees) counts as reached
 GOAL_TOLERANCE_MM = 0.05
 GOAL_TOLERANCE_DEG = 0.005

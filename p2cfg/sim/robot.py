@@ -39,7 +39,7 @@ Behaviour (spec §3-§6):
   TransVelMax/RotVelMax.  STOP ramps down to rest; E_STOP stops at once and
   sets the e-stop bit (0x20) in the SIP FLAGS until the next motion command
   (VEL, RVEL, ROTATE, VEL2, MOVE, HEAD, DHEAD, DCHEAD) or the end of the
-  session.  The SIP carries XPOS/YPOS (mm, low 15 bits), THPOS (4096 per
+  session.  The SIP carries XPOS/YPOS (mm, 16-bit two's complement), THPOS (4096 per
   turn), the wheel velocities and ROTVEL, and is type 0x33 while the robot
   moves, 0x32 at rest.  SETO (bare or with an argument) zeroes the pose but
   not the encoders.  CLOSE and RESET zero everything.

@@ -359,3 +359,39 @@ def test_sim_cli_options_reach_the_robots() -> None:
                             keep_working=False, physics=None, truth=None, health=health)
     assert robot.health.describe() == "battery=24.5 estop=1 sonar_dead=1,2 big_packets=0"
     assert robot.sip_fields()["battery_x10"] == 245
+
+
+# ---------------------------------------------------------------- negative pose (issue 23 fidelity)
+
+
+def test_negative_pose_goes_out_as_16_bit_twos_complement_like_amrisim() -> None:
+    robot, host = _host(open_space=True)
+    robot.drive.y, robot.drive.x = -64.0, -1.0
+    host.raw.clear()
+    host.run(0.1)
+    wire = bytes(host.raw)
+    assert wire[:4] == bytes((0xFA, 0xFB, wire[2], 0x32))
+    assert wire[4:8] == bytes.fromhex("FFFF C0FF".replace(" ", ""))  # x = -1, y = -64 (0xFFC0)
+    sip = sips(host.run(0.1))[-1]
+    y = sip.fields["y"]
+    assert int.from_bytes(y.to_bytes(2, "little"), "little", signed=True) == -64
+    low15 = y & 0x7FFF
+    assert (low15 - 0x8000 if low15 >= 0x4000 else low15) == -64  # ARIA's reading still works
+
+
+def test_stale_close_seen_by_a_real_client_send_close_wait_retry() -> None:
+    import p2cfg.sim
+    from p2cfg.errors import HandshakeError
+    from p2cfg.protocol import Connection, Role
+
+    p2cfg.sim.install()
+    link = Link("sim://p3dx-sh?stale_close=1&clock=virtual", timeout=2, baud_rates=[9600])
+    try:
+        with pytest.raises(HandshakeError, match="timed out during SYNC0"):
+            link.connect()
+        link.send(2, 1)  # CLOSE, then wait for the close loop
+        list(link.events(0.6))
+        link.conn = Connection(Role.HOST)
+        assert link.connect().as_dict()["name"] == "p2cfg-sim"
+    finally:
+        link.close()

@@ -1,7 +1,7 @@
 """The simulator's drive: velocity ramps, position goals, odometry, ENCODER and IO packets.
 
 Virtual time throughout (no clock, no sleeps).  Units as the SIP carries them:
-XPOS/YPOS mm (low 15 bits), THPOS 4096 per turn, velocities mm/s, ROTVEL deg/s x10.
+XPOS/YPOS mm (16-bit two's complement, as AMRISim), THPOS 4096 per turn, velocities mm/s, ROTVEL deg/s x10.
 """
 
 from __future__ import annotations
@@ -108,13 +108,13 @@ def test_sip_type_0x33_while_moving_0x32_at_rest() -> None:
     assert all(s.moving for s in sips(host.run(1.0)))
 
 
-def test_reversing_slows_to_zero_then_backs_up_and_xpos_wraps_at_15_bits() -> None:
+def test_reversing_slows_to_zero_then_backs_up_and_xpos_is_twos_complement() -> None:
     robot, host = _enabled()
     host.send(VEL, -300)
     sip = _last_sip(host, 1.0)
     assert sip.fields["left_vel"] == -300
-    assert sip.fields["x"] == 0x8000 - 150  # -150 mm in the low 15 bits
-    assert _signed15(sip.fields["x"]) == -150
+    assert sip.fields["x"] == 0x10000 - 150  # -150 mm as AMRISim sends it: 0xFF6A
+    assert _signed15(sip.fields["x"]) == -150  # and ARIA's 15-bit reading still works
 
 
 def test_move_drives_the_distance_and_stops() -> None:
