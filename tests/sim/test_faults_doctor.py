@@ -395,3 +395,50 @@ def test_stale_close_seen_by_a_real_client_send_close_wait_retry() -> None:
         assert link.connect().as_dict()["name"] == "p2cfg-sim"
     finally:
         link.close()
+
+
+def test_stale_close_on_the_tcp_server_fails_every_other_reconnect() -> None:
+    from p2cfg.protocol import SyncEcho
+    from p2cfg.sim.server import ServerThread, SimServer
+
+    from .helpers import wait_until
+    from .test_server_cli import SocketClient
+
+    def refused(address: tuple[str, int]) -> bool:
+        """Whether SYNC0 goes unanswered (a client turned away while the server has not
+        yet seen the last one leave connects again)."""
+        import time
+
+        for _ in range(40):
+            client = SocketClient(address)
+            try:
+                client.send(0)
+                client.read_until(lambda ev: SyncEcho(0) in ev, 0.6)
+                return False
+            except AssertionError:
+                return True
+            except ConnectionError:
+                time.sleep(0.05)
+            finally:
+                client.close()
+        raise AssertionError("the server kept turning clients away")
+
+    robot = SimRobot("p3dx-sh", health=Health(stale_close=True))
+    server = SimServer()
+    address = server.add_tcp(robot, "127.0.0.1", 0)
+    with ServerThread(server):
+        assert refused(address)  # at start: as if a client had just left without CLOSE
+        wait_until(lambda: not robot.stale, 2.0, "the refused link to end")
+        b = SocketClient(address)
+        b.handshake()
+        b.send(1, 1)
+        wait_until(lambda: robot.is_open, 2.0, "the session to open")
+        b.close()  # gone without CLOSE
+        wait_until(lambda: robot.stale, 2.0, "the robot to notice")
+        assert refused(address)
+        wait_until(lambda: not robot.stale, 2.0, "the refused link to end")
+        c = SocketClient(address)
+        c.handshake()
+        c.send(2, 1)  # a clean CLOSE
+        c.close()
+        assert not refused(address)
