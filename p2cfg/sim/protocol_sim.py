@@ -194,6 +194,7 @@ def _parse_url(url: str) -> tuple[SimRobot, bool, VirtualClock | None]:
                 parse_faults(faults, into=robot.faults)
             if health:
                 parse_health(health, into=robot.health)
+                robot.health.check_model(robot.spec.subclass, robot.spec.sonar_num)
             return robot, pace, clock or _clocks.get(robot_id)
         if physics:
             kwargs["physics"] = Physics(**physics)

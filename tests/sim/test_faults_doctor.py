@@ -442,3 +442,44 @@ def test_stale_close_on_the_tcp_server_fails_every_other_reconnect() -> None:
         c.send(2, 1)  # a clean CLOSE
         c.close()
         assert not refused(address)
+
+
+def test_p2cfg_sim_serves_robots_with_the_health_options(monkeypatch: pytest.MonkeyPatch) -> None:
+    import p2cfg.cli.sim as sim_cli
+    from p2cfg.cli import cli
+
+    served: list[Any] = []
+
+    def serve(server: Any, robots: list[Any], *args: Any, **kwargs: Any) -> bool:
+        served.extend(robots)
+        server.close()
+        return False
+
+    monkeypatch.setattr(sim_cli, "_serve", serve)
+    result = CliRunner().invoke(cli, [
+        "sim", "--listen", "127.0.0.1:0", "--count", "2", "--model", "patrolbot-sh",
+        "--bumpers", "1000", "--invert-bumps", "--stall", "right", "--temperature", "85",
+        "--faultflags", "0080", "--gyro-fault", "--encoder-dead", "left", "--stale-close"])
+    assert result.exit_code == 0, result.output
+    assert len(served) == 2 and served[0].health is not served[1].health
+    for robot in served:
+        f = robot.sip_fields()
+        assert f["stall_bumpers"] == 0x1000 | 0x0100 and f["temperature"] == 85
+        assert f["fault_flags"] == 0x0080 | 0x10 | 0x02 and f["flags"] & 0x0800
+        assert robot.health.encoder_dead == {"left"} and robot.stale
+
+
+def test_a_shared_robot_takes_health_options_from_the_url() -> None:
+    import serial
+
+    import p2cfg.sim
+    from p2cfg.sim.protocol_sim import share
+
+    p2cfg.sim.install()
+    robot = SimRobot("p3dx-sh")
+    url = share(robot) + "&estop=1"
+    port = serial.serial_for_url(url)
+    port.close()
+    assert robot.health.estop
+    with pytest.raises(serial.SerialException, match="sonar_stuck: disc 20"):
+        serial.serial_for_url(share(robot) + "&sonar_stuck=20")
