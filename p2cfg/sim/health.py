@@ -31,6 +31,21 @@ option             what the robot sends
                    SYNC until it has received CLOSE and :data:`STALE_CLOSE_WAIT` has passed,
                    or until the next link (a TCP reconnect): the first reconnect fails
 =================  ===========================================================================
+
+Where the sources disagree, the reading used:
+
+* Bumper and stall order: ARIA (``ArRobot.h``, ``isFrontBumperTriggered``) and ROS p2os: bit 0
+  left stall, bit 8 right stall, bits 9-15 the front bumpers, 1-7 the rear; the IOpac's
+  FRONTBUMPS byte goes with bits 9-15.  (ArModes' help says 1-7 front; a lab bridge calls the
+  high byte's stall left.)
+* E-stop: ArModes names bits 5-6 STOP, ARIA tests bit 5: both are set, so either reading sees it.
+* BATTERY on 24 V robots: normalised to a 12 V scale (ARIA ``getBatteryVoltage``), by integer
+  halving of BATTERYX10; which subclasses are 24 V is not in CONFIG (BattConv is FLASH-only):
+  the PowerBots here.  ShutdownVoltage is compared on the same 12 V scale.
+* No temperature sensor: AMRISim sends -127 (kept, so the SIP matches an AMRISim capture byte
+  for byte); ARIA reports -128 when the field is absent.  Both mean "not reported".
+* The IOpac's raw bumper bytes use the SIP's bit positions (1-7), bit 0 reading 1; the manual
+  gives the byte order, not the bit positions.
 """
 
 from __future__ import annotations
