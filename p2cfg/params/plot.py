@@ -34,6 +34,7 @@ GENERAL = "General settings"
 SONAR = "Sonar parameters"
 IR = "IR parameters"
 ACCESSORIES = "Accessories the robot has"
+CONVERSIONS = "Conversion factors"
 
 #: default (start, end) degrees of ARIA's laser drivers, by family (:func:`laser_family`), when
 #: LaserStartDegrees/EndDegrees are blank (ArLMS2xx: the "180" degrees choice; ArLMS1XX:
@@ -97,6 +98,8 @@ class Laser:
     flipped: bool
     autoconnect: bool
     where: Where
+    #: LaserZ (mm): the height ARIA gives (0 in most shipped files: not given)
+    z: float = 0.0
 
     @property
     def size(self) -> float:
@@ -122,6 +125,8 @@ class Geometry:
     front_bumpers: int = 0
     rear_bumpers: int = 0
     lasers: list[Laser] = field(default_factory=list)
+    #: DiffConvFactor (0: not given); ``2 / DiffConvFactor`` mm is the wheel separation it implies
+    diff_conv: float = 0.0
     #: where each scalar came from: ``(section, key) -> Where``
     origin: dict[tuple[str, str], Where] = field(default_factory=dict)
     #: values that could not be drawn (not numbers, out of range), as notes
@@ -294,6 +299,7 @@ def geometry(docs: Sequence[YamlDoc], data: dict[str, Any]) -> Geometry:
         radius=r.num(GENERAL, "RobotRadius", 250.0, minimum=0, exclusive=True),
         sonar_num=int(r.num(SONAR, "SonarNum", 0.0, minimum=0, unit="", maximum=MAX_UNITS)),
         ir_num=int(r.num(IR, "IRNum", 0.0, minimum=0, unit="", maximum=MAX_UNITS)),
+        diff_conv=r.num(CONVERSIONS, "DiffConvFactor", 0.0, minimum=0, unit="", maximum=1.0),
     )
     geo.sonars = [Sonar(i, x, y, th, where_entry(docs, SONAR, "SonarUnit", i))
                   for i, x, y, th in _units(r, SONAR, "SonarUnit", ("x", "y", "th"))]
@@ -389,7 +395,16 @@ def _laser(r: _Reader, section: str, number: int) -> Laser | None:
         start, end = -end, -start
     return Laser(section, number, laser_type, r.num(section, "LaserX", 0.0), r.num(section, "LaserY", 0.0),
                  r.num(section, "LaserTh", 0.0, unit="deg"), start, end, flipped, autoconnect,
-                 where_key(r.docs, section, "LaserX"))
+                 where_key(r.docs, section, "LaserX"), r.num(section, "LaserZ", 0.0))
+
+
+def bumper_angles(count: int, rear: bool = False) -> list[float]:
+    """The centre heading (degrees) of each of ``count`` bumper segments, as ``ArBumpers``
+    places them: equal parts of a :data:`BUMPER_ARC` arc around the front (or the rear),
+    segment 1 first (front: from the left; rear: from the right)."""
+    step = BUMPER_ARC / count if count else 0.0
+    offset = 180.0 if rear else 0.0
+    return [offset - (i * step + step / 2 - BUMPER_ARC / 2) for i in range(count)]
 
 
 # -- checks ------------------------------------------------------------------------------

@@ -11,7 +11,7 @@ import math
 import re
 from collections.abc import Sequence
 
-from p2cfg.params.plot import BUMPER_ARC, Geometry, Infrared, Laser, Sonar
+from p2cfg.params.plot import BUMPER_ARC, Geometry, Infrared, Laser, Sonar, bumper_angles
 from p2cfg.text import safe
 
 #: stroke colours of the first and the second robot (``--compare``)
@@ -143,8 +143,7 @@ def _bumpers(g: Geometry, colour: str, s: _Scale) -> list[str]:
     out = []
     for which, count, offset in (("front", g.front_bumpers, 0.0), ("rear", g.rear_bumpers, 180.0)):
         step = BUMPER_ARC / count if count else 0.0
-        for i in range(count):
-            centre = offset - (i * step + step / 2 - BUMPER_ARC / 2)
+        for i, centre in enumerate(bumper_angles(count, rear=bool(offset))):
             a = _polar(0.0, 0.0, centre + step * 0.45, g.radius)
             b = _polar(0.0, 0.0, centre - step * 0.45, g.radius)
             title = (f"{which} bumper {i + 1} of {count} (Num{which.capitalize()}Bumpers={count}), "

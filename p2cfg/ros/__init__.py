@@ -1,0 +1,62 @@
+"""``p2cfg ros``: ROS robot descriptions from ARIA's parameter files.
+
+* :mod:`p2cfg.ros.frames` builds the *expected description* of one robot
+  (:func:`describe`, :func:`describe_inputs`): every frame with its pose in
+  REP 103 units, the ARIA value it came from and where (file:line, an option,
+  an assumed default, a derivation).  It is the one model that the generators
+  (:mod:`p2cfg.ros.generate`) write and that ``ros check`` compares
+  hand-written descriptions with.
+* :func:`urdf` writes it as URDF (or xacro), :func:`nav2` as a Nav2 costmap
+  parameter snippet.
+
+Imports are lazy: ``import p2cfg.ros`` loads nothing heavy.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from p2cfg.ros.frames import Description, Frame, Value
+    from p2cfg.ros.generate import RosOutput
+
+__all__ = ["Description", "Frame", "RosOutput", "Value", "describe", "describe_inputs", "nav2", "urdf"]
+
+
+def urdf(inputs: str | Sequence[str], *, name: str | None = None, sonar_z: float | None = None,
+         laser_z: float | None = None, wheel_radius: float | None = None,
+         wheel_separation: float | None = None, xacro: bool = False,
+         params_dir: str | None = None) -> RosOutput:
+    """The URDF (``xacro``: the xacro) of the robot ``inputs`` describe: parameter files
+    layered as ARIA layers them, or a subclass name looked up in ``params_dir``.
+
+    Returns a :class:`p2cfg.ros.generate.RosOutput`: ``.text`` (the document),
+    ``.description`` (the :class:`Description` it was written from) and
+    ``.assumed`` (what the files do not say, as sentences).  Lengths in metres.
+    """
+    from p2cfg.ros.generate import urdf_output
+
+    return urdf_output(inputs, name=name, sonar_z=sonar_z, laser_z=laser_z,
+                       wheel_radius=wheel_radius, wheel_separation=wheel_separation,
+                       xacro=xacro, params_dir=params_dir)
+
+
+def nav2(inputs: str | Sequence[str], *, params_dir: str | None = None) -> RosOutput:
+    """A Nav2 costmap parameter snippet (``footprint``, ``robot_radius``) for the robot
+    ``inputs`` describe (as :func:`urdf`)."""
+    from p2cfg.ros.generate import nav2_output
+
+    return nav2_output(inputs, params_dir=params_dir)
+
+
+def __getattr__(name: str) -> Any:
+    if name in ("Description", "Frame", "Value", "describe", "describe_inputs"):
+        from p2cfg.ros import frames
+
+        return getattr(frames, name)
+    if name == "RosOutput":
+        from p2cfg.ros.generate import RosOutput
+
+        return RosOutput
+    raise AttributeError(f"module 'p2cfg.ros' has no attribute {name!r}")
