@@ -29,6 +29,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
                   "Calibrate TicksMM, DriftFactor, RevCount and the gyro by driving and measuring."),
     "console": ("p2cfg.cli.console", "console", "Interactive console on an open robot connection."),
     "fleet": ("p2cfg.cli.fleet", "fleet", "Inventory, back up, audit and push every robot of a lab at once."),
+    "ros": ("p2cfg.cli.ros", "ros", "Generate ROS descriptions (URDF, xacro, Nav2) from parameter files."),
     "sim": ("p2cfg.cli.sim", "sim", "Serve simulated P2OS robots on TCP or a pseudo-terminal."),
     "demo": ("p2cfg.cli.demo", "demo", "Walk through the main job against an embedded simulated robot."),
 }

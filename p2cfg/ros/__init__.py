@@ -27,27 +27,31 @@ __all__ = ["Description", "Frame", "RosOutput", "Value", "describe", "describe_i
 def urdf(inputs: str | Sequence[str], *, name: str | None = None, sonar_z: float | None = None,
          laser_z: float | None = None, wheel_radius: float | None = None,
          wheel_separation: float | None = None, xacro: bool = False,
-         params_dir: str | None = None) -> RosOutput:
+         params_dir: str | None = None, out: str | None = None,
+         force: bool = False) -> RosOutput:
     """The URDF (``xacro``: the xacro) of the robot ``inputs`` describe: parameter files
     layered as ARIA layers them, or a subclass name looked up in ``params_dir``.
 
     Returns a :class:`p2cfg.ros.generate.RosOutput`: ``.text`` (the document),
     ``.description`` (the :class:`Description` it was written from) and
     ``.assumed`` (what the files do not say, as sentences).  Lengths in metres.
+    ``out``: also write it there (through :func:`p2cfg.fileio.write_text`: it replaces
+    only a description p2cfg wrote, or with ``force`` a ``*.urdf``/``*.xacro`` file).
     """
     from p2cfg.ros.generate import urdf_output
 
     return urdf_output(inputs, name=name, sonar_z=sonar_z, laser_z=laser_z,
                        wheel_radius=wheel_radius, wheel_separation=wheel_separation,
-                       xacro=xacro, params_dir=params_dir)
+                       xacro=xacro, params_dir=params_dir, out=out, force=force)
 
 
-def nav2(inputs: str | Sequence[str], *, params_dir: str | None = None) -> RosOutput:
+def nav2(inputs: str | Sequence[str], *, params_dir: str | None = None, out: str | None = None,
+         force: bool = False) -> RosOutput:
     """A Nav2 costmap parameter snippet (``footprint``, ``robot_radius``) for the robot
     ``inputs`` describe (as :func:`urdf`)."""
     from p2cfg.ros.generate import nav2_output
 
-    return nav2_output(inputs, params_dir=params_dir)
+    return nav2_output(inputs, params_dir=params_dir, out=out, force=force)
 
 
 def __getattr__(name: str) -> Any:
