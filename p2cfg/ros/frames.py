@@ -333,7 +333,7 @@ def _laser(geo: Geometry, data: dict[str, Any], laser: Laser, lz: Value) -> Fram
         return geo.origin.get((sec, key))
 
     z = mm(laser.z, at("LaserZ")) if laser.z else lz
-    flip = Value(math.pi if laser.flipped else 0.0, 1.0 if laser.flipped else 0.0, "", "derived",
+    flip = Value(math.pi if laser.flipped else 0.0, None, "", "derived",
                  at("LaserFlipped"), "LaserFlipped true: roll pi" if laser.flipped else
                  "LaserFlipped false: roll 0")
     port = " ".join(p for p in (_text(data, sec, "LaserPortType"), _text(data, sec, "LaserPort")) if p)
