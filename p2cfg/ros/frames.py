@@ -404,10 +404,12 @@ def _assumed(desc: Description) -> list[Assumed]:
 # -- from the command line's inputs ------------------------------------------------------------
 
 
-def read_inputs(inputs: str | Sequence[str], params_dir: str | None = None) -> list[YamlDoc]:
+def read_inputs(inputs: str | Sequence[str], params_dir: str | None = None,
+                notes: list[str] | None = None) -> list[YamlDoc]:
     """The parameter files ``inputs`` name: paths (layered in order), or, as the first input
     and no such file, a subclass name, looked up as ``p2cfg lookup --subclass`` does
-    (``params_dir``), its files then layered under the other inputs."""
+    (``params_dir``), its files then layered under the other inputs.  What the lookup
+    warns about is added to ``notes``."""
     from p2cfg.editing import read_param_set
     from p2cfg.errors import ArgumentError
 
@@ -415,32 +417,40 @@ def read_inputs(inputs: str | Sequence[str], params_dir: str | None = None) -> l
     if not items:
         raise ArgumentError("no INPUT: give parameter files or a subclass name",
                             hint="p2cfg ros urdf p3dx-sh, or p2cfg ros urdf params/p3dx-sh.yaml my/Rover.yaml")
-    paths = [*_looked_up(items[0], params_dir), *items[1:]]
+    paths = [*_looked_up(items[0], params_dir, [] if notes is None else notes), *items[1:]]
+    for path in paths:
+        _not_aria(path)
     return [read_param_set(p) for p in paths]
 
 
-def _looked_up(item: str, params_dir: str | None) -> list[str]:
-    import os
-
+def _not_aria(path: str) -> None:
     from p2cfg.errors import ParamFileError
+
+    if path.lower().endswith(".p"):
+        raise ParamFileError("is an ARIA .p file; p2cfg ros reads YAML parameter files "
+                             "(their lines are the provenance it writes)", path=path,
+                             hint="convert it first: p2cfg aria import FILE.p --to DIR")
+
+
+def _looked_up(item: str, params_dir: str | None, notes: list[str]) -> list[str]:
+    import os
 
     if os.path.lexists(item) or any(ch in item for ch in "/\\") or item.lower().endswith((".yaml", ".yml")):
         return [item]
     from p2cfg.params.lookup import lookup
 
     found = lookup(None, item, None, params_dir)
+    notes += found.warnings
     paths = [e.path for e in found.files if e.exists]
     if not paths and found.defaults != "generic":
         paths = [found.defaults]
-    for p in paths:
-        if not p.lower().endswith((".yaml", ".yml")):
-            raise ParamFileError("is an ARIA .p file; p2cfg ros reads YAML parameter files "
-                                 "(their lines are the provenance it writes)", path=p,
-                                 hint="convert it first: p2cfg params import FILE.p DIR")
     return paths
 
 
 def describe_inputs(inputs: str | Sequence[str], *, params_dir: str | None = None,
                     **options: Any) -> Description:
     """:func:`describe` of :func:`read_inputs` (``options``: describe's)."""
-    return describe(read_inputs(inputs, params_dir), **options)
+    notes: list[str] = []
+    desc = describe(read_inputs(inputs, params_dir, notes), **options)
+    desc.notes[:0] = notes
+    return desc

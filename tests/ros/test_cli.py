@@ -167,3 +167,20 @@ def test_out_read_only_needs_force(tmp_path: Path) -> None:
     out.chmod(0o444)
     assert run("ros", "urdf", "p3dx-sh", "--out", str(out)).exit_code == 2
     assert run("ros", "urdf", "p3dx-sh", "--out", str(out), "--force").exit_code == 0
+
+
+def test_aria_p_files_are_refused_with_a_hint(tmp_path: Path) -> None:
+    p = tmp_path / "p3dx-sh.p"
+    p.write_text("Section General settings\nRobotRadius 250\n", encoding="utf-8")
+    r = run("ros", "urdf", str(p))
+    assert r.exit_code == 1 and "is an ARIA .p file" in r.stderr and "p2cfg aria import" in r.stderr
+    r = run("ros", "urdf", "p3dx-sh", "--params-dir", str(tmp_path))  # found by the lookup
+    assert r.exit_code == 1 and "is an ARIA .p file" in r.stderr
+
+
+def test_lookup_warnings_are_notes(tmp_path: Path) -> None:
+    (tmp_path / "P3DX-SH.yaml").write_text((SHIPPED / "p3dx-sh.yaml").read_text(encoding="utf-8"),
+                                           encoding="utf-8")
+    r = run("ros", "nav2", "p3dx-sh", "--params-dir", str(tmp_path))
+    assert r.exit_code == 0
+    assert "note: P3DX-SH.yaml: ARIA looks for params/p3dx-sh.p (lower-cased)" in r.stderr

@@ -154,8 +154,7 @@ def strip(element: ET.Element) -> tuple[Any, ...]:
     return (element.tag, sorted(attrib.items()), children)
 
 
-@pytest.mark.parametrize("name", ["p3dx-sh.yaml", "powerbot-sh.yaml", "researchPB.yaml",
-                                  "peoplebot-sh-lms1xx.yaml", "seekurjr.yaml"])
+@pytest.mark.parametrize("name", TYPES)
 def test_xacro_expands_to_the_plain_urdf(name: str, tmp_path: Path) -> None:
     xacro = pytest.importorskip("xacro", reason="xacro not installed (pip install 'p2cfg[ros]')")
     desc = p2cfg.ros.describe_inputs(str(SHIPPED / name), sonar_z=0.21)
