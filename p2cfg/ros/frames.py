@@ -298,10 +298,21 @@ def describe(docs: Sequence[YamlDoc], *, name: str | None = None, sonar_z: float
                      index=u.index, comment=f"IRUnit {u.index} (irType {u.ir_type})")
                for u in geo.irs]
     frames += _bumpers(geo)
+    frames = _unique(frames, notes)
     desc = Description(desc_name, geo.robot_class, geo.subclass, list(geo.files), frames, separation,
                        radius, *_rectangle(geo, data), notes=notes)
     desc.assumed = _assumed(desc)
     return desc
+
+
+def _unique(frames: list[Frame], notes: list[str]) -> list[Frame]:
+    """One frame per name (a list entry whose index is given twice: the later one, as a
+    later value wins in ARIA), so the URDF has no two links of one name."""
+    last = {f.name: f for f in frames}
+    out = [f for f in frames if last[f.name] is f]
+    for name in sorted({f.name for f in frames if last[f.name] is not f}):
+        notes.append(f"{name}: its index is given more than once; the last entry is used")
+    return out
 
 
 def _separation(geo: Geometry, given: float | None) -> Value:

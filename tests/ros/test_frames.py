@@ -111,3 +111,17 @@ def test_hostile_subclass_is_cleaned(tmp_path: Path) -> None:
     f.write_text('kind: robot-type\nGeneral settings:\n  Subclass: "a<b>&\\"c d"\n', encoding="utf-8")
     d = describe_inputs(str(f))
     assert d.name == "a_b___c_d" and any("no URDF name" in n for n in d.notes)
+
+
+def test_an_index_given_twice_is_one_frame(tmp_path: Path) -> None:
+    f = tmp_path / "t.yaml"
+    f.write_text("kind: robot-type\nSonar parameters:\n  SonarNum: 2\n  SonarUnit:\n"
+                 "    - {index: 0, x: 10, \"y\": 0, th: 0}\n    - {index: 0, x: 20, \"y\": 0, th: 0}\n",
+                 encoding="utf-8")
+    d = describe_inputs(str(f))
+    sonars = d.of_kind("sonar")
+    assert [s.name for s in sonars] == ["sonar_0"] and sonars[0].x.aria == 20
+    # and the URDF has one link of that name
+    from p2cfg.ros.generate import urdf_text
+
+    assert urdf_text(d).count('<link name="sonar_0" />') == 1
