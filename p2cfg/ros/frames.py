@@ -43,7 +43,16 @@ Also: ``wheel_separation`` and ``wheel_radius`` (Values, metres); ``front``,
 RobotLength, likewise RobotLengthRear; RobotWidth centred), ``footprint`` (the
 corners in metres, ``((x, y), ...)`` front-left, front-right, rear-right,
 rear-left), ``robot_radius`` (RobotRadius); ``assumed`` (one :class:`Assumed`
-per value nobody gave); ``notes`` (values that could not be used, layering notes).
+per value nobody gave); ``notes`` (values that could not be used, layering and
+lookup notes).  ``frame(name)`` finds a frame, ``of_kind(kind)`` lists them,
+``to_dict()`` is the JSON form (``-o json``'s ``description``).
+
+Reading (:func:`read_inputs`): YAML parameter files in layering order; a first
+input that is no file and no path is a subclass name, looked up as ``p2cfg lookup
+--subclass`` does (``params_dir``); an ARIA ``.p`` file is refused (no lines to cite).
+Options (metres): ``sonar_z``, ``laser_z`` (only for lasers whose LaserZ is 0),
+``wheel_radius``, ``wheel_separation`` (else ``2 / DiffConvFactor`` mm, derived),
+``name`` (checked against :data:`URDF_NAME`; a name from the files is cleaned).
 """
 
 from __future__ import annotations
