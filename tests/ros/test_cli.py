@@ -184,3 +184,17 @@ def test_lookup_warnings_are_notes(tmp_path: Path) -> None:
     r = run("ros", "nav2", "p3dx-sh", "--params-dir", str(tmp_path))
     assert r.exit_code == 0
     assert "note: P3DX-SH.yaml: ARIA looks for params/p3dx-sh.p (lower-cased)" in r.stderr
+
+
+def test_readme_listings_are_real_output(monkeypatch: pytest.MonkeyPatch) -> None:
+    import re
+
+    readme = (REPO / "README.md").read_text(encoding="utf-8")
+    section = readme[readme.index("## Using p2cfg with ROS"):]
+    xml_block = re.search(r"```xml\n(.*?)```", section, re.S).group(1)  # type: ignore[union-attr]
+    yaml_block = re.search(r"```yaml\n(.*?)```", section, re.S).group(1)  # type: ignore[union-attr]
+    monkeypatch.chdir(REPO)
+    urdf = run("ros", "urdf", "params/powerbot-sh.yaml", "--sonar-z", "0.25", "--laser-z", "0.4",
+               "--wheel-radius", "0.125").stdout
+    assert xml_block in urdf
+    assert run("ros", "nav2", "params/p3dx-sh.yaml").stdout.startswith(yaml_block)
