@@ -554,7 +554,7 @@ def _check_str(data: bytes, spec: CommandSpec | None, raw: bool) -> None:
 
 def _check_working_value(spec: CommandSpec, arg: int) -> None:
     """A change-working-value command is held to the safe range ``robot push`` uses."""
-    from p2cfg.flash import working_value_problems
+    from p2cfg.flash.fields import working_value_problems
 
     problems = working_value_problems(spec.number, arg)
     if problems:

@@ -14,8 +14,7 @@ from typing import Any
 
 from p2cfg.errors import ParamFileError
 
-from .fields import field_specs
-from .image import Image, render_image
+from .image import Image, _config_fits, render_image, rop_to_image_parts  # noqa: F401 (re-exported)
 from .keys import by_config, rop_keys
 from .rop import RopEntry, RopFile, default_comment, render
 
@@ -35,16 +34,6 @@ class RopPull:
     @property
     def partial(self) -> bool:
         return bool(self.missing)
-
-
-def _config_fits(name: str, value: Any) -> bool:
-    spec = field_specs().get(name)
-    if spec is None or isinstance(value, bool):
-        return False
-    if spec.is_string:
-        return isinstance(value, str)
-    return isinstance(value, int) and (spec.minimum is None or value >= spec.minimum) and (
-        spec.maximum is None or value <= spec.maximum)
 
 
 def _why_not(spec: Any, got: Any, bad: str | None) -> str:
@@ -84,35 +73,6 @@ def rop_from_config(config: dict[str, Any], *, base: RopFile | None = None) -> R
             pull.not_written[key] = f"{_why_not(spec, got, bad)}; the file keeps {prev.value}"
     pull.text = apply(base, values) if base is not None else build(values)
     return pull
-
-
-def rop_to_image_parts(rop: RopFile) -> tuple[dict[str, Any], dict[str, Any]]:
-    """``(flash values by CONFIG name, rop section)`` for an image; everything kept."""
-    if rop.errors:
-        first = rop.errors[0]
-        raise ParamFileError(f"{first.message}", path=rop.source, line=first.line, column=first.column)
-    table = rop_keys()
-    values = rop.values
-    flash: dict[str, Any] = {}
-    extra: dict[str, Any] = {}
-    comments: dict[str, str] = {}
-    for e in rop.entries:
-        key = e.canonical
-        assert key is not None  # a file without errors has only known keys
-        spec = table[key]
-        value = values[key]
-        if spec.config is not None and _config_fits(spec.config, value):
-            flash[spec.config] = value
-        else:
-            extra[key] = value
-        if e.comment != default_comment(key):
-            comments[key] = "\n".join(e.comment)
-    section: dict[str, Any] = {}
-    if extra:
-        section["values"] = extra
-    if comments:
-        section["comments"] = comments
-    return flash, section
 
 
 def image_text_from_rop(rop: RopFile) -> str:

@@ -6,9 +6,12 @@ import json
 import os
 import re
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from p2cfg.errors import ParamFileError
+
+if TYPE_CHECKING:
+    from .rop import RopFile
 
 from .fields import (
     IMAGE_KIND,
@@ -100,7 +103,6 @@ def read_image(path: str | os.PathLike[str]) -> Image:
 
 
 def _image_from_rop(path: str | os.PathLike[str]) -> Image:
-    from .convert import rop_to_image_parts
     from .rop import read_valid
 
     flash, section = rop_to_image_parts(read_valid(path))
@@ -304,3 +306,45 @@ def _parse_text(text: str) -> Any:
     from p2cfg.yamlio import load_yaml
 
     return load_yaml(text).data
+
+
+def _config_fits(name: str, value: Any) -> bool:
+    spec = field_specs().get(name)
+    if spec is None or isinstance(value, bool):
+        return False
+    if spec.is_string:
+        return isinstance(value, str)
+    return isinstance(value, int) and (spec.minimum is None or value >= spec.minimum) and (
+        spec.maximum is None or value <= spec.maximum)
+
+
+def rop_to_image_parts(rop: RopFile) -> tuple[dict[str, Any], dict[str, Any]]:
+    """``(flash values by CONFIG name, rop section)`` for an image; everything kept."""
+    from .keys import rop_keys
+    from .rop import default_comment
+
+    if rop.errors:
+        first = rop.errors[0]
+        raise ParamFileError(f"{first.message}", path=rop.source, line=first.line, column=first.column)
+    table = rop_keys()
+    values = rop.values
+    flash: dict[str, Any] = {}
+    extra: dict[str, Any] = {}
+    comments: dict[str, str] = {}
+    for e in rop.entries:
+        key = e.canonical
+        assert key is not None  # a file without errors has only known keys
+        spec = table[key]
+        value = values[key]
+        if spec.config is not None and _config_fits(spec.config, value):
+            flash[spec.config] = value
+        else:
+            extra[key] = value
+        if e.comment != default_comment(key):
+            comments[key] = "\n".join(e.comment)
+    section: dict[str, Any] = {}
+    if extra:
+        section["values"] = extra
+    if comments:
+        section["comments"] = comments
+    return flash, section

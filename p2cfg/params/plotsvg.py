@@ -11,7 +11,7 @@ import math
 import re
 from collections.abc import Sequence
 
-from p2cfg.params.plot import BUMPER_ARC, Geometry, Infrared, Laser, Sonar
+from p2cfg.params.geometry import BUMPER_ARC, Geometry, Infrared, Laser, Sonar
 from p2cfg.text import safe
 
 #: stroke colours of the first and the second robot (``--compare``)
