@@ -11,7 +11,7 @@ FILE = ROOT / "tests" / "data" / "rop" / "p3at-factory.rop"
 
 
 def run(quick: bool = False) -> list[dict[str, Any]]:
-    from p2cfg.validation.runner import check_file
+    from p2cfg.kinds import check_file
 
     def read_and_validate() -> None:
         result = check_file(str(FILE))

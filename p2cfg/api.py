@@ -530,7 +530,7 @@ def validate(
     one its ``kind`` names.  Invalid files are results, not exceptions; a broken
     ``schema`` raises :class:`~p2cfg.errors.SchemaError`.
     """
-    from p2cfg.validation.runner import validate_paths
+    from p2cfg.kinds import validate_paths
 
     names = argcheck.paths(paths)
     schema_file = argcheck.optional_path(schema, "schema")

@@ -958,7 +958,8 @@ def image_values(path: str) -> dict[str, int]:
 def check_image_robot(path: str, info: Any) -> None:
     """Refuse an image of another robot (subclass, or name and serial, differ), as ``robot push``."""
     from p2cfg.flash import read_image
-    from p2cfg.writeguard import check_owner, image_identity, robot_identity
+    from p2cfg.kinds.flash_image import image_identity
+    from p2cfg.writeguard import check_owner, robot_identity
 
     check_owner(robot_identity(info), image_identity(read_image(path)), what=f"the image {path}",
                 done="nothing was sent and nothing moved",

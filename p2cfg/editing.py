@@ -559,7 +559,8 @@ def plan_set(path: str | Path, assignments: list[str], *, create: bool = True) -
         return plan_set_text(p, read_yaml(p), assignments)
     if not create:
         raise ParamFileError("no such file", path=str(p))
-    from p2cfg.writeguard import ROBOT_NAME, guard_target
+    from p2cfg.kinds import ROBOT_NAME
+    from p2cfg.writeguard import guard_target
 
     guard_target(p, None, kind=ROBOT_NAME, edit=True)  # a new file is a name file: its name must say so
     return plan_set_text(p, None, assignments)
@@ -568,7 +569,7 @@ def plan_set(path: str | Path, assignments: list[str], *, create: bool = True) -
 def plan_set_text(path: str | Path, current: YamlDoc | str | None, assignments: list[str]) -> EditResult:
     """:func:`plan_set` on the file's ``current`` content (``None``: a new name file)."""
     from p2cfg.flash.rop import is_rop
-    from p2cfg.validation.runner import check_doc
+    from p2cfg.kinds import check_doc
 
     p = Path(path)
     if is_rop(p):
@@ -656,7 +657,7 @@ def set_values(path: str | Path, assignments: list[str], *, dry_run: bool = Fals
     if dry_run:
         return dataclasses.replace(plan_set(path, assignments), created_dir=missing_dir)
     from p2cfg.fileio import update_text
-    from p2cfg.writeguard import ROBOT_NAME
+    from p2cfg.kinds import ROBOT_NAME
 
     if missing_dir is not None:
         plan_set(path, assignments)  # nothing is made for an edit that is refused

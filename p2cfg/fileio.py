@@ -45,7 +45,8 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
-from p2cfg.errors import EXIT_USAGE, ParamFileError
+from p2cfg.errors import ParamFileError
+from p2cfg.writeguard import WriteRefused
 
 try:  # pragma: no cover - present on every POSIX system
     import fcntl
@@ -58,21 +59,6 @@ LOCK_TIMEOUT = 30.0
 TMP_MARK = ".p2cfg-"
 #: the largest file :func:`update_text` reads back (bytes)
 MAX_READ = 64 * 1024 * 1024
-
-
-class WriteRefused(ParamFileError):
-    """p2cfg will not write this path: not a regular file, a link, read-only, or what the
-    write guard (:mod:`p2cfg.writeguard`) will not replace."""
-
-    exit_code = EXIT_USAGE
-    #: why, for scripts: ``read-only``, ``link``, ``not-regular``, ``name``, ``kind``,
-    #: ``other-robot``, ``unreadable``, ``duplicate``
-    reason: str = ""
-
-    def __init__(self, message: str, *, path: str | None = None, hint: str = "",
-                 reason: str = "") -> None:
-        super().__init__(message, path=path, hint=hint)
-        self.reason = reason
 
 
 class FileBusy(ParamFileError):

@@ -1,8 +1,10 @@
 """The one write guard: what may replace the file at a target (see :mod:`p2cfg.fileio`).
 
-Every writer says the kind of file it writes (:data:`FLASH`, :data:`ROP`,
-:data:`FLEET`, ...).  :func:`guard_target` looks at what is there, under the
-write lock, and refuses (:class:`p2cfg.fileio.WriteRefused`, exit code 2):
+Every writer says the kind of file it writes (``p2cfg.kinds.FLASH``, ``ROP``,
+``FLEET``, ...).  The guard knows no kind itself: the registry (:mod:`p2cfg.kinds`,
+above it) gives it the table when imported (:func:`use_kinds`).  :func:`guard_target`
+looks at what is there, under the write lock, and refuses (:class:`WriteRefused`,
+also ``p2cfg.fileio.WriteRefused``, exit code 2):
 
 * a name that says another kind (``x.flash.yaml`` is a FLASH image, ``x.rop`` a
   ``.rop`` file, ``x.svg`` a drawing, ``x.p`` an ARIA file), ``--force`` or not;
@@ -23,42 +25,80 @@ write lock, and refuses (:class:`p2cfg.fileio.WriteRefused`, exit code 2):
 from __future__ import annotations
 
 import os
-import re
 from collections.abc import Iterable
-from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
-FLASH = "flash-image"
-ROP = "rop"
-FLEET = "fleet"
-ROBOT_TYPE = "robot-type"
-ROBOT_NAME = "robot-name"
-SVG = "svg"
-ARIA = "aria-p"
-#: the kinds a ``*.yaml`` name may hold
-YAML_KINDS = frozenset([FLASH, FLEET, ROBOT_TYPE, ROBOT_NAME])
-#: never replaced by a file of another kind, not even with --force
-PRECIOUS = frozenset([FLEET, ROBOT_TYPE])
+from p2cfg.errors import EXIT_USAGE, ParamFileError
 
-_WHAT = {FLASH: "a FLASH image", ROP: "a .rop file", FLEET: "a fleet file",
-         ROBOT_TYPE: "a robot-type parameter file", ROBOT_NAME: "a robot-name parameter file",
-         SVG: "an SVG drawing", ARIA: "an ARIA parameter file (.p)"}
-_NAMES = ((".flash.yaml", FLASH), (".flash.yml", FLASH), (".rop", ROP), (".svg", SVG),
-          (".p", ARIA), (".yaml", "yaml"), (".yml", "yaml"))
-_NEW_HINT = {FLASH: "pull one first: p2cfg robot pull FILE.flash.yaml",
-             ROP: "pull one first: p2cfg robot pull FILE.rop (or copy the vendor's backup)"}
-_NAME_HINT = {FLASH: "*.flash.yaml", ROP: "*.rop", SVG: "*.svg", ARIA: "*.p", "yaml": "*.yaml"}
+
+class WriteRefused(ParamFileError):
+    """p2cfg will not write this path: not a regular file, a link, read-only, or what the
+    write guard will not replace (also ``p2cfg.fileio.WriteRefused``)."""
+
+    exit_code = EXIT_USAGE
+    #: why, for scripts: ``read-only``, ``link``, ``not-regular``, ``name``, ``kind``,
+    #: ``other-robot``, ``unreadable``, ``duplicate``
+    reason: str = ""
+
+    def __init__(self, message: str, *, path: str | None = None, hint: str = "",
+                 reason: str = "") -> None:
+        super().__init__(message, path=path, hint=hint)
+        self.reason = reason
+
+
+# -- the kinds, from the registry above (p2cfg.kinds) -----------------------------------
+
+
+class KindInfo(Protocol):
+    """What the guard asks of a kind (:class:`p2cfg.kinds.Kind`)."""
+
+    name: str
+    what: str
+    yaml: bool
+    precious: bool
+    new_hint: str | None
+    noun: str
+
+    @property
+    def name_hint(self) -> str: ...
+
+
+class KindTable(Protocol):
+    """What the guard asks of the registry of kinds (:class:`p2cfg.kinds.base.Registry`)."""
+
+    def get(self, name: object) -> KindInfo | None: ...
+
+    def name_kind(self, path: str | os.PathLike[str]) -> str | None: ...
+
+    def kind_of(self, path: str | os.PathLike[str], raw: bytes) -> tuple[str, dict[str, str], str]: ...
+
+
+_TABLE: KindTable | None = None
+
+
+def use_kinds(table: KindTable) -> None:
+    """Give the guard the document kinds: :mod:`p2cfg.kinds` calls it when imported (the
+    kinds lie above the guard, so the guard never imports them)."""
+    global _TABLE
+    _TABLE = table
+
+
+def _kinds() -> KindTable:
+    if _TABLE is None:
+        raise RuntimeError("the write guard has no document kinds: import p2cfg.kinds first "
+                           "(it installs them with p2cfg.writeguard.use_kinds)")
+    return _TABLE
 
 
 def what(kind: str) -> str:
     """``kind`` in words (``a FLASH image``)."""
-    return _WHAT.get(kind, f"a {kind!s} file")
+    info = _kinds().get(kind)
+    return info.what if info is not None else f"a {kind!s} file"
 
 
 def name_kind(path: str | os.PathLike[str]) -> str | None:
     """The kind a file name says: a kind, ``"yaml"`` (any YAML kind) or ``None`` (any)."""
-    low = Path(path).name.lower()
-    return next((kind for suffix, kind in _NAMES if low.endswith(suffix)), None)
+    return _kinds().name_kind(path)
 
 
 def name_allows(path: str | os.PathLike[str], kind: str) -> bool:
@@ -66,22 +106,22 @@ def name_allows(path: str | os.PathLike[str], kind: str) -> bool:
     if said is None:
         return True
     if said == "yaml":
-        return kind not in (ROP, SVG, ARIA)
+        info = _kinds().get(kind)
+        return info is None or info.yaml
     return said == kind
 
 
 def check_name(path: str | os.PathLike[str], kind: str) -> None:
     """Refuse a file name that says another kind than ``kind`` (``--force`` or not)."""
-    from p2cfg.fileio import WriteRefused
-
     if name_allows(path, kind):
         return
     said = name_kind(path)
     told = "a YAML file" if said == "yaml" else what(str(said))
+    info = _kinds().get(kind)
     raise WriteRefused(
         f"the name says {told}; p2cfg does not write {what(kind)} under it", path=str(path),
         reason="name",
-        hint=f"give a name that says what it holds ({_NAME_HINT.get(kind, 'another name')})")
+        hint=f"give a name that says what it holds ({info.name_hint if info else 'another name'})")
 
 
 # -- what is there --------------------------------------------------------------------
@@ -90,30 +130,11 @@ def check_name(path: str | os.PathLike[str], kind: str) -> None:
 def kind_of(path: str | os.PathLike[str], raw: bytes) -> tuple[str, dict[str, str], str]:
     """What ``raw`` (the bytes at ``path``) is: (kind, identity, why it is unreadable).
 
-    The kind is one of the constants, another YAML ``kind:``, ``"empty"``,
-    ``"unreadable"`` (the name or content says a kind, but it does not read) or
-    ``"other"`` (not a file p2cfg writes).
+    The kind is a kind's name, another YAML ``kind:``, ``"empty"``, ``"unreadable"``
+    (the name or content says a kind, but it does not read) or ``"other"`` (not a file
+    p2cfg writes); the registry of kinds decides (:meth:`p2cfg.kinds.base.Registry.kind_of`).
     """
-    if not raw.strip():
-        return "empty", {}, ""
-    said = name_kind(path)
-    if said == ROP:
-        return _rop_kind(path, raw)
-    if said == SVG:  # a drawing: named *.svg and an SVG document (attack #3)
-        return (SVG if is_svg_document(raw) else "other"), {}, ""
-    if said == ARIA:
-        return ARIA, {}, ""
-    return _yaml_kind(path, raw, said)
-
-
-_SVG_PROLOG = re.compile(rb"(?:\s+|<\?xml.*?\?>|<!--.*?-->|<!DOCTYPE[^>]*>)*<svg[\s>/]", re.S)
-
-
-def is_svg_document(raw: bytes) -> bool:
-    """Whether ``raw`` is an SVG document: ``<svg`` first, after an optional XML
-    declaration, comments, a doctype and white space (``<svg`` further on, in a
-    README or an image's comment, is not)."""
-    return _SVG_PROLOG.match(raw.removeprefix(b"\xef\xbb\xbf")[:65536]) is not None
+    return _kinds().kind_of(path, raw)
 
 
 def kind_written(path: str | os.PathLike[str], data: bytes) -> str:
@@ -123,58 +144,19 @@ def kind_written(path: str | os.PathLike[str], data: bytes) -> str:
     return "other" if kind in ("empty", "unreadable") else kind
 
 
-def _rop_kind(path: str | os.PathLike[str], raw: bytes) -> tuple[str, dict[str, str], str]:
-    from p2cfg.flash.rop import decode, parse
-
-    rop = parse(decode(raw), str(path))
-    if rop.errors:
-        said = _yaml_kind(path, raw, None)[0]
-        if said not in ("other", "unreadable"):
-            return said, {}, ""  # a YAML file that says its kind, under a .rop name
-        first = rop.errors[0]
-        key = f"{first.path[0]}: " if first.path else ""
-        return "unreadable", {}, f"{key}{first.message}"
-    values = rop.values
-    return ROP, _ident(values.get("Name"), values.get("SubType"), values.get("SerNum")), ""
-
-
-def _yaml_kind(path: str | os.PathLike[str], raw: bytes,
-               said: str | None) -> tuple[str, dict[str, str], str]:
-    from p2cfg.yamlio import load_yaml
-
-    doc = load_yaml(raw, str(path))
-    errors = [p for p in doc.problems if p.severity == "error"]
-    data = doc.data
-    kind = data.get("kind") if isinstance(data, dict) else None
-    if kind == FLASH and errors or kind is None and said == FLASH:
-        return "unreadable", {}, errors[0].message if errors else "no 'kind: flash-image'"
-    if not isinstance(kind, str):
-        return "other", {}, ""
-    if kind != FLASH:
-        return kind, {}, ""
-    flash = data.get("flash") if isinstance(data.get("flash"), dict) else {}
-    ident = data.get("identity") if isinstance(data.get("identity"), dict) else {}
-    return FLASH, _ident(flash.get("Name", ident.get("name")),
-                         flash.get("SubType", ident.get("subclass")), flash.get("SerialNumber")), ""
-
-
-def _ident(name: Any, subclass: Any, serial: Any) -> dict[str, str]:
+def ident(name: Any, subclass: Any, serial: Any) -> dict[str, str]:
+    """An identity as :func:`other_robot` compares it (blank values left out)."""
     pairs = (("name", name), ("subclass", subclass), ("serial", serial))
     return {k: str(v) for k, v in pairs if v is not None and str(v).strip()}
+
+
+_ident = ident
 
 
 def robot_identity(info: Any) -> dict[str, str]:
     """The identity guard_target compares, of a connected robot (:class:`p2cfg.link.RobotInfo`)."""
     ident = info.identity
     return _ident(ident.name, ident.subclass, info.serial)
-
-
-def image_identity(image: Any) -> dict[str, str]:
-    """The identity of a read :class:`p2cfg.flash.Image` (a FLASH image or a ``.rop`` file)."""
-    values = image.values
-    return _ident(values.get("Name", image.identity.get("name")),
-                  values.get("SubType", image.identity.get("subclass")),
-                  values.get("SerialNumber", values.get("SerNum")))
 
 
 def other_robot(mine: dict[str, str], theirs: dict[str, str]) -> str | None:
@@ -241,27 +223,25 @@ def guard_target(path: str | os.PathLike[str], old: bytes | None, *, kind: str,
 
 def _refuse_new(path: str | os.PathLike[str], kind: str) -> None:
     """An edit of a missing file whose name says a kind the edit would not create (review #36)."""
-    from p2cfg.fileio import WriteRefused
-
     said = name_kind(path)
+    info = _kinds().get(said)
     raise WriteRefused(
         f"no such file (the name says {'a YAML file' if said == 'yaml' else what(str(said))}; "
         f"p2cfg would only create {what(kind)} here, and not under this name)", path=str(path),
-        reason="name", hint=_NEW_HINT.get(str(said), "check the file name"))
+        reason="name", hint=(info.new_hint if info else None) or "check the file name")
 
 
 def _judge(path: str | os.PathLike[str], old: bytes, *, kind: str,
            identity: dict[str, str] | None, force: bool, force_robot: bool | None) -> None:
     """Refuse replacing ``old`` (an existing file's bytes) with a file of ``kind``."""
-    from p2cfg.fileio import WriteRefused
     from p2cfg.text import safe
 
-    there, ident, why = kind_of(path, old)
+    there, theirs, why = kind_of(path, old)
     where = str(path)
     if there == "empty" or (there == "unreadable" and force):
         return
     if there == kind:
-        other = other_robot(identity, ident) if identity else None
+        other = other_robot(identity, theirs) if identity else None
         if other is not None and not (force if force_robot is None else force_robot):
             hint = ("give another file name, or --force to replace it" if force_robot is None
                     else "give this robot another image file name (--force never replaces another "
@@ -270,14 +250,16 @@ def _judge(path: str | os.PathLike[str], old: bytes, *, kind: str,
                                path=where, hint=hint, reason="other-robot")
         return
     if there == "unreadable":
-        noun = {ROP: "the .rop", FLASH: "the image"}.get(str(name_kind(path)), "the file")
+        named = _kinds().get(name_kind(path))
+        noun = named.noun if named is not None else "the file"
         raise WriteRefused(f"{safe(why)}: {noun} there does not read; the file was left as it is "
                            "(nothing written)", path=where, reason="unreadable",
                            hint="fix it or move it away, or give --force to replace it")
     said = "a file p2cfg did not write" if there == "other" else what(there)
     # a file whose content says another kind is that kind whatever its name (a workflow
     # named x.flash.yaml): --force replaces only what says no kind, under the writer's name
-    if there in PRECIOUS or there != "other" or not _name_says(path, kind):
+    info = _kinds().get(there)
+    if (info is not None and info.precious) or there != "other" or not _name_says(path, kind):
         raise WriteRefused(f"is {said}; p2cfg never replaces it with {what(kind)}, "
                            "not even with --force", path=where, hint="give another file name",
                            reason="kind")
@@ -341,7 +323,6 @@ def duplicate_targets(paths: Iterable[tuple[str, str | os.PathLike[str]]]) -> li
 
 def distinct_targets(paths: Iterable[tuple[str, str | os.PathLike[str]]]) -> None:
     """Refuse (WriteRefused) a run whose targets include one file twice; before any write."""
-    from p2cfg.fileio import WriteRefused
     from p2cfg.text import safe
 
     clashes = duplicate_targets(paths)

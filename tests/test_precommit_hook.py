@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from p2cfg.validation.runner import WALK_SUFFIXES
+from p2cfg.kinds import WALK_SUFFIXES
 
 ROOT = Path(__file__).resolve().parents[1]
 

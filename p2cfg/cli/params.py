@@ -195,8 +195,8 @@ def _read(path: str, *, params_only: bool = False) -> Any:
     parameter files (layering and drawing need ARIA's keys).
     """
     from p2cfg import editing
+    from p2cfg.kinds import check_doc
     from p2cfg.text import safe
-    from p2cfg.validation.runner import check_doc
 
     path = _shipped_or(path)
     doc = editing.read_param_set(path) if params_only else editing.read_checked(path)

@@ -268,7 +268,7 @@ def pull(file: str | None, base: str | None, force: bool, output: str) -> None:
     """
     from p2cfg.fileio import check_target
     from p2cfg.flash.rop import is_rop
-    from p2cfg.writeguard import FLASH, ROP
+    from p2cfg.kinds import FLASH, ROP
 
     if file == "-" and output == "json":
         raise click.UsageError("FILE '-' and -o json both write to stdout; give a FILE name "

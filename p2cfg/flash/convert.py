@@ -16,7 +16,7 @@ from p2cfg.errors import ParamFileError
 
 from .image import Image, _config_fits, render_image, rop_to_image_parts  # noqa: F401 (re-exported)
 from .keys import by_config, rop_keys
-from .rop import RopEntry, RopFile, default_comment, render
+from .rop import RopEntry, RopFile, default_comment, render, wanted_from_rop  # noqa: F401 (re-exported)
 
 ROBOT, BASE = "robot", "base"
 
@@ -118,21 +118,6 @@ def rop_from_image(image: Image) -> tuple[str, dict[str, str]]:
     return render(entries), left_out
 
 
-def wanted_from_rop(rop: RopFile) -> tuple[dict[str, Any], list[str]]:
-    """CONFIG values a ``.rop`` asks for, and the keys CONFIG does not carry (FLASH only:
-    applied with the vendor tool)."""
-    values: dict[str, Any] = {}
-    flash_only: list[str] = []
-    table = rop_keys()
-    for key, value in rop.values.items():
-        spec = table[key]
-        if spec.config is not None:
-            values[spec.config] = value
-        else:
-            flash_only.append(key)
-    return values, flash_only
-
-
 _YAML = (".yaml", ".yml")
 
 
@@ -162,7 +147,7 @@ def converted(source: str, target: str) -> Converted:
     """What :func:`convert_file` writes to ``target``.  Extensions that say no direction and
     an invalid ``source`` raise (the target is the write's to judge)."""
     from p2cfg.errors import SettingError
-    from p2cfg.writeguard import image_identity
+    from p2cfg.kinds.flash_image import image_identity
 
     from .image import read_image
     from .rop import is_rop, parse, read_valid

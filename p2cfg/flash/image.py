@@ -13,6 +13,16 @@ from p2cfg.errors import ParamFileError
 if TYPE_CHECKING:
     from .rop import RopFile
 
+# the kind's naming rules are p2cfg.kinds.flash_image's; their names stay here too
+from p2cfg.kinds.flash_image import (  # noqa: E402, F401
+    _STEM_BAD,
+    IMAGE_SUFFIX,
+    MAX_STEM,
+    WINDOWS_RESERVED,
+    default_image_name,
+    safe_stem,
+)
+
 from .fields import (
     IMAGE_KIND,
     IMAGE_VERSION,
@@ -22,10 +32,6 @@ from .fields import (
     grouped_names,
     image_problems,
 )
-
-#: file names derived from robot names are capped at this many characters (before the suffix)
-MAX_STEM = 64
-IMAGE_SUFFIX = ".flash.yaml"
 
 
 @dataclass
@@ -248,36 +254,11 @@ def write_onto(path: str | os.PathLike[str], make: Any, *, force: bool = False,
 
 
 def _kind_of_path(path: str | os.PathLike[str]) -> str:
-    from p2cfg.writeguard import FLASH, ROP
+    from p2cfg.kinds import FLASH, ROP
 
     from .rop import is_rop
 
     return ROP if is_rop(path) else FLASH
-
-
-_STEM_BAD = re.compile(r"[^A-Za-z0-9_.+-]+")
-
-
-#: names Windows reserves for devices, with any extension (``CON.flash.yaml`` is CON)
-WINDOWS_RESERVED = frozenset(["CON", "PRN", "AUX", "NUL", *(f"COM{i}" for i in range(10)),
-                              *(f"LPT{i}" for i in range(10))])
-
-
-def safe_stem(name: str, *, fallback: str = "robot") -> str:
-    """A file-name stem from an untrusted robot name: no separators, ``..``, NUL or controls,
-    and no name Windows reserves (``CON`` becomes ``CON_``)."""
-    stem = _STEM_BAD.sub("_", name)
-    stem = re.sub(r"\.{2,}", "_", stem).strip("._-")
-    stem = stem[:MAX_STEM].rstrip("._-") or fallback
-    first, dot, rest = stem.partition(".")
-    if first.upper() in WINDOWS_RESERVED:
-        stem = f"{first}_{dot}{rest}"
-    return stem
-
-
-def default_image_name(robot_name: str) -> str:
-    """``<name>.flash.yaml`` for a robot name, made safe."""
-    return safe_stem(robot_name) + IMAGE_SUFFIX
 
 
 # ---------------------------------------------------------------- pulling

@@ -54,8 +54,8 @@ def existing_rop(text: str, where: str) -> Any:
 def existing_image(text: str, where: str) -> Image:
     """The FLASH image there, judged as ``p2cfg validate`` judges it; any error, or another
     kind of file, refuses (ParamFileError)."""
+    from p2cfg.kinds import check_doc
     from p2cfg.text import safe
-    from p2cfg.validation.runner import check_doc
     from p2cfg.yamlio import load_yaml
 
     from .fields import IMAGE_KIND

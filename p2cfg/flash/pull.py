@@ -39,7 +39,8 @@ class ImagePull:
         (and never one the write guard refuses, :mod:`p2cfg.writeguard`).  This robot's
         image there keeps its ``rop:`` section and comment (as ``fleet pull``,
         :func:`p2cfg.flash.merge.image_onto`); returns notes saying what was kept."""
-        from p2cfg.writeguard import image_identity, other_robot
+        from p2cfg.kinds.flash_image import image_identity
+        from p2cfg.writeguard import other_robot
 
         notes: list[str] = []
 

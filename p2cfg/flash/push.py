@@ -125,7 +125,7 @@ def read_wanted(path: str | os.PathLike[str]) -> Wanted:
 
 def refuse_invalid(doc: Any, where: str) -> None:
     """Raise :class:`ParamFileError` with the first error ``p2cfg validate`` reports for ``doc``."""
-    from p2cfg.validation.runner import check_doc
+    from p2cfg.kinds import check_doc
 
     errors = [p for p in check_doc(doc) if p.severity == "error"]
     if not errors:

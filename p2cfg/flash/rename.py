@@ -186,7 +186,8 @@ def rename(image_path: str | os.PathLike[str], new: str, params_dir: str | os.Pa
     ``force`` replaces an existing override file for ``new`` and a read-only image.
     """
     from p2cfg.fileio import check_writable, locked_all, update_text
-    from p2cfg.writeguard import FLASH, ROP, distinct_targets
+    from p2cfg.kinds import FLASH, ROP
+    from p2cfg.writeguard import distinct_targets
 
     from .rop import apply, is_rop, parse_valid
 
@@ -248,8 +249,8 @@ def _rename_override(image: Image, new: str, pdir: Path, image_path: str, *,
                      force: bool) -> RenameResult:
     """Write the override file for ``new`` (renamed from the old name's, or a new one)."""
     from p2cfg.fileio import write_text
+    from p2cfg.kinds import ROBOT_NAME
     from p2cfg.params.names import safe_join
-    from p2cfg.writeguard import ROBOT_NAME
 
     old = image.name
     new_path = safe_join(pdir, _params_stem(new) + ".yaml")

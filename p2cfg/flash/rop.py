@@ -463,3 +463,18 @@ def apply(rop: RopFile, values: dict[str, Any]) -> str:
 def _end_of(rop: RopFile, entry: RopEntry) -> int:
     """Index (0-based) of the line after ``entry`` and its continuation lines."""
     return entry.line - 1 + max(1, len(entry.comment))
+
+
+def wanted_from_rop(rop: RopFile) -> tuple[dict[str, Any], list[str]]:
+    """CONFIG values a ``.rop`` asks for, and the keys CONFIG does not carry (FLASH only:
+    applied with the vendor tool)."""
+    values: dict[str, Any] = {}
+    flash_only: list[str] = []
+    table = rop_keys()
+    for key, value in rop.values.items():
+        spec = table[key]
+        if spec.config is not None:
+            values[spec.config] = value
+        else:
+            flash_only.append(key)
+    return values, flash_only

@@ -372,7 +372,7 @@ def write_file(path: Path, text: str, *, force: bool = False, new_only: bool = F
     """Write ``text`` to ``path`` with :func:`p2cfg.fileio.write_text` (its directory made if needed)."""
     from p2cfg.errors import ParamFileError
     from p2cfg.fileio import write_text
-    from p2cfg.writeguard import FLEET
+    from p2cfg.kinds import FLEET
 
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -446,8 +446,9 @@ def _update(res: PullResult, transform: Any, *, force: bool) -> None:
     from p2cfg.errors import ParamFileError
     from p2cfg.fileio import WriteRefused, update_text
     from p2cfg.flash.rop import is_rop
+    from p2cfg.kinds import FLASH, ROP
     from p2cfg.text import safe
-    from p2cfg.writeguard import FLASH, ROP, robot_identity
+    from p2cfg.writeguard import robot_identity
 
     path = res.robot.image
     existed: list[bool] = []
@@ -484,7 +485,7 @@ def pull(fleet: FleetLike, settings: Settings | None = None, *, force: bool = Fa
     from p2cfg import argcheck
     from p2cfg.flash import pull_text
     from p2cfg.flash.rop import is_rop
-    from p2cfg.validation.runner import check_doc
+    from p2cfg.kinds import check_doc
     from p2cfg.writeguard import distinct_targets
     from p2cfg.yamlio import load_yaml
 
@@ -613,7 +614,7 @@ class _FileCache:
         self.results: dict[str, Future[Any]] = {}
 
     def check(self, path: str) -> Any:
-        from p2cfg.validation.runner import check_file
+        from p2cfg.kinds import check_file
 
         with self.lock:
             found = self.results.get(path)
@@ -685,8 +686,8 @@ def load_image(path: Path) -> tuple[Any, Any, list[FileProblem]]:
 
 def _image_of_doc(doc: Any, where: str) -> tuple[Any, Any, list[FileProblem]]:
     from p2cfg.flash import IMAGE_KIND, Image
+    from p2cfg.kinds import check_doc
     from p2cfg.text import safe
-    from p2cfg.validation.runner import check_doc
 
     problems = _problems_of(where, check_doc(doc))
     if any(p.severity == "error" for p in problems):
@@ -950,7 +951,7 @@ def check_init_target(out: str, *, force: bool = False) -> None:
     """Refuse an existing fleet file unless ``force``, and what the write guard refuses
     (:func:`p2cfg.fileio.check_target`): before any robot is asked; again on writing."""
     from p2cfg.fileio import check_target
-    from p2cfg.writeguard import FLEET
+    from p2cfg.kinds import FLEET
 
     check_target(out, kind=FLEET, force=force, new_only=not force)
 
@@ -990,8 +991,8 @@ def init(out: str, found: FleetResult[RobotResult], *, images: str | None = None
 
     from p2cfg.flash import check_robot_name
     from p2cfg.fleet.model import DEFAULT_IMAGES, Entry, render_fleet
+    from p2cfg.kinds import check_doc
     from p2cfg.text import safe
-    from p2cfg.validation.runner import check_doc
     from p2cfg.yamlio import load_yaml
 
     base = Path(out).parent

@@ -1155,8 +1155,8 @@ def export_file(
     force: bool = False,
 ) -> Converted:
     """Read a YAML parameter file and write ``to_dir/<stem>.p`` in ARIA's layout."""
+    from p2cfg.kinds import ARIA
     from p2cfg.params.io import load_param_file
-    from p2cfg.writeguard import ARIA
 
     d = _check_dir(to_dir)
     src = Path(source)

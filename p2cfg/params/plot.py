@@ -461,7 +461,7 @@ def write_output(path: str, text: str, *, force: bool) -> None:
     import sys
 
     from p2cfg.fileio import write_text
-    from p2cfg.writeguard import SVG
+    from p2cfg.kinds import SVG
 
     if path == "-":
         sys.stdout.write(text)

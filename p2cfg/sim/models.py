@@ -393,8 +393,7 @@ def load_flash_image(path: str | os.PathLike[str]) -> FlashImage:
 
 def _flash_from_rop(path: str | os.PathLike[str]) -> FlashImage:
     """A vendor ``.rop`` file as the simulator's FLASH: the keys CONFIG carries."""
-    from p2cfg.flash.convert import wanted_from_rop
-    from p2cfg.flash.rop import read_valid
+    from p2cfg.flash.rop import read_valid, wanted_from_rop
 
     values, _notes = wanted_from_rop(read_valid(path))
     try:

@@ -12,7 +12,7 @@ from click.testing import CliRunner
 from p2cfg import editing, yamlio
 from p2cfg.cli import cli
 from p2cfg.errors import SettingError
-from p2cfg.validation import runner
+from p2cfg.kinds import check as runner
 
 HEAD = "kind: robot-name\nname: Rover\n"
 HAND = HEAD + """\

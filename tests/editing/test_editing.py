@@ -13,7 +13,7 @@ from click.testing import CliRunner
 from p2cfg import editing, yamlio
 from p2cfg.cli import cli
 from p2cfg.errors import SettingError
-from p2cfg.validation import runner
+from p2cfg.kinds import check as runner
 
 ROOT = Path(__file__).resolve().parents[2]
 FIXTURE = ROOT / "tests" / "validation" / "cases" / "valid" / "fixture-type.yaml"

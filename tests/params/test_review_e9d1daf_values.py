@@ -56,7 +56,7 @@ def test_review_12_every_number_field_of_a_type_file_refuses_nan(tmp_path):
     fields = [(sec, key) for sec, keys in doc.items() if isinstance(keys, dict)
               for key, value in keys.items() if isinstance(value, float)]
     assert len(fields) > 5
-    from p2cfg.validation.runner import check_file
+    from p2cfg.kinds import check_file
 
     for sec, key in fields:
         bad = tmp_path / "t.yaml"

@@ -344,7 +344,7 @@ yaml_text = st.lists(
 @given(st.one_of(yaml_text, yaml_text.map(lambda t: "kind: robot-name\nname: F\n" + t),
                  yaml_text.map(lambda t: "kind: robot-type\n" + t)))
 def test_yaml_loader_and_schema_check_never_raise(text: str) -> None:
-    from p2cfg.validation.runner import check_doc
+    from p2cfg.kinds import check_doc
     from p2cfg.yamlio import Problem, YamlDoc, load_yaml
 
     with bounded("load_yaml + check_doc"):
@@ -358,7 +358,7 @@ def test_yaml_loader_and_schema_check_never_raise(text: str) -> None:
 @fuzz_settings(150)
 @given(st.binary(max_size=500))
 def test_yaml_loader_bytes_never_raise(data: bytes) -> None:
-    from p2cfg.validation.runner import check_doc
+    from p2cfg.kinds import check_doc
     from p2cfg.yamlio import load_yaml
 
     with bounded("load_yaml(bytes)"):

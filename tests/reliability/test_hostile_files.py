@@ -339,7 +339,7 @@ def test_a_stray_recursion_error_is_a_message_and_one_json_document(monkeypatch)
     """The readers refuse deep input first; the CLI's edge still never prints a traceback."""
     import json
 
-    from p2cfg.validation import runner
+    from p2cfg.kinds import check as runner
 
     def deep(*_args, **_kwargs):
         raise RecursionError("maximum recursion depth exceeded")

@@ -193,7 +193,7 @@ def test_two_targets_that_differ_only_in_case_on_a_case_folding_fs(tmp_path: Pat
 
 _SLOW_WRITER = """
 import os, sys, time
-from p2cfg import fileio
+from p2cfg import fileio, kinds  # kinds: the write guard judges with them
 real = os.fsync
 def slow(fd):
     print("writing", flush=True)

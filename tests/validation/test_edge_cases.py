@@ -15,7 +15,8 @@ from click.testing import CliRunner
 
 from p2cfg import yamlio
 from p2cfg.cli import cli
-from p2cfg.validation import report, runner
+from p2cfg.kinds import check as runner
+from p2cfg.validation import report
 from p2cfg.validation.schema import schema_for_kind
 from p2cfg.yamlio import load_yaml
 

@@ -1,0 +1,82 @@
+"""The document kinds: one module each, and this registry, the one place that lists them.
+
+A kind's module (:mod:`.robot_type`, :mod:`.robot_name`, :mod:`.flash_image`, :mod:`.rop`,
+:mod:`.fleet`, :mod:`.svg`, :mod:`.aria_p`) says, in one :class:`Kind`, how a file of the
+kind is recognised, read, checked beyond its schema and written.  Nothing else names a
+kind's rules: the validation engine (:mod:`p2cfg.validation`) knows schemas, not kinds;
+the write guard (:mod:`p2cfg.writeguard`) gets this table when this package is imported
+(:func:`p2cfg.writeguard.use_kinds`), since it lies below the kinds; ``validate`` and
+every command reach a kind through :data:`REGISTRY` and the functions below.
+
+Adding a kind: its module, and its line in :data:`KINDS` (docs/development.md).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from p2cfg import writeguard
+from p2cfg.kinds import aria_p, flash_image, fleet, robot_name, robot_type, rop, svg
+from p2cfg.kinds.aria_p import ARIA
+from p2cfg.kinds.base import Kind, Registry
+from p2cfg.kinds.flash_image import FLASH
+from p2cfg.kinds.fleet import FLEET
+from p2cfg.kinds.robot_name import ROBOT_NAME
+from p2cfg.kinds.robot_type import ROBOT_TYPE
+from p2cfg.kinds.rop import ROP
+from p2cfg.kinds.svg import SVG
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable
+    from pathlib import Path
+
+    from p2cfg.validation.runner import FileResult, Report
+    from p2cfg.validation.schema import Schema
+    from p2cfg.yamlio import Problem, YamlDoc
+
+#: every document kind, one line each
+KINDS: tuple[Kind, ...] = (
+    robot_type.KIND,
+    robot_name.KIND,
+    flash_image.KIND,
+    rop.KIND,
+    fleet.KIND,
+    svg.KIND,
+    aria_p.KIND,
+)
+REGISTRY = Registry(KINDS)
+writeguard.use_kinds(REGISTRY)
+
+#: what ``validate DIR`` checks: ``*.yaml``, ``*.yml`` and the kinds with their own reader
+WALK_SUFFIXES = REGISTRY.walk_suffixes()
+
+
+def get(name: object) -> Kind | None:
+    """The kind called ``name`` (``None``: not one p2cfg knows)."""
+    return REGISTRY.get(name)
+
+
+def check_doc(doc: YamlDoc, schema: Schema | None = None, schema_dir: Path | None = None) -> list[Problem]:
+    """Every problem of one parsed document (:func:`p2cfg.kinds.check.check_doc`)."""
+    from p2cfg.kinds.check import check_doc as check
+
+    return check(doc, schema, schema_dir)
+
+
+def check_file(path: str, schema: Schema | None = None, schema_dir: Path | None = None) -> FileResult:
+    """Read and check one file (:func:`p2cfg.kinds.check.check_file`)."""
+    from p2cfg.kinds.check import check_file as check
+
+    return check(path, schema, schema_dir)
+
+
+def validate_paths(paths: Iterable[str], *, schema_file: str | None = None,
+                   schema_dir: Path | None = None, jobs: int | None = None) -> Report:
+    """``p2cfg validate``: files and directories (:func:`p2cfg.kinds.check.validate_paths`)."""
+    from p2cfg.kinds.check import validate_paths as validate
+
+    return validate(paths, schema_file=schema_file, schema_dir=schema_dir, jobs=jobs)
+
+
+__all__ = ["ARIA", "FLASH", "FLEET", "KINDS", "REGISTRY", "ROBOT_NAME", "ROBOT_TYPE", "ROP", "SVG",
+           "WALK_SUFFIXES", "Kind", "check_doc", "check_file", "get", "validate_paths"]
