@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-__version__ = "0.1.0"
+from p2cfg.version import __version__ as __version__
 
 _API = "p2cfg.api"
 _ERRORS = "p2cfg.errors"

@@ -52,12 +52,23 @@ class WriteRefused(ParamFileError):
 class KindInfo(Protocol):
     """What the guard asks of a kind (:class:`p2cfg.kinds.Kind`)."""
 
-    name: str
-    what: str
-    yaml: bool
-    precious: bool
-    new_hint: str | None
-    noun: str
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def what(self) -> str: ...
+
+    @property
+    def yaml(self) -> bool: ...
+
+    @property
+    def precious(self) -> bool: ...
+
+    @property
+    def new_hint(self) -> str | None: ...
+
+    @property
+    def noun(self) -> str: ...
 
     @property
     def name_hint(self) -> str: ...

@@ -4,23 +4,24 @@ A kind's module (:mod:`.robot_type`, :mod:`.robot_name`, :mod:`.flash_image`, :m
 :mod:`.fleet`, :mod:`.svg`, :mod:`.aria_p`) says, in one :class:`Kind`, how a file of the
 kind is recognised, read, checked beyond its schema and written.  Nothing else names a
 kind's rules: the validation engine (:mod:`p2cfg.validation`) knows schemas, not kinds;
-the write guard (:mod:`p2cfg.writeguard`) gets this table when this package is imported
+the write guard (:mod:`p2cfg.writeguard`) gets the table when this package is imported
 (:func:`p2cfg.writeguard.use_kinds`), since it lies below the kinds; ``validate`` and
-every command reach a kind through :data:`REGISTRY` and the functions below.
+every command reach a kind through :data:`REGISTRY` (:mod:`.registry`) and the functions
+below (:mod:`.check`).
 
-Adding a kind: its module, and its line in :data:`KINDS` (docs/development.md).
+Adding a kind: its module, and its line in :data:`p2cfg.kinds.registry.KINDS`
+(docs/development.md).
 """
 
 from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from p2cfg import writeguard
-from p2cfg.kinds import aria_p, flash_image, fleet, robot_name, robot_type, rop, svg
 from p2cfg.kinds.aria_p import ARIA
-from p2cfg.kinds.base import Kind, Registry
+from p2cfg.kinds.base import Kind
 from p2cfg.kinds.flash_image import FLASH
 from p2cfg.kinds.fleet import FLEET
+from p2cfg.kinds.registry import KINDS, REGISTRY, WALK_SUFFIXES
 from p2cfg.kinds.robot_name import ROBOT_NAME
 from p2cfg.kinds.robot_type import ROBOT_TYPE
 from p2cfg.kinds.rop import ROP
@@ -33,22 +34,6 @@ if TYPE_CHECKING:
     from p2cfg.validation.runner import FileResult, Report
     from p2cfg.validation.schema import Schema
     from p2cfg.yamlio import Problem, YamlDoc
-
-#: every document kind, one line each
-KINDS: tuple[Kind, ...] = (
-    robot_type.KIND,
-    robot_name.KIND,
-    flash_image.KIND,
-    rop.KIND,
-    fleet.KIND,
-    svg.KIND,
-    aria_p.KIND,
-)
-REGISTRY = Registry(KINDS)
-writeguard.use_kinds(REGISTRY)
-
-#: what ``validate DIR`` checks: ``*.yaml``, ``*.yml`` and the kinds with their own reader
-WALK_SUFFIXES = REGISTRY.walk_suffixes()
 
 
 def get(name: object) -> Kind | None:

@@ -13,7 +13,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from p2cfg.kinds import REGISTRY, WALK_SUFFIXES
+from p2cfg.kinds.registry import REGISTRY, WALK_SUFFIXES
 from p2cfg.yamlio import Problem, read_yaml  # the one reader (this module is loaded lazily)
 
 if TYPE_CHECKING:

@@ -49,8 +49,8 @@ def identity(data: dict[str, Any]) -> dict[str, str]:
     """The robot an image is for: its FLASH Name, SubType and SerialNumber (else ``identity:``)."""
     from p2cfg.writeguard import ident
 
-    flash = data.get("flash") if isinstance(data.get("flash"), dict) else {}
-    given = data.get("identity") if isinstance(data.get("identity"), dict) else {}
+    flash: dict[str, Any] = data["flash"] if isinstance(data.get("flash"), dict) else {}
+    given: dict[str, Any] = data["identity"] if isinstance(data.get("identity"), dict) else {}
     return ident(flash.get("Name", given.get("name")), flash.get("SubType", given.get("subclass")),
                  flash.get("SerialNumber"))
 

@@ -69,8 +69,9 @@ def judge_doc(doc: YamlDoc, schema: Schema | None = None, schema_dir: Path | Non
     if schema is None:
         kind = doc.data.get("kind")
         if kind is None:
-            kinds = ", ".join(known_kinds(schema_dir)) or "robot-type, robot-name, flash-image"
-            problems.insert(0, Problem(1, 1, (), "no-kind", f"missing 'kind' key (one of: {kinds})"))
+            kinds = ", ".join(known_kinds(schema_dir))
+            problems.insert(0, Problem(1, 1, (), "no-kind", "missing 'kind' key"
+                                       + (f" (one of: {kinds})" if kinds else "")))
             return problems
         line, col = doc.position(("kind",))
         if not isinstance(kind, str):
