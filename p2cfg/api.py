@@ -315,8 +315,8 @@ class Robot:
         return self._pull_image(target, force)
 
     def _pull_image(self, target: str | None, force: bool) -> PullResult:
-        from p2cfg.version import __version__
         from p2cfg.flash.pull import image_pull
+        from p2cfg.version import __version__
 
         pulled = image_pull(self._info, self._read_config(), target, tool=f"p2cfg {__version__} API pull")
         pulled.write(force=force)
