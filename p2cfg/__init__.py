@@ -19,11 +19,12 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from p2cfg.version import __version__ as __version__
-
 _API = "p2cfg.api"
 _ERRORS = "p2cfg.errors"
 _LAZY = {
+    # p2cfg/version.py: a module of its own, so that the layers below may name the version
+    # without importing this package (tests/test_layers.py)
+    "__version__": "p2cfg.version",
     "connect": _API,
     "lookup": _API,
     "validate": _API,
@@ -173,6 +174,7 @@ if TYPE_CHECKING:
     )
     from p2cfg.fileio import FileBusy, WriteRefused
     from p2cfg.params.lookup import LookupResult
+    from p2cfg.version import __version__ as __version__
 
 
 def __getattr__(name: str) -> Any:

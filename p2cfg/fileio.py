@@ -46,7 +46,7 @@ from pathlib import Path
 from typing import Any
 
 from p2cfg.errors import ParamFileError
-from p2cfg.writeguard import WriteRefused
+from p2cfg.writeguard import WriteRefused as WriteRefused
 
 try:  # pragma: no cover - present on every POSIX system
     import fcntl

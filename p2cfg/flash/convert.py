@@ -14,9 +14,12 @@ from typing import Any
 
 from p2cfg.errors import ParamFileError
 
-from .image import Image, _config_fits, render_image, rop_to_image_parts  # noqa: F401 (re-exported)
+from .image import Image, render_image
+from .image import _config_fits as _config_fits
+from .image import rop_to_image_parts as rop_to_image_parts
 from .keys import by_config, rop_keys
-from .rop import RopEntry, RopFile, default_comment, render, wanted_from_rop  # noqa: F401 (re-exported)
+from .rop import RopEntry, RopFile, default_comment, render
+from .rop import wanted_from_rop as wanted_from_rop
 
 ROBOT, BASE = "robot", "base"
 

@@ -14,14 +14,12 @@ if TYPE_CHECKING:
     from .rop import RopFile
 
 # the kind's naming rules are p2cfg.kinds.flash_image's; their names stay here too
-from p2cfg.kinds.flash_image import (  # noqa: E402, F401
-    _STEM_BAD,
-    IMAGE_SUFFIX,
-    MAX_STEM,
-    WINDOWS_RESERVED,
-    default_image_name,
-    safe_stem,
-)
+from p2cfg.kinds.flash_image import _STEM_BAD as _STEM_BAD
+from p2cfg.kinds.flash_image import IMAGE_SUFFIX as IMAGE_SUFFIX
+from p2cfg.kinds.flash_image import MAX_STEM as MAX_STEM
+from p2cfg.kinds.flash_image import WINDOWS_RESERVED as WINDOWS_RESERVED
+from p2cfg.kinds.flash_image import default_image_name as default_image_name
+from p2cfg.kinds.flash_image import safe_stem as safe_stem
 
 from .fields import (
     IMAGE_KIND,

@@ -11,8 +11,8 @@ Shape (``schemas/fleet.schema.json`` is the single source of truth)::
 
 Relative paths are relative to the fleet file's directory (the real file's, through a
 symlink: :func:`fleet_dir`).  Names and ports
-must be unique: the schema cannot say so, :func:`fleet_problems` does, and the
-validation runner calls it for every ``kind: fleet`` file.
+must be unique: the schema cannot say so, :func:`fleet_problems` does: the fleet kind's
+check (:mod:`p2cfg.kinds.fleet`), which ``validate`` and :func:`load_fleet` run.
 """
 
 from __future__ import annotations
@@ -25,18 +25,16 @@ from typing import Any
 from p2cfg.errors import ParamFileError, SettingError
 
 # the fleet kind (recognised, checked beyond its schema) is p2cfg.kinds.fleet; its names stay here too
-from p2cfg.kinds.fleet import (  # noqa: F401
-    BAD_PORT,
-    DEFAULT_IMAGES,
-    SIM_FILE_OPTIONS,
-    _resolve,
-    check_blank,
-    check_port,
-    fleet_dir,
-    fleet_problems,
-    resolve_port,
-)
-from p2cfg.kinds.fleet import FLEET as KIND
+from p2cfg.kinds.fleet import BAD_PORT as BAD_PORT
+from p2cfg.kinds.fleet import DEFAULT_IMAGES as DEFAULT_IMAGES
+from p2cfg.kinds.fleet import FLEET as KIND  # noqa: N811
+from p2cfg.kinds.fleet import SIM_FILE_OPTIONS as SIM_FILE_OPTIONS
+from p2cfg.kinds.fleet import _resolve as _resolve
+from p2cfg.kinds.fleet import check_blank as check_blank
+from p2cfg.kinds.fleet import check_port as check_port
+from p2cfg.kinds.fleet import fleet_dir as fleet_dir
+from p2cfg.kinds.fleet import fleet_problems as fleet_problems
+from p2cfg.kinds.fleet import resolve_port as resolve_port
 
 VERSION = 1
 #: --jobs default: robots handled at once

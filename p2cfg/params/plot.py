@@ -27,25 +27,24 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from p2cfg.params.geometry import (  # noqa: F401  (re-exported: p2cfg.params.plot.LASER_FOV, ...)
-    ACCESSORIES,
-    BUMPER_ARC,
-    DEFAULT_LASER_SIZE,
-    GENERAL,
-    IR,
-    LASER_FOV,
-    LASER_SIZE,
-    LMS2XX_CHOICES,
-    SONAR,
-    Finding,
-    Geometry,
-    Infrared,
-    Laser,
-    Sonar,
-    Where,
-    laser_family,
-    laser_size,
-)
+# the shapes are p2cfg.params.geometry's (plotsvg draws them); their names stay here too
+from p2cfg.params.geometry import ACCESSORIES as ACCESSORIES
+from p2cfg.params.geometry import BUMPER_ARC as BUMPER_ARC
+from p2cfg.params.geometry import DEFAULT_LASER_SIZE as DEFAULT_LASER_SIZE
+from p2cfg.params.geometry import GENERAL as GENERAL
+from p2cfg.params.geometry import IR as IR
+from p2cfg.params.geometry import LASER_FOV as LASER_FOV
+from p2cfg.params.geometry import LASER_SIZE as LASER_SIZE
+from p2cfg.params.geometry import LMS2XX_CHOICES as LMS2XX_CHOICES
+from p2cfg.params.geometry import SONAR as SONAR
+from p2cfg.params.geometry import Finding as Finding
+from p2cfg.params.geometry import Geometry as Geometry
+from p2cfg.params.geometry import Infrared as Infrared
+from p2cfg.params.geometry import Laser as Laser
+from p2cfg.params.geometry import Sonar as Sonar
+from p2cfg.params.geometry import Where as Where
+from p2cfg.params.geometry import laser_family as laser_family
+from p2cfg.params.geometry import laser_size as laser_size
 from p2cfg.text import safe
 from p2cfg.yamlio import YamlDoc, YPath
 
