@@ -54,6 +54,8 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
+# the domain gives the write guard the document kinds (it lies below them: p2cfg.writeguard)
+from p2cfg import kinds as _kinds  # noqa: F401
 from p2cfg.errors import (
     EXIT_UNREACHABLE,
     EXIT_USAGE,

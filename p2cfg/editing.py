@@ -28,6 +28,8 @@ from typing import Any, cast
 
 import yaml
 
+# the domain gives the write guard the document kinds (it lies below them: p2cfg.writeguard)
+from p2cfg import kinds as _kinds  # noqa: F401
 from p2cfg.errors import ParamFileError, SettingError
 from p2cfg.validation.fast import json_equal
 from p2cfg.validation.schema import Schema, schema_for_kind

@@ -150,7 +150,7 @@ def kind_of(path: str | os.PathLike[str], raw: bytes) -> tuple[str, dict[str, st
 
 def kind_written(path: str | os.PathLike[str], data: bytes) -> str:
     """The kind of ``data`` about to be written to ``path``: for a writer that takes any
-    text (``p2cfg.yamlio.atomic_write``); what it is not is ``"other"``."""
+    text (``p2cfg.params.io.atomic_write``); what it is not is ``"other"``."""
     kind = kind_of(path, data)[0]
     return "other" if kind in ("empty", "unreadable") else kind
 

@@ -697,16 +697,3 @@ def read_yaml(path: str | os.PathLike[str], *, source: str | None = None) -> Yam
     except OSError as exc:
         raise ParamFileError(f"cannot read: {exc.strerror or exc}", path=name) from exc
     return load_yaml(raw, name)
-
-
-# -- writing ---------------------------------------------------------------------
-
-
-def atomic_write(path: str | os.PathLike[str], text: str | bytes, *, mode: int | None = None) -> None:
-    """Replace ``path`` with ``text`` atomically: :func:`p2cfg.fileio.write_text`, as a
-    file of the kind ``text`` is (:func:`p2cfg.writeguard.kind_written`)."""
-    from p2cfg.fileio import write_text
-    from p2cfg.writeguard import kind_written
-
-    data = text.encode("utf-8", "surrogateescape") if isinstance(text, str) else text
-    write_text(path, data, kind=kind_written(path, data), mode=mode)

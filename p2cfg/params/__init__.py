@@ -16,6 +16,9 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
+# the domain gives the write guard the document kinds (it lies below them: p2cfg.writeguard)
+from p2cfg import kinds as _kinds  # noqa: F401
+
 _EXPORTS = {
     "load_param_file": "p2cfg.params.io",
     "atomic_write": "p2cfg.params.io",

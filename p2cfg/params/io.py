@@ -128,10 +128,13 @@ def copy_params(value: Any) -> Any:
     return value
 
 
-def atomic_write(path: str | os.PathLike[str], data: bytes) -> None:
-    """Write ``data`` to ``path`` atomically: :func:`p2cfg.fileio.write_text`, as a file of
-    the kind ``data`` is (:func:`p2cfg.writeguard.kind_written`)."""
+def atomic_write(path: str | os.PathLike[str], data: str | bytes, *, mode: int | None = None) -> None:
+    """Replace ``path`` with ``data`` atomically: :func:`p2cfg.fileio.write_text`, as a file
+    of the kind ``data`` is (:func:`p2cfg.writeguard.kind_written`; this package gives the
+    guard the kinds).  (It was also ``p2cfg.yamlio.atomic_write``, a writer in the files
+    layer, which cannot give the guard its kinds.)"""
     from p2cfg.fileio import write_text
     from p2cfg.writeguard import kind_written
 
-    write_text(path, data, kind=kind_written(path, data))
+    raw = data.encode("utf-8", "surrogateescape") if isinstance(data, str) else data
+    write_text(path, raw, kind=kind_written(path, raw), mode=mode)

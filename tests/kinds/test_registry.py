@@ -84,3 +84,31 @@ def test_validate_walks_yaml_and_the_kinds_that_read_themselves() -> None:
     from p2cfg.kinds import WALK_SUFFIXES
 
     assert WALK_SUFFIXES == (".yaml", ".yml", ".rop")
+
+
+def _writers() -> list[str]:
+    """Domain modules that write through p2cfg.fileio or ask p2cfg.writeguard (the api and
+    the CLI write through the domain, or name a kind from p2cfg.kinds where they ask)."""
+    import sys
+
+    sys.path.insert(0, str(PACKAGE.parent / "tests"))
+    try:
+        import test_layers as layers
+    finally:
+        sys.path.pop(0)
+    domain = [name for name, _, _ in layers.LAYERS].index("domain")
+    return sorted(m for m in layers.MODULES if layers.layer_of(m) == domain
+                  and any(t in ("p2cfg.fileio", "p2cfg.writeguard") for t, _ in layers.imports_of(m)))
+
+
+@pytest.mark.parametrize("module", _writers())
+def test_every_writer_gives_the_write_guard_its_kinds(module: str) -> None:
+    """Importing any module that writes (and nothing else, in a fresh interpreter) installs
+    the kinds: the domain's packages and modules import p2cfg.kinds (review: an ``aria import``
+    in a process that had not imported the kinds stopped with "the write guard has no
+    document kinds")."""
+    import subprocess
+    import sys
+
+    code = f"import {module}, p2cfg.writeguard as w; assert w._TABLE is not None, {module!r}"
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=60, cwd=PACKAGE.parent)

@@ -13,7 +13,8 @@ import pytest
 
 from p2cfg import yamlio
 from p2cfg.errors import ParamFileError
-from p2cfg.yamlio import atomic_write, load_yaml
+from p2cfg.params.io import atomic_write  # moved from p2cfg.yamlio (issue 25: a writer is domain)
+from p2cfg.yamlio import load_yaml
 
 TYPED = [
     ("true", True), ("False", False), ("null", None), ("~", None), ("", None),
@@ -145,7 +146,7 @@ def test_atomic_write_failure_leaves_old_file(tmp_path, monkeypatch, step):
 
 WRITER = """
 import sys
-from p2cfg.yamlio import atomic_write
+from p2cfg.params.io import atomic_write
 path = sys.argv[1]
 big = [("A" * 200 + "\\n") * 20000, ("B" * 200 + "\\n") * 20000]
 print("ready", flush=True)
