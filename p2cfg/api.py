@@ -315,8 +315,8 @@ class Robot:
         return self._pull_image(target, force)
 
     def _pull_image(self, target: str | None, force: bool) -> PullResult:
-        from p2cfg import __version__
         from p2cfg.flash.pull import image_pull
+        from p2cfg.version import __version__
 
         pulled = image_pull(self._info, self._read_config(), target, tool=f"p2cfg {__version__} API pull")
         pulled.write(force=force)
@@ -530,7 +530,7 @@ def validate(
     one its ``kind`` names.  Invalid files are results, not exceptions; a broken
     ``schema`` raises :class:`~p2cfg.errors.SchemaError`.
     """
-    from p2cfg.validation.runner import validate_paths
+    from p2cfg.kinds import validate_paths
 
     names = argcheck.paths(paths)
     schema_file = argcheck.optional_path(schema, "schema")

@@ -45,6 +45,8 @@ CLI's :func:`ask_person` turns it into the prompt a person answers, and
 
 from __future__ import annotations
 
+# the domain gives the write guard the document kinds (it lies below them: p2cfg.writeguard)
+from p2cfg import kinds as _kinds  # noqa: F401
 from p2cfg.calibrate.images import (
     check_image_robot,
     image_values,

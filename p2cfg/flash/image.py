@@ -6,9 +6,20 @@ import json
 import os
 import re
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from p2cfg.errors import ParamFileError
+
+if TYPE_CHECKING:
+    from .rop import RopFile
+
+# the kind's naming rules are p2cfg.kinds.flash_image's; their names stay here too
+from p2cfg.kinds.flash_image import _STEM_BAD as _STEM_BAD
+from p2cfg.kinds.flash_image import IMAGE_SUFFIX as IMAGE_SUFFIX
+from p2cfg.kinds.flash_image import MAX_STEM as MAX_STEM
+from p2cfg.kinds.flash_image import WINDOWS_RESERVED as WINDOWS_RESERVED
+from p2cfg.kinds.flash_image import default_image_name as default_image_name
+from p2cfg.kinds.flash_image import safe_stem as safe_stem
 
 from .fields import (
     IMAGE_KIND,
@@ -19,10 +30,6 @@ from .fields import (
     grouped_names,
     image_problems,
 )
-
-#: file names derived from robot names are capped at this many characters (before the suffix)
-MAX_STEM = 64
-IMAGE_SUFFIX = ".flash.yaml"
 
 
 @dataclass
@@ -100,7 +107,6 @@ def read_image(path: str | os.PathLike[str]) -> Image:
 
 
 def _image_from_rop(path: str | os.PathLike[str]) -> Image:
-    from .convert import rop_to_image_parts
     from .rop import read_valid
 
     flash, section = rop_to_image_parts(read_valid(path))
@@ -246,36 +252,11 @@ def write_onto(path: str | os.PathLike[str], make: Any, *, force: bool = False,
 
 
 def _kind_of_path(path: str | os.PathLike[str]) -> str:
-    from p2cfg.writeguard import FLASH, ROP
+    from p2cfg.kinds import FLASH, ROP
 
     from .rop import is_rop
 
     return ROP if is_rop(path) else FLASH
-
-
-_STEM_BAD = re.compile(r"[^A-Za-z0-9_.+-]+")
-
-
-#: names Windows reserves for devices, with any extension (``CON.flash.yaml`` is CON)
-WINDOWS_RESERVED = frozenset(["CON", "PRN", "AUX", "NUL", *(f"COM{i}" for i in range(10)),
-                              *(f"LPT{i}" for i in range(10))])
-
-
-def safe_stem(name: str, *, fallback: str = "robot") -> str:
-    """A file-name stem from an untrusted robot name: no separators, ``..``, NUL or controls,
-    and no name Windows reserves (``CON`` becomes ``CON_``)."""
-    stem = _STEM_BAD.sub("_", name)
-    stem = re.sub(r"\.{2,}", "_", stem).strip("._-")
-    stem = stem[:MAX_STEM].rstrip("._-") or fallback
-    first, dot, rest = stem.partition(".")
-    if first.upper() in WINDOWS_RESERVED:
-        stem = f"{first}_{dot}{rest}"
-    return stem
-
-
-def default_image_name(robot_name: str) -> str:
-    """``<name>.flash.yaml`` for a robot name, made safe."""
-    return safe_stem(robot_name) + IMAGE_SUFFIX
 
 
 # ---------------------------------------------------------------- pulling
@@ -304,3 +285,45 @@ def _parse_text(text: str) -> Any:
     from p2cfg.yamlio import load_yaml
 
     return load_yaml(text).data
+
+
+def _config_fits(name: str, value: Any) -> bool:
+    spec = field_specs().get(name)
+    if spec is None or isinstance(value, bool):
+        return False
+    if spec.is_string:
+        return isinstance(value, str)
+    return isinstance(value, int) and (spec.minimum is None or value >= spec.minimum) and (
+        spec.maximum is None or value <= spec.maximum)
+
+
+def rop_to_image_parts(rop: RopFile) -> tuple[dict[str, Any], dict[str, Any]]:
+    """``(flash values by CONFIG name, rop section)`` for an image; everything kept."""
+    from .keys import rop_keys
+    from .rop import default_comment
+
+    if rop.errors:
+        first = rop.errors[0]
+        raise ParamFileError(f"{first.message}", path=rop.source, line=first.line, column=first.column)
+    table = rop_keys()
+    values = rop.values
+    flash: dict[str, Any] = {}
+    extra: dict[str, Any] = {}
+    comments: dict[str, str] = {}
+    for e in rop.entries:
+        key = e.canonical
+        assert key is not None  # a file without errors has only known keys
+        spec = table[key]
+        value = values[key]
+        if spec.config is not None and _config_fits(spec.config, value):
+            flash[spec.config] = value
+        else:
+            extra[key] = value
+        if e.comment != default_comment(key):
+            comments[key] = "\n".join(e.comment)
+    section: dict[str, Any] = {}
+    if extra:
+        section["values"] = extra
+    if comments:
+        section["comments"] = comments
+    return flash, section

@@ -26,7 +26,7 @@ def write_file(path: Path, text: str, *, force: bool = False, new_only: bool = F
     """Write ``text`` to ``path`` with :func:`p2cfg.fileio.write_text` (its directory made if needed)."""
     from p2cfg.errors import ParamFileError
     from p2cfg.fileio import write_text
-    from p2cfg.writeguard import FLEET
+    from p2cfg.kinds import FLEET
 
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -126,7 +126,7 @@ def check_init_target(out: str, *, force: bool = False) -> None:
     """Refuse an existing fleet file unless ``force``, and what the write guard refuses
     (:func:`p2cfg.fileio.check_target`): before any robot is asked; again on writing."""
     from p2cfg.fileio import check_target
-    from p2cfg.writeguard import FLEET
+    from p2cfg.kinds import FLEET
 
     check_target(out, kind=FLEET, force=force, new_only=not force)
 
@@ -166,8 +166,8 @@ def init(out: str, found: FleetResult[RobotResult], *, images: str | None = None
 
     from p2cfg.flash import check_robot_name
     from p2cfg.fleet.model import DEFAULT_IMAGES, Entry, render_fleet
+    from p2cfg.kinds import check_doc
     from p2cfg.text import safe
-    from p2cfg.validation.runner import check_doc
     from p2cfg.yamlio import load_yaml
 
     base = Path(out).parent

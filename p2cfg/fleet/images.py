@@ -25,7 +25,7 @@ class _FileCache:
         self.results: dict[str, Future[Any]] = {}
 
     def check(self, path: str) -> Any:
-        from p2cfg.validation.runner import check_file
+        from p2cfg.kinds import check_file
 
         with self.lock:
             found = self.results.get(path)
@@ -97,8 +97,8 @@ def load_image(path: Path) -> tuple[Any, Any, list[FileProblem]]:
 
 def _image_of_doc(doc: Any, where: str) -> tuple[Any, Any, list[FileProblem]]:
     from p2cfg.flash import IMAGE_KIND, Image
+    from p2cfg.kinds import check_doc
     from p2cfg.text import safe
-    from p2cfg.validation.runner import check_doc
 
     problems = _problems_of(where, check_doc(doc))
     if any(p.severity == "error" for p in problems):

@@ -89,8 +89,9 @@ def _update(res: PullResult, transform: Any, *, force: bool) -> None:
     from p2cfg.errors import ParamFileError
     from p2cfg.fileio import WriteRefused, update_text
     from p2cfg.flash.rop import is_rop
+    from p2cfg.kinds import FLASH, ROP
     from p2cfg.text import safe
-    from p2cfg.writeguard import FLASH, ROP, robot_identity
+    from p2cfg.writeguard import robot_identity
 
     path = res.robot.image
     existed: list[bool] = []
@@ -127,7 +128,7 @@ def pull(fleet: FleetLike, settings: Settings | None = None, *, force: bool = Fa
     from p2cfg import argcheck
     from p2cfg.flash import pull_text
     from p2cfg.flash.rop import is_rop
-    from p2cfg.validation.runner import check_doc
+    from p2cfg.kinds import check_doc
     from p2cfg.writeguard import distinct_targets
     from p2cfg.yamlio import load_yaml
 

@@ -304,7 +304,7 @@ def _written(result: RosOutput, out: str | None, force: bool) -> RosOutput:
     if out is None or out == "-":
         return result
     from p2cfg.fileio import write_text
-    from p2cfg.writeguard import NAV2, URDF
+    from p2cfg.kinds import NAV2, URDF
 
     write_text(out, result.text, kind=NAV2 if result.format == "nav2" else URDF, force=force)
     result.written = out
