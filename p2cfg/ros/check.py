@@ -1,0 +1,454 @@
+"""``ros check``: hand-written robot descriptions compared with what the parameter files say.
+
+:func:`check` reads each description file (:mod:`p2cfg.ros.read`: URDF, xacro, Nav2 or
+ros2_control YAML) and compares it with the expected description of the robot
+(:func:`p2cfg.ros.frames.describe`):
+
+* each laser frame (``laser``, ``laser_2``, ...; or the frame ``--frame laser=NAME`` names)
+  with LaserX/Y/Z (LaserZ only when the files give it) and its orientation with
+  LaserTh and LaserFlipped (roll pi; an upside-down laser turned by yaw is a mismatch with
+  a hint);
+* each ``sonar_N`` frame with SonarUnit N (x, y and heading; ARIA gives no sonar height);
+* the wheel joints: a joint whose name says left must be at +y (REP 103), right at -y,
+  and their separation, and every drive plugin's ``wheelSeparation`` or controller's
+  ``wheel_separation``, with the separation the files give or derive (2/DiffConvFactor,
+  said so);
+* each ``footprint`` (its front, rear, left and right extents) with ARIA's rectangle and
+  each ``robot_radius`` with RobotRadius.
+
+Positions are compared within ``tolerance_mm``, orientations (the whole rotation, so
+``rpy`` spellings of one rotation agree) within ``tolerance_deg``.  What ARIA's files do
+not give (sonar height, laser height when LaserZ is 0, wheel radius) is not compared, and
+the result says so (:attr:`CheckResult.not_compared`).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+from p2cfg.params.plot import Where
+
+if TYPE_CHECKING:
+    from p2cfg.ros.frames import Description, Frame, Value
+    from p2cfg.ros.read import Document, Pose
+
+DEFAULT_TOLERANCE_MM = 10.0
+DEFAULT_TOLERANCE_DEG = 2.0
+#: ARIA's key for each value of a frame kind, for the messages
+KEYS = {"laser": {"x": "LaserX", "y": "LaserY", "z": "LaserZ", "yaw": "LaserTh", "roll": "LaserFlipped"},
+        "sonar": {"x": "SonarUnit {i} x", "y": "SonarUnit {i} y", "z": "sonar height",
+                  "yaw": "SonarUnit {i} th"}}
+#: the frame names ARIA's lasers and sonars get (a frame so named must be one of them)
+ARIA_NAME = re.compile(r"\A(?:laser(?:_\d+)?|sonar_\d+)\Z")
+_LASERISH = re.compile(r"laser|lidar|scan|lms|hokuyo|urg|sick|tim\d", re.IGNORECASE)
+
+
+@dataclass(frozen=True)
+class Mismatch:
+    """One thing a description says differently from the parameter files."""
+
+    code: str  # laser-pose, laser-orientation, sonar-pose, ..., footprint, robot-radius
+    what: str  # "laser x", "footprint front"
+    where: Where  # the description's file and line
+    given: str  # the description's value, in both unit systems
+    expected: str  # the files' value, in both unit systems
+    source: str  # where the files' value comes from (file:line, derived: ...)
+    off: str = ""  # by how much, and the tolerance
+    hint: str = ""
+    frame: str = ""
+
+    def __str__(self) -> str:
+        off = f": {self.off}" if self.off else ""
+        hint = f"; hint: {self.hint}" if self.hint else ""
+        return (f"{_where(self.where)}: {self.what} {self.given}, but {self.source} says "
+                f"{self.expected}{off}{hint}")
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"code": self.code, "what": self.what, "frame": self.frame or None,
+                "file": self.where.file, "line": self.where.line or None, "given": self.given,
+                "expected": self.expected, "source": self.source, "off": self.off or None,
+                "hint": self.hint or None, "message": str(self)}
+
+
+def _where(where: Where) -> str:
+    return f"{where.file}:{where.line}" if where.line else where.file
+
+
+@dataclass
+class CheckResult:
+    """What :func:`check` found: mismatches, and what was and was not compared."""
+
+    descriptions: list[str]
+    params: list[str]
+    robot: str
+    tolerance_mm: float
+    tolerance_deg: float
+    mismatches: list[Mismatch] = field(default_factory=list)
+    compared: list[str] = field(default_factory=list)
+    not_compared: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        return not self.mismatches
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"ok": self.ok, "robot": self.robot, "descriptions": self.descriptions,
+                "params": self.params, "tolerance_mm": self.tolerance_mm,
+                "tolerance_deg": self.tolerance_deg,
+                "mismatches": [m.to_dict() for m in self.mismatches], "compared": self.compared,
+                "not_compared": self.not_compared, "notes": self.notes}
+
+
+# -- numbers in both unit systems ------------------------------------------------------------
+
+
+def length(metres: float) -> str:
+    return f"{metres:.4g} m ({metres * 1000:.4g} mm)"
+
+
+def angles(rad: Sequence[float]) -> str:
+    shown = " ".join(f"{a:.4g}" for a in rad)
+    return f"{shown} rad ({' '.join(f'{math.degrees(a):.4g}' for a in rad)} deg)"
+
+
+def angle(rad: float) -> str:
+    return f"{rad:.4g} rad ({math.degrees(rad):.4g} deg)"
+
+
+class _Checker:
+    def __init__(self, expected: Description, tol_mm: float, tol_deg: float,
+                 rename: dict[str, str], result: CheckResult) -> None:
+        self.exp = expected
+        self.tol_m = tol_mm / 1000.0
+        self.tol_rad = math.radians(tol_deg)
+        self.rename = rename
+        self.result = result
+        self.skipped: dict[str, list[str]] = {}
+
+    def skip(self, what: str, name: str, why: str) -> None:
+        """Something not compared, grouped by ``what``: ``z (...) of sonar_0 .. sonar_15``."""
+        self.skipped.setdefault(what + why, []).append(name)
+
+    def finish(self) -> None:
+        result = self.result
+        for what, names in self.skipped.items():
+            shown = ", ".join(names) if len(names) <= 3 else f"{names[0]} .. {names[-1]} ({len(names)})"
+            result.not_compared.append(f"{what} {shown}")
+        result.notes = list(dict.fromkeys(result.notes))
+        result.not_compared = list(dict.fromkeys(result.not_compared))
+        result.compared = list(dict.fromkeys(result.compared))
+
+    def add(self, mismatch: Mismatch) -> None:
+        self.result.mismatches.append(mismatch)
+
+    def off_m(self, diff: float) -> str:
+        return f"off by {abs(diff) * 1000:.4g} mm (tolerance {self.tol_m * 1000:g} mm)"
+
+    def compare_length(self, code: str, what: str, given: float, where: Where, value: Value,
+                       key: str, *, frame: str = "", hint: str = "") -> bool:
+        if abs(given - value.si) <= self.tol_m + 1e-9:
+            return True
+        self.add(Mismatch(code, what, where, length(given), length(value.si), _source(value, key),
+                          self.off_m(given - value.si), hint, frame))
+        return False
+
+    # -- frames --
+
+    def frames(self, doc: Document) -> None:
+        poses = doc.frames
+        for frame in self.exp.frames:
+            if frame.kind not in ("laser", "sonar"):
+                continue
+            name = self.rename.get(frame.name, frame.name)
+            pose = poses.get(name)
+            if pose is None:
+                self.missing(doc, frame, name)
+                continue
+            self.frame(frame, pose)
+        for name, pose in poses.items():
+            if ARIA_NAME.match(name) and self.exp.frame(name) is None and name not in \
+                    self.rename.values():
+                self.extra(name, pose)
+
+    def missing(self, doc: Document, frame: Frame, name: str) -> None:
+        if frame.kind == "laser":
+            like = [n for n in doc.frames if _LASERISH.search(n)]
+            give = f"; give --frame {frame.name}=NAME (frames like it: {', '.join(like[:4])})" if like else ""
+            self.result.not_compared.append(f"{doc.source}: no frame {name!r} for "
+                                            f"{frame.comment.split(':')[0]}{give}")
+        elif frame.kind == "sonar":
+            self.skip(f"{doc.source}: no frame for", f"SonarUnit {frame.index}", "")
+
+    def extra(self, name: str, pose: Pose) -> None:
+        if name.startswith("laser"):
+            number = 1 if name == "laser" else int(name.split("_")[1])
+            what = "Laser parameters" if number == 1 else f"Laser {number} parameters"
+            expected = f"no laser there (no {what} with a LaserType)"
+        else:
+            expected = f"no SonarUnit {name.split('_')[1]}"
+        self.add(Mismatch("unknown-frame", f"{name} at", pose.where, length_xyz(pose.xyz), expected,
+                          ", ".join(self.exp.files), frame=name))
+
+    def frame(self, frame: Frame, pose: Pose) -> None:
+        keys = KEYS[frame.kind]
+        what = frame.name if pose.name == frame.name else f"{frame.name} ({pose.name})"
+        for axis, given, value in zip("xyz", pose.xyz, (frame.x, frame.y, frame.z), strict=True):
+            key = keys[axis].format(i=frame.index)
+            if value.how in ("assumed", "given"):
+                self.skip(f"z (ARIA's files give no {'LaserZ' if frame.kind == 'laser' else 'sonar height'}) of",
+                          frame.name, "")
+                continue
+            hint = self.swapped_hint(frame, pose) if axis == "x" else ""
+            self.compare_length(f"{frame.kind}-pose", f"{what} {axis}", given, pose.where, value,
+                                key, frame=frame.name, hint=hint)
+        self.orientation(frame, pose, what)
+        self.result.compared.append(frame.name)
+
+    def orientation(self, frame: Frame, pose: Pose, what: str) -> None:
+        from p2cfg.ros.read import angle_between, rot_rpy
+
+        want = rot_rpy(*frame.rpy)
+        apart = angle_between(want, pose.rot)
+        if apart <= self.tol_rad + 1e-9:
+            return
+        keys = KEYS[frame.kind]
+        sources = [_source(frame.yaw, keys["yaw"].format(i=frame.index))]
+        if frame.kind == "laser":
+            sources.append(_source(frame.roll, keys["roll"]))
+        self.add(Mismatch(f"{frame.kind}-orientation", f"{what} rpy", pose.where, angles(pose.rpy),
+                          angles(frame.rpy), " and ".join(sources),
+                          f"{math.degrees(apart):.4g} deg apart (tolerance "
+                          f"{math.degrees(self.tol_rad):g} deg)", _flip_hint(frame, pose), frame.name))
+
+    def swapped_hint(self, frame: Frame, pose: Pose) -> str:
+        """A sonar frame that sits where another SonarUnit is: say which."""
+        if frame.kind != "sonar":
+            return ""
+        for other in self.exp.of_kind("sonar"):
+            if other is not frame and math.hypot(other.x.si - pose.xyz[0],
+                                                 other.y.si - pose.xyz[1]) <= self.tol_m:
+                return (f"it is where SonarUnit {other.index} is ({other.x.aria:g}, "
+                        f"{other.y.aria:g} mm): frames swapped (front/back)?")
+        return ""
+
+    # -- wheels --
+
+    def wheels(self, doc: Document) -> None:
+        wheels = [(j, doc.frames[j.child]) for j in doc.joints if _is_wheel(j.name, j.child, j.kind)]
+        if not wheels:
+            if doc.kind != "yaml":
+                self.result.not_compared.append(f"{doc.source}: no wheel joints (continuous or "
+                                                "revolute, named *wheel* or *hub*)")
+            self.separations(doc)
+            return
+        sides: dict[str, list[tuple[Any, Pose]]] = {"left": [], "right": []}
+        for joint, pose in wheels:
+            side = _side(joint.name, joint.child)
+            if side is None:
+                continue
+            sides[side].append((joint, pose))
+            if (pose.xyz[1] > 0) != (side == "left") or abs(pose.xyz[1]) < 1e-9:
+                self.add(Mismatch("wheel-side", f"{side} wheel {joint.child} at y", joint.where,
+                                  length(pose.xyz[1]), f"{side} of the robot, y {'>' if side == 'left' else '<'} 0",
+                                  "REP 103 (x forward, y left)", "",
+                                  "the left and right wheels are swapped" if side == "left" else
+                                  "ROS's left is +y: the wheels are on the wrong sides",
+                                  joint.child))
+        self.result.compared.append("wheel sides")
+        if self.exp.wheel_radius.how != "file":
+            self.result.not_compared.append("wheel radius: ARIA's files give none")
+        if sides["left"] and sides["right"]:
+            left = sum(abs(p.xyz[1]) for _, p in sides["left"]) / len(sides["left"])
+            right = sum(abs(p.xyz[1]) for _, p in sides["right"]) / len(sides["right"])
+            self.separation(left + right, sides["left"][0][0].where, "wheel separation (joints)")
+        self.separations(doc)
+
+    def separations(self, doc: Document) -> None:
+        for setting in doc.separations:
+            value = setting.value
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                from p2cfg.ros.read import DescriptionError
+
+                raise DescriptionError(f"{setting.key} is not a number", path=setting.where.file,
+                                       line=setting.where.line)
+            self.separation(float(value), setting.where, setting.key)
+
+    def separation(self, given: float, where: Where, what: str) -> None:
+        value = self.exp.wheel_separation
+        if value.how == "assumed":
+            self.result.not_compared.append(f"{what}: the files give no wheel separation "
+                                            "(no DiffConvFactor); give --wheel-separation M")
+            return
+        if value.how == "derived":
+            self.result.notes.append(f"wheel separation {length(value.si)} is derived "
+                                     f"({value.rule}), not measured")
+        self.compare_length("wheel-separation", what, given, where, value, "wheel separation")
+        self.result.compared.append(what)
+
+    # -- footprint and radius --
+
+    def footprints(self, doc: Document) -> None:
+        from p2cfg.ros.read import DescriptionError, footprint_points
+
+        for setting in doc.footprints:
+            points = footprint_points(setting.value)
+            if points is None or 0 < len(points) < 3:
+                raise DescriptionError(f"{setting.key} is not a footprint: give \"[[x, y], ...]\" "
+                                       "(three points or more, metres)", path=setting.where.file,
+                                       line=setting.where.line)
+            if not points:
+                self.result.notes.append(f"{_where(setting.where)}: {setting.key} is empty: Nav2 "
+                                         "uses robot_radius")
+                continue
+            self.footprint(setting.key, points, setting.where)
+        for setting in doc.radii:
+            value = setting.value
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise DescriptionError(f"{setting.key} is not a number", path=setting.where.file,
+                                       line=setting.where.line)
+            self.compare_length("robot-radius", setting.key, float(value), setting.where,
+                                self.exp.robot_radius, "RobotRadius")
+            self.result.compared.append(setting.key)
+
+    def footprint(self, key: str, points: list[tuple[float, float]], where: Where) -> None:
+        from p2cfg.ros.frames import Value
+
+        xs, ys = [p[0] for p in points], [p[1] for p in points]
+        if len(points) != 4 or len({round(x, 6) for x in xs}) != 2 or len({round(y, 6) for y in ys}) != 2:
+            self.result.notes.append(f"{_where(where)}: {key} is not an axis-aligned rectangle: "
+                                     "its bounding box is compared")
+        e = self.exp
+        half = Value(e.width.si / 2, None if e.width.aria is None else e.width.aria / 2, "mm",
+                     e.width.how, e.width.where, "RobotWidth/2")
+        front, rear = max(xs), -min(xs)
+        hint = ""
+        if (front - rear) * (e.front.si - e.rear.si) < 0 and abs(front - rear) > self.tol_m:
+            hint = (f"the asymmetry is reversed: the files make the robot reach further "
+                    f"{'forward' if e.front.si > e.rear.si else 'back'} (front {e.front.si * 1000:g} mm, "
+                    f"rear {e.rear.si * 1000:g} mm)")
+        for what, given, value, name in (("front", front, e.front, "RobotLengthFront"),
+                                         ("rear", rear, e.rear, "RobotLengthRear"),
+                                         ("left", max(ys), half, "RobotWidth/2"),
+                                         ("right", -min(ys), half, "RobotWidth/2")):
+            self.compare_length("footprint", f"{key} {what}", given, where, value, name,
+                                hint=hint if what in ("front", "rear") else "")
+        self.result.compared.append(key)
+
+
+def length_xyz(xyz: Sequence[float]) -> str:
+    return (f"{' '.join(f'{v:.4g}' for v in xyz)} m "
+            f"({' '.join(f'{v * 1000:.4g}' for v in xyz)} mm)")
+
+
+def _source(value: Value, key: str) -> str:
+    """``params/p3dx-sh.yaml:40 LaserX``; ``derived: 2/DiffConvFactor (...)``."""
+    if value.how == "derived" and key in ("wheel separation",):
+        return f"{key} {value.source}"
+    if value.how == "default":
+        return f"{key} (ARIA's default; {value.where})" if value.where else key
+    if value.how == "fixed":
+        return f"{key} ({value.source})"
+    return f"{value.source} {key}"
+
+
+def _flip_hint(frame: Frame, pose: Pose) -> str:
+    if frame.kind != "laser":
+        return ""
+    upside_down = pose.rot[2][2] < 0
+    flipped = abs(frame.roll.si) > math.pi / 2
+    if flipped and not upside_down:
+        return ("LaserFlipped true (mounted upside down) is roll pi, not yaw pi: "
+                f"rpy=\"{math.pi:.6g} 0 {frame.yaw.si:.6g}\"")
+    if upside_down and not flipped:
+        return "the frame is upside down (roll pi) but LaserFlipped is false"
+    return ""
+
+
+_WHEEL = re.compile(r"wheel|hub", re.IGNORECASE)
+_NOT_DRIVE = re.compile(r"caster|swivel", re.IGNORECASE)
+
+
+def _is_wheel(joint: str, child: str, kind: str) -> bool:
+    names = f"{joint} {child}"
+    return kind in ("continuous", "revolute") and bool(_WHEEL.search(names)) and not _NOT_DRIVE.search(names)
+
+
+def _side(joint: str, child: str) -> str | None:
+    names = f"{joint} {child}".lower()
+    left, right = "left" in names, "right" in names
+    return "left" if left and not right else "right" if right and not left else None
+
+
+def parse_renames(pairs: Sequence[str]) -> dict[str, str]:
+    """``laser=NAME`` options as a mapping; a malformed one is an :class:`ArgumentError`."""
+    from p2cfg.errors import ArgumentError
+
+    out: dict[str, str] = {}
+    for pair in pairs:
+        name, sep, frame = pair.partition("=")
+        if not sep or not ARIA_NAME.match(name.strip()) or not frame.strip():
+            raise ArgumentError(f"--frame {pair!r}: give ARIANAME=FRAME, ARIANAME one of laser, "
+                                "laser_2, ..., sonar_0, ...",
+                                hint="--frame laser=laser_frame checks the frame laser_frame "
+                                     "against Laser parameters")
+        out[name.strip()] = frame.strip()
+    return out
+
+
+def check(descriptions: str | Sequence[str], params: str | Sequence[str], *,
+          tolerance_mm: float = DEFAULT_TOLERANCE_MM, tolerance_deg: float = DEFAULT_TOLERANCE_DEG,
+          frames: dict[str, str] | Sequence[str] | None = None, wheel_separation: float | None = None,
+          params_dir: str | None = None) -> CheckResult:
+    """Compare description files with the robot the parameter files ``params`` describe
+    (paths layered as ARIA does, or a subclass name looked up in ``params_dir``).
+
+    ``frames`` maps ARIA's frame names to the description's (``{"laser": "laser_frame"}``,
+    or ``["laser=laser_frame"]``).  Problems with the inputs (a file that does not read, a
+    broken tree, no xacro package, a bad option) raise :class:`p2cfg.errors.P2cfgError`
+    with exit code 2; mismatches are results (:attr:`CheckResult.mismatches`).
+    """
+    from p2cfg.errors import EXIT_USAGE, ArgumentError, P2cfgError
+    from p2cfg.ros.frames import describe_inputs
+    from p2cfg.ros.read import read_description
+
+    files = [descriptions] if isinstance(descriptions, str) else list(descriptions)
+    try:
+        if not files:
+            raise ArgumentError("no DESCRIPTION: give URDF, xacro or Nav2 YAML files")
+        for name, tol in (("tolerance_mm", tolerance_mm), ("tolerance_deg", tolerance_deg)):
+            if not isinstance(tol, (int, float)) or not math.isfinite(tol) or tol < 0:
+                raise ArgumentError(f"{name} must be a finite number of at least 0, not {tol!r}")
+        rename = dict(frames) if isinstance(frames, dict) else parse_renames(frames or ())
+        expected = describe_inputs(params, params_dir=params_dir, wheel_separation=wheel_separation)
+        docs = [read_description(f) for f in files]
+        result = CheckResult(files, list(expected.files), expected.name, float(tolerance_mm),
+                             float(tolerance_deg))
+        _run(_Checker(expected, tolerance_mm, tolerance_deg, rename, result), docs)
+    except P2cfgError as exc:
+        exc.exit_code = EXIT_USAGE
+        raise
+    return result
+
+
+def _run(checker: _Checker, docs: list[Document]) -> None:
+    from p2cfg.errors import ArgumentError
+
+    for wanted, name in checker.rename.items():
+        if checker.exp.frame(wanted) is None:
+            raise ArgumentError(f"--frame {wanted}={name}: the parameter files have no {wanted} "
+                                "(no such laser or SonarUnit)")
+        if not any(name in d.frames for d in docs):
+            shown = sorted({n for d in docs for n in d.frames})[:12]
+            raise ArgumentError(f"--frame {wanted}={name}: no description has a frame {name!r}",
+                                hint=f"its frames: {', '.join(shown) or '(none)'}")
+    for doc in docs:
+        if doc.kind != "yaml":
+            checker.frames(doc)
+        checker.wheels(doc)
+        checker.footprints(doc)
+    checker.finish()
