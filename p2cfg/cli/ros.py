@@ -128,3 +128,12 @@ def nav2(inputs: tuple[str, ...], out: str | None, force: bool, params_dir: str 
     from p2cfg.ros.generate import nav2_output
 
     _report(nav2_output(list(inputs), params_dir=params_dir, out=out, force=force), output)
+
+
+def _add_check() -> None:
+    from p2cfg.cli.ros_check import check
+
+    ros.add_command(check)
+
+
+_add_check()

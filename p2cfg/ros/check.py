@@ -61,11 +61,15 @@ class Mismatch:
     hint: str = ""
     frame: str = ""
 
-    def __str__(self) -> str:
+    @property
+    def text(self) -> str:
+        """The line without the description's file:line (an annotation on that line)."""
         off = f": {self.off}" if self.off else ""
         hint = f"; hint: {self.hint}" if self.hint else ""
-        return (f"{_where(self.where)}: {self.what} {self.given}, but {self.source} says "
-                f"{self.expected}{off}{hint}")
+        return f"{self.what} {self.given}, but {self.source} says {self.expected}{off}{hint}"
+
+    def __str__(self) -> str:
+        return f"{_where(self.where)}: {self.text}"
 
     def to_dict(self) -> dict[str, Any]:
         return {"code": self.code, "what": self.what, "frame": self.frame or None,
