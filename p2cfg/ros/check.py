@@ -111,17 +111,19 @@ class CheckResult:
 # -- numbers in both unit systems ------------------------------------------------------------
 
 
+def _g(value: float) -> str:
+    """4 significant digits; never ``-0``."""
+    text = f"{value:.4g}"
+    return "0" if text in ("-0", "0") else text
+
+
 def length(metres: float) -> str:
-    return f"{metres:.4g} m ({metres * 1000:.4g} mm)"
+    return f"{_g(metres)} m ({_g(metres * 1000)} mm)"
 
 
 def angles(rad: Sequence[float]) -> str:
-    shown = " ".join(f"{a:.4g}" for a in rad)
-    return f"{shown} rad ({' '.join(f'{math.degrees(a):.4g}' for a in rad)} deg)"
-
-
-def angle(rad: float) -> str:
-    return f"{rad:.4g} rad ({math.degrees(rad):.4g} deg)"
+    shown = " ".join(_g(a) for a in rad)
+    return f"{shown} rad ({' '.join(_g(math.degrees(a)) for a in rad)} deg)"
 
 
 class _Checker:
@@ -151,7 +153,7 @@ class _Checker:
         self.result.mismatches.append(mismatch)
 
     def off_m(self, diff: float) -> str:
-        return f"off by {abs(diff) * 1000:.4g} mm (tolerance {self.tol_m * 1000:g} mm)"
+        return f"off by {_g(abs(diff) * 1000)} mm (tolerance {self.tol_m * 1000:g} mm)"
 
     def compare_length(self, code: str, what: str, given: float, where: Where, value: Value,
                        key: str, *, frame: str = "", hint: str = "") -> bool:
@@ -226,7 +228,7 @@ class _Checker:
             sources.append(_source(frame.roll, keys["roll"]))
         self.add(Mismatch(f"{frame.kind}-orientation", f"{what} rpy", pose.where, angles(pose.rpy),
                           angles(frame.rpy), " and ".join(sources),
-                          f"{math.degrees(apart):.4g} deg apart (tolerance "
+                          f"{_g(math.degrees(apart))} deg apart (tolerance "
                           f"{math.degrees(self.tol_rad):g} deg)", _flip_hint(frame, pose), frame.name))
 
     def swapped_hint(self, frame: Frame, pose: Pose) -> str:
@@ -345,19 +347,18 @@ class _Checker:
 
 
 def length_xyz(xyz: Sequence[float]) -> str:
-    return (f"{' '.join(f'{v:.4g}' for v in xyz)} m "
-            f"({' '.join(f'{v * 1000:.4g}' for v in xyz)} mm)")
+    return f"{' '.join(_g(v) for v in xyz)} m ({' '.join(_g(v * 1000) for v in xyz)} mm)"
 
 
 def _source(value: Value, key: str) -> str:
-    """``params/p3dx-sh.yaml:40 LaserX``; ``derived: 2/DiffConvFactor (...)``."""
-    if value.how == "derived" and key in ("wheel separation",):
+    """``params/p3dx-sh.yaml:40 LaserX``; ``wheel separation derived: 2/DiffConvFactor (...)``."""
+    if value.how == "derived" and key == "wheel separation":
         return f"{key} {value.source}"
-    if value.how == "default":
-        return f"{key} (ARIA's default; {value.where})" if value.where else key
-    if value.how == "fixed":
+    if value.how == "fixed" or value.where is None:
         return f"{key} ({value.source})"
-    return f"{value.source} {key}"
+    if value.how == "default":
+        return f"{key} (ARIA's default; {value.where.file} does not set it)"
+    return f"{value.where} {key}"
 
 
 def _flip_hint(frame: Frame, pose: Pose) -> str:
