@@ -82,7 +82,7 @@ def check(descriptions: tuple[str, ...], params: tuple[str, ...], params_dir: st
     Exit codes: 0 they agree, 1 any mismatch, 2 usage (a bad option, a file
     that does not read, a broken URDF tree, xacro not installed).
     """
-    from p2cfg.ros.check import check as run_check
+    from p2cfg.ros.compare import check as run_check
 
     result = run_check(list(descriptions), list(params), tolerance_mm=tolerance_mm,
                        tolerance_deg=tolerance_deg, frames=list(frames),

@@ -8,6 +8,8 @@
   hand-written descriptions with.
 * :func:`urdf` writes it as URDF (or xacro), :func:`nav2` as a Nav2 costmap
   parameter snippet.
+* :func:`check` compares hand-written descriptions (URDF, xacro, Nav2 YAML, read by
+  :mod:`p2cfg.ros.read`) with it (:mod:`p2cfg.ros.compare`).
 
 Imports are lazy: ``import p2cfg.ros`` loads nothing heavy.
 """
@@ -18,10 +20,12 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
+    from p2cfg.ros.compare import CheckResult, Mismatch
     from p2cfg.ros.frames import Description, Frame, Value
     from p2cfg.ros.generate import RosOutput
 
-__all__ = ["Description", "Frame", "RosOutput", "Value", "describe", "describe_inputs", "nav2", "urdf"]
+__all__ = ["CheckResult", "Description", "Frame", "Mismatch", "RosOutput", "Value", "check", "describe",
+           "describe_inputs", "nav2", "urdf"]
 
 
 def urdf(inputs: str | Sequence[str], *, name: str | None = None, sonar_z: float | None = None,
@@ -54,11 +58,34 @@ def nav2(inputs: str | Sequence[str], *, params_dir: str | None = None, out: str
     return nav2_output(inputs, params_dir=params_dir, out=out, force=force)
 
 
+def check(descriptions: str | Sequence[str], params: str | Sequence[str], *,
+          tolerance_mm: float = 10.0, tolerance_deg: float = 2.0,
+          frames: dict[str, str] | Sequence[str] | None = None,
+          wheel_separation: float | None = None, params_dir: str | None = None) -> CheckResult:
+    """Compare hand-written descriptions (URDF, xacro, Nav2/costmap YAML files) with the
+    robot ``params`` describe (as :func:`urdf`'s ``inputs``).
+
+    ``frames`` maps ARIA's frame names to the description's (``{"laser": "laser_frame"}``).
+    Returns a :class:`p2cfg.ros.compare.CheckResult`: ``.ok``, ``.mismatches`` (each with
+    both sides' file:line and values), ``.compared``, ``.not_compared`` (what ARIA's files
+    do not give).  Inputs that do not read raise :class:`p2cfg.errors.P2cfgError` (exit
+    code 2).  Lengths in metres.
+    """
+    from p2cfg.ros.compare import check as run
+
+    return run(descriptions, params, tolerance_mm=tolerance_mm, tolerance_deg=tolerance_deg,
+               frames=frames, wheel_separation=wheel_separation, params_dir=params_dir)
+
+
 def __getattr__(name: str) -> Any:
     if name in ("Description", "Frame", "Value", "describe", "describe_inputs"):
         from p2cfg.ros import frames
 
         return getattr(frames, name)
+    if name in ("CheckResult", "Mismatch"):
+        from p2cfg.ros import compare
+
+        return getattr(compare, name)
     if name == "RosOutput":
         from p2cfg.ros.generate import RosOutput
 

@@ -15,7 +15,7 @@ import pytest
 from click.testing import CliRunner
 
 from p2cfg.cli import cli
-from p2cfg.ros.check import check
+from p2cfg.ros import check
 
 REPO = Path(__file__).resolve().parents[2]
 SHIPPED = REPO / "params"
@@ -354,3 +354,14 @@ def test_no_laser_frame_is_said_not_compared(tmp_path: Path) -> None:
     assert result.ok
     assert f"{path}: no frame 'laser' for Laser parameters; give --frame laser=NAME (frames like it: base_laser)" \
         in result.not_compared
+
+
+def test_the_api_function_is_not_shadowed_by_a_module(tmp_path: Path) -> None:
+    import p2cfg.ros
+    import p2cfg.ros.compare  # noqa: F401
+    import p2cfg.ros.read  # noqa: F401
+
+    path = robot(tmp_path, fixed("laser", "0.055 0 0.3"))
+    result = p2cfg.ros.check([path], P3DX_LMS)
+    assert result.ok and isinstance(result, p2cfg.ros.CheckResult)
+    assert result.to_dict()["compared"][0] == "laser"

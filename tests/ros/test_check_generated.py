@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from p2cfg import ros
-from p2cfg.ros.check import check
+from p2cfg.ros import check
 
 SHIPPED = Path(__file__).resolve().parents[2] / "params"
 TYPES = sorted(SHIPPED.glob("*.yaml"))
