@@ -16,7 +16,7 @@ from bench._util import ROOT, machine
 
 MODULES = ["bench.core_bench", "bench.params_bench", "bench.rop_bench", "bench.validate_bench",
            "bench.sim_bench", "bench.calibrate_bench", "bench.fleet_bench", "bench.plot_bench",
-           "bench.ros_bench"]
+           "bench.ros_bench", "bench.roscheck_bench"]
 
 
 def _fmt(value: object, unit: str = "") -> str:
