@@ -71,6 +71,8 @@ def check(descriptions: tuple[str, ...], params: tuple[str, ...], params_dir: st
 
     One line per mismatch: the description's file:line and value, the
     parameter file's line and value, in metres/radians and mm/degrees.
+    --params takes every argument after it up to the next option: give the
+    DESCRIPTION files first.
 
     \b
     Examples:

@@ -60,6 +60,8 @@ class Mismatch:
     off: str = ""  # by how much, and the tolerance
     hint: str = ""
     frame: str = ""
+    #: the numbers compared, for scripts: metres (positions) or radians (``rpy``), None if none
+    numbers: tuple[Any, Any, str] = (None, None, "")
 
     @property
     def text(self) -> str:
@@ -75,7 +77,9 @@ class Mismatch:
         return {"code": self.code, "what": self.what, "frame": self.frame or None,
                 "file": self.where.file, "line": self.where.line or None, "given": self.given,
                 "expected": self.expected, "source": self.source, "off": self.off or None,
-                "hint": self.hint or None, "message": str(self)}
+                "hint": self.hint or None, "given_value": self.numbers[0],
+                "expected_value": self.numbers[1], "unit": self.numbers[2] or None,
+                "message": str(self)}
 
 
 def _where(where: Where) -> str:
@@ -160,7 +164,7 @@ class _Checker:
         if abs(given - value.si) <= self.tol_m + 1e-9:
             return True
         self.add(Mismatch(code, what, where, length(given), length(value.si), _source(value, key),
-                          self.off_m(given - value.si), hint, frame))
+                          self.off_m(given - value.si), hint, frame, (given, value.si, "m")))
         return False
 
     # -- frames --
@@ -229,7 +233,8 @@ class _Checker:
         self.add(Mismatch(f"{frame.kind}-orientation", f"{what} rpy", pose.where, angles(pose.rpy),
                           angles(frame.rpy), " and ".join(sources),
                           f"{_g(math.degrees(apart))} deg apart (tolerance "
-                          f"{math.degrees(self.tol_rad):g} deg)", _flip_hint(frame, pose), frame.name))
+                          f"{math.degrees(self.tol_rad):g} deg)", _flip_hint(frame, pose), frame.name,
+                          (list(pose.rpy), list(frame.rpy), "rad")))
 
     def swapped_hint(self, frame: Frame, pose: Pose) -> str:
         """A sonar frame that sits where another SonarUnit is: say which."""

@@ -38,6 +38,8 @@ from p2cfg.params.plot import Where
 MAX_XML_BYTES = 8 * 1024 * 1024
 #: the most elements one document may have (a robot needs a few hundred)
 MAX_ELEMENTS = 200_000
+#: the largest joint origin coordinate accepted (m, rad): chained sums stay finite
+MAX_COORDINATE = 1e4
 #: the frame every pose is expressed in (REP 105)
 BASE = "base_link"
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
@@ -242,6 +244,9 @@ def _floats(text: str | None, source: str, line: int, what: str) -> Vec:
     if len(values) != 3 or not all(math.isfinite(v) for v in values):
         raise DescriptionError(f"{what}={text[:60]!r} is not three finite numbers", path=source,
                                line=line)
+    if any(abs(v) > MAX_COORDINATE for v in values):
+        raise DescriptionError(f"{what}={text[:60]!r} is beyond {MAX_COORDINATE:g} (metres or "
+                               "radians): no robot is that large", path=source, line=line)
     return values[0], values[1], values[2]
 
 

@@ -279,8 +279,9 @@ def test_json_is_one_document_also_on_mismatch(tmp_path: Path) -> None:
     code, out, _ = run(path, "--params", P3DX_LMS, "-o", "json")
     doc = json.loads("\n".join(out))
     assert code == 1 and doc["ok"] is False and doc["error"]["code"] == "mismatch"
-    assert [(m["code"], m["line"], m["given"]) for m in doc["mismatches"]] == [
-        ("laser-pose", line_of(path, "laser_joint"), "0.14 m (140 mm)")]
+    assert [(m["code"], m["line"], m["given"], m["given_value"], m["expected_value"], m["unit"])
+            for m in doc["mismatches"]] == [
+        ("laser-pose", line_of(path, "laser_joint"), "0.14 m (140 mm)", 0.14, 0.055, "m")]
     assert "z (ARIA's files give no LaserZ) of laser" in doc["not_compared"]
 
 
@@ -365,3 +366,12 @@ def test_the_api_function_is_not_shadowed_by_a_module(tmp_path: Path) -> None:
     result = p2cfg.ros.check([path], P3DX_LMS)
     assert result.ok and isinstance(result, p2cfg.ros.CheckResult)
     assert result.to_dict()["compared"][0] == "laser"
+
+
+def test_a_laser_frame_where_the_files_have_none(tmp_path: Path) -> None:
+    amigo = str(SHIPPED / "amigo.yaml")
+    path = robot(tmp_path, fixed("laser", "0.1 0 0.3"))
+    code, out, _ = run(path, "--params", amigo)
+    assert code == 1
+    assert out[0] == (f"{path}:{line_of(path, 'laser_joint')}: laser at 0.1 0 0.3 m (100 0 300 mm), "
+                      f"but {amigo} says no laser there (no Laser parameters with a LaserType)")

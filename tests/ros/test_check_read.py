@@ -86,6 +86,7 @@ def test_rpy_is_fixed_axis_roll_then_pitch_then_yaw() -> None:
     (links("base_link", "a") + joint("j", "base_link", "a", kind="hinge"), "joint 'j' has type 'hinge'"),
     (links("base_link", "a") + joint("j", "base_link", "a", xyz="1 2"), "xyz='1 2' is not three finite numbers"),
     (links("base_link", "a") + joint("j", "base_link", "a", rpy="0 nan 0"), "is not three finite numbers"),
+    (links("base_link", "a") + joint("j", "base_link", "a", xyz="1e300 0 0"), "no robot is that large"),
     (links("root", "a") + joint("j", "root", "a"), "no link named 'base_link'"),
     ("", "the <robot> has no <link>"),
 ])
