@@ -16,6 +16,8 @@ ros2_control YAML) and compares it with the expected description of the robot
 * each ``footprint`` (its front, rear, left and right extents) with ARIA's rectangle and
   each ``robot_radius`` with RobotRadius.
 
+Heights (ARIA's LaserZ: above the floor) are measured from ``base_footprint`` when the
+description has one (REP 105: base_link projected on the floor), else from ``base_link``.
 Positions are compared within ``tolerance_mm``, orientations (the whole rotation, so
 ``rpy`` spellings of one rotation agree) within ``tolerance_deg``.  What ARIA's files do
 not give (sonar height, laser height when LaserZ is 0, wheel radius) is not compared, and
@@ -179,7 +181,7 @@ class _Checker:
             if pose is None:
                 self.missing(doc, frame, name)
                 continue
-            self.frame(frame, pose)
+            self.frame(frame, pose, _floor(doc))
         for name, pose in poses.items():
             if ARIA_NAME.match(name) and self.exp.frame(name) is None and name not in \
                     self.rename.values():
@@ -204,10 +206,11 @@ class _Checker:
         self.add(Mismatch("unknown-frame", f"{name} at", pose.where, length_xyz(pose.xyz), expected,
                           ", ".join(self.exp.files), frame=name))
 
-    def frame(self, frame: Frame, pose: Pose) -> None:
+    def frame(self, frame: Frame, pose: Pose, floor: float) -> None:
         keys = KEYS[frame.kind]
         what = frame.name if pose.name == frame.name else f"{frame.name} ({pose.name})"
-        for axis, given, value in zip("xyz", pose.xyz, (frame.x, frame.y, frame.z), strict=True):
+        heights = (pose.xyz[0], pose.xyz[1], pose.xyz[2] - floor)
+        for axis, given, value in zip("xyz", heights, (frame.x, frame.y, frame.z), strict=True):
             key = keys[axis].format(i=frame.index)
             if value.how in ("assumed", "given"):
                 self.skip(f"z (ARIA's files give no {'LaserZ' if frame.kind == 'laser' else 'sonar height'}) of",
@@ -349,6 +352,13 @@ class _Checker:
             self.compare_length("footprint", f"{key} {what}", given, where, value, name,
                                 hint=hint if what in ("front", "rear") else "")
         self.result.compared.append(key)
+
+
+def _floor(doc: Document) -> float:
+    """The floor's z in ``base_link``: ``base_footprint``'s (REP 105: base_link projected on
+    the floor) when the description has one, else 0 (base_link on the floor, as p2cfg writes it)."""
+    footprint = doc.frames.get("base_footprint")
+    return footprint.xyz[2] if footprint is not None else 0.0
 
 
 def length_xyz(xyz: Sequence[float]) -> str:

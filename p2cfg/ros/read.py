@@ -436,13 +436,25 @@ def expand_xacro(path: str) -> str:
 
 
 def _source_lines(text: str, desc: Document) -> None:
-    """Point each frame at the xacro line naming its joint (the expanded lines are not the file's)."""
+    """Point each joint, frame and drive plugin value at the xacro line that names it (the
+    expanded text's lines are not the file's); 0 (the file) when a macro builds the name."""
+    import dataclasses
+
     lines = text.splitlines()
+
+    def line_of(needle: str, attr: bool = True) -> int:
+        return next((n for n, t in enumerate(lines, 1)
+                     if needle in t and (not attr or "name=" in t)), 0)
+
+    desc.joints = [dataclasses.replace(j, where=Where(desc.source, line_of(f'"{j.name}"')))
+                   for j in desc.joints]
+    joint_of = {j.child: j for j in desc.joints}
     for name, frame in list(desc.frames.items()):
-        joint = next((j for j in desc.joints if j.child == name), None)
-        wanted = f'"{joint.name}"' if joint else f'"{name}"'
-        line = next((n for n, t in enumerate(lines, 1) if "name=" in t and wanted in t), 0)
-        desc.frames[name] = Pose(name, frame.xyz, frame.rot, Where(desc.source, line))
+        joint = joint_of.get(name)
+        where = joint.where if joint else Where(desc.source, line_of(f'"{name}"'))
+        desc.frames[name] = Pose(name, frame.xyz, frame.rot, where)
+    desc.separations = [dataclasses.replace(v, where=Where(desc.source, line_of(f"<{v.key}", False)))
+                        for v in desc.separations]
 
 
 # -- YAML --------------------------------------------------------------------------------------

@@ -17,6 +17,13 @@ from click.testing import CliRunner
 from p2cfg.cli import cli
 from p2cfg.ros import check
 
+try:
+    import xacro  # noqa: F401
+
+    HAVE_XACRO = True
+except ImportError:
+    HAVE_XACRO = False
+
 REPO = Path(__file__).resolve().parents[2]
 SHIPPED = REPO / "params"
 P3DX = str(SHIPPED / "p3dx-sh.yaml")
@@ -375,3 +382,63 @@ def test_a_laser_frame_where_the_files_have_none(tmp_path: Path) -> None:
     assert code == 1
     assert out[0] == (f"{path}:{line_of(path, 'laser_joint')}: laser at 0.1 0 0.3 m (100 0 300 mm), "
                       f"but {amigo} says no laser there (no Laser parameters with a LaserType)")
+
+
+def test_laser_height_is_measured_from_base_footprint(tmp_path: Path) -> None:
+    # pioneer-lx.yaml gives LaserZ 190; here base_link sits 0.09 above base_footprint (the floor)
+    lx = str(SHIPPED / "pioneer-lx.yaml")
+    laser = _laser_x(lx)
+    path = robot(tmp_path, fixed("laser", f"{laser} 0 0.1", "3.14159265 0 0"))
+    text = Path(path).read_text().replace('name="base_link_joint" type="fixed">\n    <parent link="base_footprint"/><child link="base_link"/>\n    <origin xyz="0 0 0"',
+                                          'name="base_link_joint" type="fixed">\n    <parent link="base_footprint"/><child link="base_link"/>\n    <origin xyz="0 0 0.09"')
+    Path(path).write_text(text)
+    result = check(path, lx)
+    assert "laser" in result.compared and not [m for m in result.mismatches if m.frame == "laser"]
+    Path(path).write_text(text.replace(f'xyz="{laser} 0 0.1"', f'xyz="{laser} 0 0.19"'))
+    assert [(m.what, m.given) for m in check(path, lx).mismatches if m.frame == "laser"] == [
+        ("laser z", "0.28 m (280 mm)")]
+
+
+def _laser_x(params: str) -> float:
+    from p2cfg.ros import describe_inputs
+
+    frame = describe_inputs(params).frame("laser")
+    assert frame is not None and frame.z.aria == 190
+    return frame.x.si
+
+
+XACRO = """<?xml version="1.0"?>
+<robot name="patrolbot" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:property name="laser_x" value="{x}"/>
+  <xacro:macro name="wheel" params="side y">
+    <link name="${{side}}_wheel"/>
+    <joint name="${{side}}_wheel_joint" type="continuous">
+      <parent link="base_link"/><child link="${{side}}_wheel"/>
+      <origin xyz="0 ${{y}} 0.1"/>
+    </joint>
+  </xacro:macro>
+  <link name="base_link"/>
+  <xacro:wheel side="left" y="0.2"/>
+  <xacro:wheel side="right" y="-0.2"/>
+  <link name="laser"/>
+  <joint name="laser_joint" type="fixed">
+    <parent link="base_link"/><child link="laser"/>
+    <origin xyz="${{laser_x}} 0 0.2" rpy="{rpy}"/>
+  </joint>
+</robot>
+"""
+
+
+@pytest.mark.skipif(not HAVE_XACRO, reason="the xacro package is not installed (pip install 'p2cfg[ros]')")
+def test_hand_written_xacro(tmp_path: Path) -> None:
+    path = tmp_path / "patrolbot.urdf.xacro"
+    path.write_text(XACRO.format(x="0.037", rpy="${pi} 0 0"))
+    code, out, _ = run(str(path), "--params", PATROL, "--wheel-separation", "0.4")
+    assert code == 0 and out[-1].startswith("ok: ")
+    path.write_text(XACRO.format(x="0.037", rpy="0 0 ${pi}"))
+    code, out, _ = run(str(path), "--params", PATROL, "--wheel-separation", "0.4")
+    assert code == 1 and out[0].startswith(f"{path}:15: laser rpy 0 0 3.142 rad (0 0 180 deg)")
+    # a joint a macro names has no line of its own in the xacro file: the file is named
+    path.write_text(XACRO.format(x="0.037", rpy="${pi} 0 0").replace('y="0.2"', 'y="-0.3"'))
+    code, out, _ = run(str(path), "--params", PATROL, "--wheel-separation", "0.4")
+    assert code == 1 and out[0].startswith(f"{path}: left wheel left_wheel at y -0.3 m")
