@@ -65,7 +65,8 @@ def check(descriptions: tuple[str, ...], params: tuple[str, ...], params_dir: st
     the wheel joints with their sides (left at +y) and separation (the
     derived 2/DiffConvFactor unless --wheel-separation); each footprint and
     robot_radius with ARIA's rectangle and RobotRadius.  Poses are computed in
-    base_link through the joint tree.  What ARIA's files do not give (sonar
+    base_link through the joint tree; heights from base_footprint when there
+    is one.  What ARIA's files do not give (sonar
     height, laser height when LaserZ is 0, wheel radius) is not compared, and
     said so.  xacro files need the xacro package (pip install 'p2cfg[ros]').
 
