@@ -43,7 +43,16 @@ Also: ``wheel_separation`` and ``wheel_radius`` (Values, metres); ``front``,
 RobotLength, likewise RobotLengthRear; RobotWidth centred), ``footprint`` (the
 corners in metres, ``((x, y), ...)`` front-left, front-right, rear-right,
 rear-left), ``robot_radius`` (RobotRadius); ``assumed`` (one :class:`Assumed`
-per value nobody gave); ``notes`` (values that could not be used, layering notes).
+per value nobody gave); ``notes`` (values that could not be used, layering and
+lookup notes).  ``frame(name)`` finds a frame, ``of_kind(kind)`` lists them,
+``to_dict()`` is the JSON form (``-o json``'s ``description``).
+
+Reading (:func:`read_inputs`): YAML parameter files in layering order; a first
+input that is no file and no path is a subclass name, looked up as ``p2cfg lookup
+--subclass`` does (``params_dir``); an ARIA ``.p`` file is refused (no lines to cite).
+Options (metres): ``sonar_z``, ``laser_z`` (only for lasers whose LaserZ is 0),
+``wheel_radius``, ``wheel_separation`` (else ``2 / DiffConvFactor`` mm, derived),
+``name`` (checked against :data:`URDF_NAME`; a name from the files is cleaned).
 """
 
 from __future__ import annotations
@@ -298,10 +307,21 @@ def describe(docs: Sequence[YamlDoc], *, name: str | None = None, sonar_z: float
                      index=u.index, comment=f"IRUnit {u.index} (irType {u.ir_type})")
                for u in geo.irs]
     frames += _bumpers(geo)
+    frames = _unique(frames, notes)
     desc = Description(desc_name, geo.robot_class, geo.subclass, list(geo.files), frames, separation,
                        radius, *_rectangle(geo, data), notes=notes)
     desc.assumed = _assumed(desc)
     return desc
+
+
+def _unique(frames: list[Frame], notes: list[str]) -> list[Frame]:
+    """One frame per name (a list entry whose index is given twice: the later one, as a
+    later value wins in ARIA), so the URDF has no two links of one name."""
+    last = {f.name: f for f in frames}
+    out = [f for f in frames if last[f.name] is f]
+    for name in sorted({f.name for f in frames if last[f.name] is not f}):
+        notes.append(f"{name}: its index is given more than once; the last entry is used")
+    return out
 
 
 def _separation(geo: Geometry, given: float | None) -> Value:
@@ -333,7 +353,7 @@ def _laser(geo: Geometry, data: dict[str, Any], laser: Laser, lz: Value) -> Fram
         return geo.origin.get((sec, key))
 
     z = mm(laser.z, at("LaserZ")) if laser.z else lz
-    flip = Value(math.pi if laser.flipped else 0.0, 1.0 if laser.flipped else 0.0, "", "derived",
+    flip = Value(math.pi if laser.flipped else 0.0, None, "", "derived",
                  at("LaserFlipped"), "LaserFlipped true: roll pi" if laser.flipped else
                  "LaserFlipped false: roll 0")
     port = " ".join(p for p in (_text(data, sec, "LaserPortType"), _text(data, sec, "LaserPort")) if p)
@@ -404,10 +424,12 @@ def _assumed(desc: Description) -> list[Assumed]:
 # -- from the command line's inputs ------------------------------------------------------------
 
 
-def read_inputs(inputs: str | Sequence[str], params_dir: str | None = None) -> list[YamlDoc]:
+def read_inputs(inputs: str | Sequence[str], params_dir: str | None = None,
+                notes: list[str] | None = None) -> list[YamlDoc]:
     """The parameter files ``inputs`` name: paths (layered in order), or, as the first input
     and no such file, a subclass name, looked up as ``p2cfg lookup --subclass`` does
-    (``params_dir``), its files then layered under the other inputs."""
+    (``params_dir``), its files then layered under the other inputs.  What the lookup
+    warns about is added to ``notes``."""
     from p2cfg.editing import read_param_set
     from p2cfg.errors import ArgumentError
 
@@ -415,32 +437,40 @@ def read_inputs(inputs: str | Sequence[str], params_dir: str | None = None) -> l
     if not items:
         raise ArgumentError("no INPUT: give parameter files or a subclass name",
                             hint="p2cfg ros urdf p3dx-sh, or p2cfg ros urdf params/p3dx-sh.yaml my/Rover.yaml")
-    paths = [*_looked_up(items[0], params_dir), *items[1:]]
+    paths = [*_looked_up(items[0], params_dir, [] if notes is None else notes), *items[1:]]
+    for path in paths:
+        _not_aria(path)
     return [read_param_set(p) for p in paths]
 
 
-def _looked_up(item: str, params_dir: str | None) -> list[str]:
-    import os
-
+def _not_aria(path: str) -> None:
     from p2cfg.errors import ParamFileError
+
+    if path.lower().endswith(".p"):
+        raise ParamFileError("is an ARIA .p file; p2cfg ros reads YAML parameter files "
+                             "(their lines are the provenance it writes)", path=path,
+                             hint="convert it first: p2cfg aria import FILE.p --to DIR")
+
+
+def _looked_up(item: str, params_dir: str | None, notes: list[str]) -> list[str]:
+    import os
 
     if os.path.lexists(item) or any(ch in item for ch in "/\\") or item.lower().endswith((".yaml", ".yml")):
         return [item]
     from p2cfg.params.lookup import lookup
 
     found = lookup(None, item, None, params_dir)
+    notes += found.warnings
     paths = [e.path for e in found.files if e.exists]
     if not paths and found.defaults != "generic":
         paths = [found.defaults]
-    for p in paths:
-        if not p.lower().endswith((".yaml", ".yml")):
-            raise ParamFileError("is an ARIA .p file; p2cfg ros reads YAML parameter files "
-                                 "(their lines are the provenance it writes)", path=p,
-                                 hint="convert it first: p2cfg params import FILE.p DIR")
     return paths
 
 
 def describe_inputs(inputs: str | Sequence[str], *, params_dir: str | None = None,
                     **options: Any) -> Description:
     """:func:`describe` of :func:`read_inputs` (``options``: describe's)."""
-    return describe(read_inputs(inputs, params_dir), **options)
+    notes: list[str] = []
+    desc = describe(read_inputs(inputs, params_dir, notes), **options)
+    desc.notes[:0] = notes
+    return desc
