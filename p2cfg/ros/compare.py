@@ -448,6 +448,7 @@ def check(descriptions: str | Sequence[str], params: str | Sequence[str], *,
         docs = [read_description(f) for f in files]
         result = CheckResult(files, list(expected.files), expected.name, float(tolerance_mm),
                              float(tolerance_deg))
+        result.notes += expected.notes
         _run(_Checker(expected, tolerance_mm, tolerance_deg, rename, result), docs)
     except P2cfgError as exc:
         exc.exit_code = EXIT_USAGE
