@@ -429,10 +429,18 @@ def expand_xacro(path: str) -> str:
         raise
     except Exception as exc:  # xacro raises many kinds; each is a reason the file does not expand
         message = str(exc) or type(exc).__name__
-        hint = ("$(find PKG) needs a ROS package index; give the expanded URDF instead"
-                if "find" in message else "")
+        hint = _xacro_hint(message)
         raise DescriptionError(f"xacro could not expand it: {message[:300]}", path=path,
                                hint=hint) from None
+
+
+def _xacro_hint(message: str) -> str:
+    if any(w in message for w in ("substitution args not supported", "ament_index", "rospkg", "$(find")):
+        return ("$(find PKG) needs a ROS package index: run it where ROS is sourced, or expand "
+                "it there (xacro FILE > robot.urdf) and check the URDF")
+    if "Undefined substitution argument" in message:
+        return "$(arg NAME) needs a value: expand it yourself (xacro FILE NAME:=VALUE > robot.urdf)"
+    return ""
 
 
 def _source_lines(text: str, desc: Document) -> None:

@@ -263,3 +263,17 @@ def test_xacro_absent_is_a_clear_error(tmp_path: Path, monkeypatch: pytest.Monke
                                            "package, which is not installed") as info:
         read_description(str(path))
     assert "pip install 'p2cfg[ros]'" in info.value.hint
+
+
+@needs_xacro
+@pytest.mark.parametrize("body, hint", [
+    ('<xacro:include filename="$(find p3dx_description)/urdf/base.xacro"/>', "$(find PKG) needs a ROS package index"),
+    ('<link name="x_$(arg side)"/>', "$(arg NAME) needs a value"),
+])
+def test_xacro_that_needs_ros_or_arguments_says_so(tmp_path: Path, body: str, hint: str) -> None:
+    path = tmp_path / "robot.xacro"
+    path.write_text(f'<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">{body}'
+                    '<link name="base_link"/></robot>')
+    with pytest.raises(DescriptionError, match="xacro could not expand it") as info:
+        read_description(str(path))
+    assert info.value.hint.startswith(hint)
