@@ -45,7 +45,7 @@ KEYS = {"laser": {"x": "LaserX", "y": "LaserY", "z": "LaserZ", "yaw": "LaserTh",
         "sonar": {"x": "SonarUnit {i} x", "y": "SonarUnit {i} y", "z": "sonar height",
                   "yaw": "SonarUnit {i} th"}}
 #: the frame names ARIA's lasers and sonars get (a frame so named must be one of them)
-ARIA_NAME = re.compile(r"\A(?:laser(?:_\d+)?|sonar_\d+)\Z")
+ARIA_NAME = re.compile(r"\A(?:laser(?:_(?:[2-9]|[1-9]\d+))?|sonar_(?:0|[1-9]\d*))\Z")
 _LASERISH = re.compile(r"laser|lidar|scan|lms|hokuyo|urg|sick|tim\d", re.IGNORECASE)
 
 

@@ -442,3 +442,12 @@ def test_hand_written_xacro(tmp_path: Path) -> None:
     path.write_text(XACRO.format(x="0.037", rpy="${pi} 0 0").replace('y="0.2"', 'y="-0.3"'))
     code, out, _ = run(str(path), "--params", PATROL, "--wheel-separation", "0.4")
     assert code == 1 and out[0].startswith(f"{path}: left wheel left_wheel at y -0.3 m")
+
+
+def test_laser_1_is_not_an_aria_name(tmp_path: Path) -> None:
+    # p2cfg names the first laser 'laser' and the second 'laser_2': laser_1 is the user's own
+    path = robot(tmp_path, fixed("laser_1", "0.055 0 0.3"))
+    result = check(path, P3DX_LMS)
+    assert result.ok and any("frames like it: laser_1" in n for n in result.not_compared)
+    assert run(path, "--params", P3DX_LMS, "--frame", "laser=laser_1")[0] == 0
+    assert run(path, "--params", P3DX_LMS, "--frame", "laser_1=x")[0] == 2
