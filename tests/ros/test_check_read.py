@@ -7,6 +7,8 @@ import math
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from p2cfg.ros.read import (
     MAX_XML_BYTES,
@@ -277,3 +279,22 @@ def test_xacro_that_needs_ros_or_arguments_says_so(tmp_path: Path, body: str, hi
     with pytest.raises(DescriptionError, match="xacro could not expand it") as info:
         read_description(str(path))
     assert info.value.hint.startswith(hint)
+
+_PIECES = st.sampled_from(['<robot name="r">', "</robot>", '<link name="base_link"/>', '<link name="a"/>',
+                           '<joint name="j" type="fixed">', '<joint name="j" type="continuous">', "</joint>",
+                           '<parent link="base_link"/>', '<child link="a"/>', '<child link="base_link"/>',
+                           '<origin xyz="1 2 3" rpy="0 0 1"/>', '<origin xyz="x"/>', "<!DOCTYPE r>",
+                           "&amp;", "&x;", "<![CDATA[", "]]>", "<?pi?>", "\x00", "\u00e9", "<", ">"])
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(_PIECES, max_size=14) | st.binary(max_size=200).map(lambda b: b.decode("latin-1")))
+def test_any_text_is_read_or_refused_with_a_description_error(text: str) -> None:
+    from p2cfg.ros.read import read_urdf_text
+
+    try:
+        doc = read_urdf_text("".join(text) if isinstance(text, list) else text, "fuzz.urdf")
+    except DescriptionError as exc:
+        assert str(exc).startswith("fuzz.urdf")
+    else:
+        assert "base_link" in doc.frames
