@@ -117,9 +117,9 @@ def _side_notes(result: Any) -> None:
 def _text(result: Any) -> None:
     from p2cfg.text import safe
 
-    _side_notes(result)
     for mismatch in result.mismatches:
         click.echo(safe(str(mismatch)))
+    _side_notes(result)
     click.echo(safe(_summary(result)))
 
 

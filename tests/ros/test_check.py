@@ -451,3 +451,23 @@ def test_laser_1_is_not_an_aria_name(tmp_path: Path) -> None:
     assert result.ok and any("frames like it: laser_1" in n for n in result.not_compared)
     assert run(path, "--params", P3DX_LMS, "--frame", "laser=laser_1")[0] == 0
     assert run(path, "--params", P3DX_LMS, "--frame", "laser_1=x")[0] == 2
+
+
+def test_the_readme_listing_is_real_output(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import shutil
+
+    readme = (REPO / "README.md").read_text()
+    command = "$ p2cfg ros check robot.urdf nav2_params.yaml"
+    block = readme.split(command, 1)[1].split("```", 1)[0]
+    first, *shown = block.splitlines()
+    status = shown[shown.index("$ echo $?") + 1]
+    shown = [line for line in shown[:shown.index("$ echo $?")] if line != "..."]
+    for name in ("robot.urdf", "nav2_params.yaml"):
+        shutil.copy(REPO / "tests" / "ros" / "data" / name, tmp_path / name)
+    (tmp_path / "params").symlink_to(SHIPPED, target_is_directory=True)
+    monkeypatch.chdir(tmp_path)
+    result = CliRunner().invoke(cli, ["ros", "check", "robot.urdf", "nav2_params.yaml", *first.split()])
+    real = result.output.splitlines()
+    assert str(result.exit_code) == status
+    assert [line for line in real if line in shown] == shown  # every line shown, in order
+    assert len(real) == len(shown) + 3  # the three footprint lines the listing leaves out
