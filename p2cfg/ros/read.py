@@ -42,6 +42,8 @@ MAX_ELEMENTS = 200_000
 MAX_COORDINATE = 1e4
 #: the frame every pose is expressed in (REP 105)
 BASE = "base_link"
+#: the elements whose text is read (a Gazebo drive plugin's wheel separation)
+TEXT_TAGS = frozenset({"wheelSeparation", "wheel_separation"})
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 
 Vec = tuple[float, float, float]
@@ -162,8 +164,8 @@ def parse_xml(text: str | bytes, source: str) -> Node:
     def end(_tag: str) -> None:
         stack.pop()
 
-    def chars(data: str) -> None:
-        if stack:
+    def chars(data: str) -> None:  # kept only where a number is read, and short
+        if stack and stack[-1].tag in TEXT_TAGS and len(stack[-1].text) < 100:
             stack[-1].text += data
 
     parser.StartDoctypeDeclHandler = doctype
@@ -357,7 +359,7 @@ def read_urdf_text(text: str | bytes, source: str, *, kind: str = "urdf") -> Doc
     links, joints = urdf_tree(root, source)
     desc = Document(source, kind, frames_in_base(links, joints, source), joints)
     for node in root.iter():
-        if node.tag in ("wheelSeparation", "wheel_separation"):  # a Gazebo drive plugin's value
+        if node.tag in TEXT_TAGS:  # a Gazebo drive plugin's value
             desc.separations.append(Setting(node.tag, _number_text(node, source), Where(source, node.line)))
     return desc
 

@@ -149,6 +149,12 @@ def test_huge_and_overcrowded_files_are_refused(tmp_path: Path) -> None:
         read_description(str(many))
 
 
+def test_a_large_text_is_not_kept(tmp_path: Path) -> None:
+    path = tmp_path / "text.urdf"
+    path.write_text('<robot><link name="base_link"/><gazebo>' + "x" * (MAX_XML_BYTES - 100) + "</gazebo></robot>")
+    assert list(read_description(str(path)).frames) == ["base_link"]
+
+
 def test_deeply_nested_xml_does_not_recurse(tmp_path: Path) -> None:
     deep = tmp_path / "deep.urdf"
     deep.write_text('<robot><link name="base_link"/>' + "<g>" * 50_000 + "</g>" * 50_000 + "</robot>")
