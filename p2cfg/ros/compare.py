@@ -345,13 +345,44 @@ class _Checker:
             hint = (f"the asymmetry is reversed: the files make the robot reach further "
                     f"{'forward' if e.front.si > e.rear.si else 'back'} (front {e.front.si * 1000:g} mm, "
                     f"rear {e.rear.si * 1000:g} mm)")
-        for what, given, value, name in (("front", front, e.front, "RobotLengthFront"),
-                                         ("rear", rear, e.rear, "RobotLengthRear"),
-                                         ("left", max(ys), half, "RobotWidth/2"),
-                                         ("right", -min(ys), half, "RobotWidth/2")):
+        before = len(self.result.mismatches)
+        extents = (front, rear, max(ys), -min(ys))
+        for what, given, value, name in zip(("front", "rear", "left", "right"), extents,
+                                            (e.front, e.rear, half, half),
+                                            ("RobotLengthFront", "RobotLengthRear", "RobotWidth/2",
+                                             "RobotWidth/2"), strict=True):
             self.compare_length("footprint", f"{key} {what}", given, where, value, name,
                                 hint=hint if what in ("front", "rear") else "")
+        if len(self.result.mismatches) > before:
+            owners = _whose(extents, self.tol_m)
+            if owners:
+                shown = ", ".join(owners[:10]) + (f" and {len(owners) - 10} more" if len(owners) > 10 else "")
+                self.result.notes.append(f"{_where(where)}: {key} is the rectangle of the shipped "
+                                         f"type{'s' if len(owners) > 1 else ''} {shown}: another "
+                                         "robot's footprint?")
         self.result.compared.append(key)
+
+
+def _whose(extents: tuple[float, float, float, float], tol_m: float) -> list[str]:
+    """The shipped types whose rectangle (front, rear, left, right; metres) these extents are."""
+    from p2cfg.params.plot import GENERAL
+    from p2cfg.resources import default_params_dir
+    from p2cfg.yamlio import read_yaml
+
+    found = []
+    for path in sorted(default_params_dir().glob("*.yaml")):
+        data = read_yaml(path).data
+        general = data.get(GENERAL) if isinstance(data, dict) else None
+        try:
+            length, width = float(general["RobotLength"]), float(general["RobotWidth"])  # type: ignore[index]
+            front = float(general.get("RobotLengthFront") or 0) or length / 2  # type: ignore[union-attr]
+            rear = float(general.get("RobotLengthRear") or 0) or length / 2  # type: ignore[union-attr]
+        except (KeyError, TypeError, ValueError):
+            continue
+        rectangle = (front / 1000, rear / 1000, width / 2000, width / 2000)
+        if all(abs(a - b) <= tol_m + 1e-9 for a, b in zip(extents, rectangle, strict=True)):
+            found.append(path.stem)
+    return found
 
 
 def _floor(doc: Document) -> float:

@@ -273,6 +273,10 @@ def test_footprint_and_radius_from_another_robot(tmp_path: Path) -> None:
         ("footprint left", "off by 40 mm (tolerance 10 mm)"),
         ("footprint right", "off by 40 mm (tolerance 10 mm)"),
         ("robot_radius", "off by 250 mm (tolerance 10 mm)")]
+    note = next(n for n in result.notes if "is the rectangle of" in n)
+    assert note.startswith(f"{path}:4: local_costmap.local_costmap.ros__parameters.footprint is the "
+                           "rectangle of the shipped types p2at, ")
+    assert "p3at-sh, " in note and "p3dx" not in note and note.endswith(": another robot's footprint?")
     assert str(result.mismatches[4]) == (
         f"{path}:5: local_costmap.local_costmap.ros__parameters.robot_radius 0.5 m (500 mm), "
         f"but {P3DX}:6 RobotRadius says 0.25 m (250 mm): off by 250 mm (tolerance 10 mm)")
