@@ -49,6 +49,8 @@ class _ParamsCommand(click.Command):
                    "(repeatable): --frame laser=laser_frame.")
 @click.option("--wheel-separation", type=click.FloatRange(min=0, min_open=True), metavar="M",
               help="The measured wheel separation.  Default: 2/DiffConvFactor mm, derived.")
+@click.option("--xacro-arg", "xacro_args", multiple=True, metavar="NAME:=VALUE",
+              help="A value for the xacro files' $(arg NAME) (repeatable), as xacro takes it.")
 @click.option("-o", "--output", "--format", "output", type=click.Choice(["text", "json", "github"]),
               default="text", show_default=True,
               help="text for people, json for scripts, github for annotations on the "
@@ -56,7 +58,7 @@ class _ParamsCommand(click.Command):
 @handle_errors
 def check(descriptions: tuple[str, ...], params: tuple[str, ...], params_dir: str | None,
           tolerance_mm: float, tolerance_deg: float, frames: tuple[str, ...],
-          wheel_separation: float | None, output: str) -> None:
+          wheel_separation: float | None, xacro_args: tuple[str, ...], output: str) -> None:
     """Check URDF, xacro and Nav2 YAML files against the parameter files.
 
     Each laser frame (laser, laser_2, ..., or the frame --frame names) is
@@ -89,7 +91,8 @@ def check(descriptions: tuple[str, ...], params: tuple[str, ...], params_dir: st
 
     result = run_check(list(descriptions), list(params), tolerance_mm=tolerance_mm,
                        tolerance_deg=tolerance_deg, frames=list(frames),
-                       wheel_separation=wheel_separation, params_dir=params_dir)
+                       wheel_separation=wheel_separation, params_dir=params_dir,
+                       xacro_args=list(xacro_args))
     {"json": _json, "github": _github}.get(output, _text)(result)
     if not result.ok:
         sys.exit(1)

@@ -61,11 +61,13 @@ def nav2(inputs: str | Sequence[str], *, params_dir: str | None = None, out: str
 def check(descriptions: str | Sequence[str], params: str | Sequence[str], *,
           tolerance_mm: float = 10.0, tolerance_deg: float = 2.0,
           frames: dict[str, str] | Sequence[str] | None = None,
-          wheel_separation: float | None = None, params_dir: str | None = None) -> CheckResult:
+          wheel_separation: float | None = None, params_dir: str | None = None,
+          xacro_args: dict[str, str] | Sequence[str] | None = None) -> CheckResult:
     """Compare hand-written descriptions (URDF, xacro, Nav2/costmap YAML files) with the
     robot ``params`` describe (as :func:`urdf`'s ``inputs``).
 
-    ``frames`` maps ARIA's frame names to the description's (``{"laser": "laser_frame"}``).
+    ``frames`` maps ARIA's frame names to the description's (``{"laser": "laser_frame"}``),
+    ``xacro_args`` gives xacro files' ``$(arg NAME)`` values (``{"prefix": "p3dx_"}``).
     Returns a :class:`p2cfg.ros.compare.CheckResult`: ``.ok``, ``.mismatches`` (each with
     both sides' file:line and values), ``.compared``, ``.not_compared`` (what ARIA's files
     do not give).  Inputs that do not read raise :class:`p2cfg.errors.P2cfgError` (exit
@@ -74,7 +76,8 @@ def check(descriptions: str | Sequence[str], params: str | Sequence[str], *,
     from p2cfg.ros.compare import check as run
 
     return run(descriptions, params, tolerance_mm=tolerance_mm, tolerance_deg=tolerance_deg,
-               frames=frames, wheel_separation=wheel_separation, params_dir=params_dir)
+               frames=frames, wheel_separation=wheel_separation, params_dir=params_dir,
+               xacro_args=xacro_args)
 
 
 def __getattr__(name: str) -> Any:

@@ -451,15 +451,31 @@ def parse_renames(pairs: Sequence[str]) -> dict[str, str]:
     return out
 
 
+def parse_xacro_args(pairs: Sequence[str]) -> dict[str, str]:
+    """``NAME:=VALUE`` options (as xacro's command line takes them) as a mapping."""
+    from p2cfg.errors import ArgumentError
+
+    out: dict[str, str] = {}
+    for pair in pairs:
+        name, sep, value = pair.partition(":=")
+        if not sep or not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name):
+            raise ArgumentError(f"--xacro-arg {pair!r}: give NAME:=VALUE",
+                                hint="--xacro-arg prefix:=p3dx_ sets $(arg prefix)")
+        out[name] = value
+    return out
+
+
 def check(descriptions: str | Sequence[str], params: str | Sequence[str], *,
           tolerance_mm: float = DEFAULT_TOLERANCE_MM, tolerance_deg: float = DEFAULT_TOLERANCE_DEG,
           frames: dict[str, str] | Sequence[str] | None = None, wheel_separation: float | None = None,
-          params_dir: str | None = None) -> CheckResult:
+          params_dir: str | None = None,
+          xacro_args: dict[str, str] | Sequence[str] | None = None) -> CheckResult:
     """Compare description files with the robot the parameter files ``params`` describe
     (paths layered as ARIA does, or a subclass name looked up in ``params_dir``).
 
     ``frames`` maps ARIA's frame names to the description's (``{"laser": "laser_frame"}``,
-    or ``["laser=laser_frame"]``).  Problems with the inputs (a file that does not read, a
+    or ``["laser=laser_frame"]``); ``xacro_args`` the xacro files' ``$(arg NAME)`` values
+    (``{"prefix": "p3dx_"}`` or ``["prefix:=p3dx_"]``).  Problems with the inputs (a file that does not read, a
     broken tree, no xacro package, a bad option) raise :class:`p2cfg.errors.P2cfgError`
     with exit code 2; mismatches are results (:attr:`CheckResult.mismatches`).
     """
@@ -476,7 +492,8 @@ def check(descriptions: str | Sequence[str], params: str | Sequence[str], *,
                 raise ArgumentError(f"{name} must be a finite number of at least 0, not {tol!r}")
         rename = dict(frames) if isinstance(frames, dict) else parse_renames(frames or ())
         expected = describe_inputs(params, params_dir=params_dir, wheel_separation=wheel_separation)
-        docs = [read_description(f) for f in files]
+        args = dict(xacro_args) if isinstance(xacro_args, dict) else parse_xacro_args(xacro_args or ())
+        docs = [read_description(f, args) for f in files]
         result = CheckResult(files, list(expected.files), expected.name, float(tolerance_mm),
                              float(tolerance_deg))
         result.notes += expected.notes

@@ -410,8 +410,9 @@ def _guarded_includes(xacro: Any) -> Iterator[None]:
         xacro.parse = original
 
 
-def expand_xacro(path: str) -> str:
-    """The URDF text a xacro file expands to (needs the ``xacro`` package)."""
+def expand_xacro(path: str, args: dict[str, str] | None = None) -> str:
+    """The URDF text a xacro file expands to (needs the ``xacro`` package), ``args`` its
+    ``$(arg NAME)`` values."""
     try:
         import xacro
     except ImportError:
@@ -425,7 +426,7 @@ def expand_xacro(path: str) -> str:
         with _guarded_includes(xacro):
             xacro.init_stacks(path)
             doc = xacro.parse(text)
-            xacro.process_doc(doc)
+            xacro.process_doc(doc, mappings=dict(args or {}))
             return str(doc.toxml())
     except DescriptionError:
         raise
@@ -441,7 +442,7 @@ def _xacro_hint(message: str) -> str:
         return ("$(find PKG) needs a ROS package index: run it where ROS is sourced, or expand "
                 "it there (xacro FILE > robot.urdf) and check the URDF")
     if "Undefined substitution argument" in message:
-        return "$(arg NAME) needs a value: expand it yourself (xacro FILE NAME:=VALUE > robot.urdf)"
+        return "$(arg NAME) needs a value: give --xacro-arg NAME:=VALUE"
     return ""
 
 
@@ -538,19 +539,19 @@ def kind_of(path: str) -> str:
     return "urdf" if head.lstrip().startswith("<") else "yaml"
 
 
-def read_description(path: str) -> Document:
+def read_description(path: str, xacro_args: dict[str, str] | None = None) -> Document:
     """Read one description file (URDF, xacro or YAML, see :func:`kind_of`)."""
     kind = kind_of(path)
     if kind == "yaml":
         return read_yaml_description(path)
     if kind == "xacro":
-        text = expand_xacro(path)
+        text = expand_xacro(path, xacro_args)
         desc = read_urdf_text(text, path, kind="xacro")
         _source_lines(_read_file(path).decode("utf-8", "replace"), desc)
         return desc
     raw = _read_file(path)
     if b"xmlns:xacro" in raw[:65536]:
-        text = expand_xacro(path)
+        text = expand_xacro(path, xacro_args)
         desc = read_urdf_text(text, path, kind="xacro")
         _source_lines(raw.decode("utf-8", "replace"), desc)
         return desc

@@ -475,3 +475,16 @@ def test_the_readme_listing_is_real_output(tmp_path: Path, monkeypatch: pytest.M
     assert str(result.exit_code) == status
     assert [line for line in real if line in shown] == shown  # every line shown, in order
     assert len(real) == len(shown) + 3  # the three footprint lines the listing leaves out
+
+
+@pytest.mark.skipif(not HAVE_XACRO, reason="the xacro package is not installed (pip install 'p2cfg[ros]')")
+def test_xacro_args(tmp_path: Path) -> None:
+    path = tmp_path / "robot.xacro"
+    path.write_text(XACRO.format(x="$(arg laser_x)", rpy="${pi} 0 0"))
+    args = ["--params", PATROL, "--wheel-separation", "0.4"]
+    code, _, err = run(str(path), *args)
+    assert code == 2 and "hint: $(arg NAME) needs a value: give --xacro-arg NAME:=VALUE" in err
+    assert run(str(path), *args, "--xacro-arg", "laser_x:=0.037")[0] == 0
+    assert run(str(path), *args, "--xacro-arg", "laser_x:=0.137")[0] == 1
+    code, _, err = run(str(path), *args, "--xacro-arg", "laser_x=0.037")
+    assert code == 2 and "--xacro-arg 'laser_x=0.037': give NAME:=VALUE" in err

@@ -276,7 +276,7 @@ def test_xacro_absent_is_a_clear_error(tmp_path: Path, monkeypatch: pytest.Monke
 @needs_xacro
 @pytest.mark.parametrize("body, hint", [
     ('<xacro:include filename="$(find p3dx_description)/urdf/base.xacro"/>', "$(find PKG) needs a ROS package index"),
-    ('<link name="x_$(arg side)"/>', "$(arg NAME) needs a value"),
+    ('<link name="x_$(arg side)"/>', "$(arg NAME) needs a value: give --xacro-arg NAME:=VALUE"),
 ])
 def test_xacro_that_needs_ros_or_arguments_says_so(tmp_path: Path, body: str, hint: str) -> None:
     path = tmp_path / "robot.xacro"
