@@ -264,6 +264,8 @@ class _Checker:
         for joint, pose in wheels:
             side = _side(joint.name, joint.child)
             if side is None:
+                self.result.not_compared.append(f"{_where(joint.where)}: wheel {joint.child}: its "
+                                                "name says neither left nor right (side not checked)")
                 continue
             sides[side].append((joint, pose))
             if (pose.xyz[1] > 0) != (side == "left") or abs(pose.xyz[1]) < 1e-9:
@@ -285,7 +287,7 @@ class _Checker:
     def separations(self, doc: Document) -> None:
         for setting in doc.separations:
             value = setting.value
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                 from p2cfg.ros.read import DescriptionError
 
                 raise DescriptionError(f"{setting.key} is not a number", path=setting.where.file,

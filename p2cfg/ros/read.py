@@ -487,7 +487,8 @@ def footprint_points(value: Any) -> list[tuple[float, float]] | None:
         points = []
         for item in value:
             if (not isinstance(item, list) or len(item) != 2 or
-                    not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in item)):
+                    not all(isinstance(v, (int, float)) and not isinstance(v, bool) and
+                            math.isfinite(v) for v in item)):
                 return None
             points.append((float(item[0]), float(item[1])))
         return points

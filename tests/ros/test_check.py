@@ -488,3 +488,18 @@ def test_xacro_args(tmp_path: Path) -> None:
     assert run(str(path), *args, "--xacro-arg", "laser_x:=0.137")[0] == 1
     code, _, err = run(str(path), *args, "--xacro-arg", "laser_x=0.037")
     assert code == 2 and "--xacro-arg 'laser_x=0.037': give NAME:=VALUE" in err
+
+
+def test_a_wheel_named_neither_left_nor_right(tmp_path: Path) -> None:
+    path = robot(tmp_path, fixed("wheel_a", "0 0.165 0.1", kind="continuous"))
+    result = check(path, P3DX)
+    assert result.ok and any("wheel wheel_a: its name says neither left nor right" in n
+                             for n in result.not_compared)
+
+
+@pytest.mark.parametrize("value", [".nan", "'0.3'", ".inf"])
+def test_a_yaml_value_that_is_not_a_number_is_refused(tmp_path: Path, value: str) -> None:
+    path = tmp_path / "ctl.yaml"
+    path.write_text(f"diff_drive_controller:\n  ros__parameters:\n    wheel_separation: {value}\n")
+    code, _, err = run(str(path), "--params", P3DX)
+    assert code == 2 and "ctl.yaml:3: diff_drive_controller.ros__parameters.wheel_separation is not a number" in err

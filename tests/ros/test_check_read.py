@@ -202,7 +202,7 @@ def test_nav2_yaml_at_any_depth(tmp_path: Path) -> None:
     ("[]", []), ("[[1, 2], [3, 4], [5, 6]]", [(1, 2), (3, 4), (5, 6)]),
     ("[[1e-1,-2.],[.3,4],[5,6],]", [(0.1, -2), (0.3, 4), (5, 6)]),
     ("[[1, 2], [3]]", None), ("[[1, 2]; [3, 4]]", None), ("__import__('os')", None),
-    ([[1, 2], [3, True]], None), ([[1, 2], [3, 4.5]], [(1, 2), (3, 4.5)]), (0.3, None),
+    ([[1, 2], [3, True]], None), ([[1, 2], [3, float("inf")], [0, 0]], None), ([[1, 2], [3, 4.5]], [(1, 2), (3, 4.5)]), (0.3, None),
 ])
 def test_footprint_forms(text: object, points: object) -> None:
     assert footprint_points(text) == points
