@@ -68,11 +68,27 @@ def num(value: float) -> str:
     return repr(float(value) + 0.0)
 
 
-def comment_text(text: str) -> str:
-    """Text made safe for an XML comment: printable, no ``--``, not ending in ``-``."""
+#: what XML 1.0 and a reader's screen must not get: surrogates (a file name's undecodable
+#: bytes), U+FFFE/U+FFFF (no XML characters), bidirectional overrides (text shown reordered)
+_UNWRITABLE = re.compile("[\ud800-\udfff\ufffe\uffff\u202a-\u202e\u2066-\u2069]")
+
+
+def printable(text: str) -> str:
+    """``text`` (from a file or a file's name) safe to write into a URDF comment or a YAML
+    comment: control characters as ``\\xNN`` (:func:`p2cfg.text.safe`), a file name's
+    undecodable byte as ``\\xNN``, other characters XML cannot hold as ``\\uXXXX``."""
     from p2cfg.text import safe
 
-    out = re.sub(r"--(?=[A-Za-z])", "option ", safe(text))  # --sonar-z: option sonar-z
+    def escape(m: re.Match[str]) -> str:
+        code = ord(m.group())
+        return f"\\x{code - 0xDC00:02x}" if 0xDC80 <= code <= 0xDCFF else f"\\u{code:04x}"
+
+    return _UNWRITABLE.sub(escape, safe(text))
+
+
+def comment_text(text: str) -> str:
+    """Text made safe for an XML comment: printable, no ``--``, not ending in ``-``."""
+    out = re.sub(r"--(?=[A-Za-z])", "option ", printable(text))  # --sonar-z: option sonar-z
     while "--" in out:
         out = out.replace("--", "- -")
     return f" {out.rstrip('-')} "
@@ -236,17 +252,15 @@ def urdf_text(desc: Description, *, xacro: bool = False) -> str:
 
 def nav2_text(desc: Description) -> str:
     """A Nav2 parameter snippet: ``footprint`` and ``robot_radius`` for both costmaps."""
-    from p2cfg.text import safe
-
     d = desc
     corners = ", ".join(f"[{num(x)}, {num(y)}]" for x, y in d.footprint)
-    lines = [f"# {MARK} nav2 from {safe(', '.join(d.files))}: robot {safe(d.name)}",
+    lines = [f"# {MARK} nav2 from {printable(', '.join(d.files))}: robot {printable(d.name)}",
              "# footprint: ARIA's rectangle in base_link (metres), front-left first:",
-             f"#   front {d.front.si:g} m = {d.front.aria:g} mm: {safe(d.front.source)}",
-             f"#   rear {d.rear.si:g} m = {d.rear.aria:g} mm: {safe(d.rear.source)}",
-             f"#   width {d.width.si:g} m = {d.width.aria:g} mm, centred: {safe(d.width.source)}",
+             f"#   front {d.front.si:g} m = {d.front.aria:g} mm: {printable(d.front.source)}",
+             f"#   rear {d.rear.si:g} m = {d.rear.aria:g} mm: {printable(d.rear.source)}",
+             f"#   width {d.width.si:g} m = {d.width.aria:g} mm, centred: {printable(d.width.source)}",
              f"# robot_radius {d.robot_radius.si:g} m = {d.robot_radius.aria:g} mm (RobotRadius): "
-             f"{safe(d.robot_radius.source)}",
+             f"{printable(d.robot_radius.source)}",
              "# Nav2 uses footprint when it is set, robot_radius otherwise."]
     for costmap in ("local_costmap", "global_costmap"):
         lines += [f"{costmap}:", f"  {costmap}:", "    ros__parameters:",
