@@ -64,7 +64,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from p2cfg.params.plot import CONVERSIONS, GENERAL, Where
+from p2cfg.params.plot import ACCESSORIES, CONVERSIONS, GENERAL, Where
 
 if TYPE_CHECKING:
     from p2cfg.params.plot import Geometry, Laser
@@ -288,6 +288,7 @@ def describe(docs: Sequence[YamlDoc], *, name: str | None = None, sonar_z: float
 
     data, notes = effective(docs)
     geo = geometry(docs, data)
+    _refuse_unusable(docs, data, geo)
     notes = notes + geo.notes
     desc_name = robot_name(name, geo, notes)
     radius = metres(wheel_radius, DEFAULT_WHEEL_RADIUS, "--wheel-radius")
@@ -312,6 +313,40 @@ def describe(docs: Sequence[YamlDoc], *, name: str | None = None, sonar_z: float
                        radius, *_rectangle(geo, data), notes=notes)
     desc.assumed = _assumed(desc)
     return desc
+
+
+#: the true/false values a description depends on (section ``None``: every laser section)
+_FLAGS = ((None, "LaserFlipped"), (None, "LaserAutoConnect"), (ACCESSORIES, "FrontBumpers"),
+          (ACCESSORIES, "RearBumpers"))
+
+
+def _refuse_unusable(docs: Sequence[YamlDoc], data: dict[str, Any], geo: Geometry) -> None:
+    """ParamFileError (at its file:line) for a value the description would replace by a
+    stand-in (a length that is no finite number, a flag that is no true/false, a wheel
+    separation beyond 100 m): a description must not cite the file for what it made up."""
+    from p2cfg.errors import ParamFileError
+    from p2cfg.params.plot import MAX_MM, Finding, laser_sections, where_key
+    from p2cfg.text import safe
+
+    bad = [Finding(b.file, b.line, b.code, b.message.split("; drawn as ")[0]) for b in geo.bad]
+    for section, key in _FLAGS:
+        for sec in [section] if section else [name for name, _ in laser_sections(data)]:
+            value = (data.get(sec) or {}).get(key)
+            if value is not None and not isinstance(value, bool):
+                at = where_key(docs, sec, key)
+                bad.append(Finding(at.file, at.line, "bad-value",
+                                   f"{sec}.{key}: {safe(repr(value))} is not true or false"))
+    if geo.diff_conv > 0 and 2.0 / geo.diff_conv > MAX_MM:
+        at = where_key(docs, CONVERSIONS, "DiffConvFactor")
+        bad.append(Finding(at.file, at.line, "bad-value", f"{CONVERSIONS}.DiffConvFactor: "
+                           f"{geo.diff_conv:g} makes a wheel separation (2/DiffConvFactor) of "
+                           f"{2.0 / geo.diff_conv:g} mm, more than any robot measures"))
+    if bad:
+        first, more = bad[0], len(bad) - 1
+        raise ParamFileError(first.message + (f" (and {more} more)" if more else ""),
+                             path=first.file, line=first.line or None,
+                             hint="fix it in the file (p2cfg validate FILE lists every problem); "
+                                  "p2cfg ros writes no description from a value it cannot use")
 
 
 def _unique(frames: list[Frame], notes: list[str]) -> list[Frame]:
@@ -374,7 +409,7 @@ def _text(data: dict[str, Any], section: str, key: str) -> str:
 
 
 def _bumpers(geo: Geometry) -> list[Frame]:
-    from p2cfg.params.plot import ACCESSORIES, bumper_angles
+    from p2cfg.params.plot import bumper_angles
 
     out = []
     z = Value(DEFAULT_BUMPER_Z, None, "", "assumed")
