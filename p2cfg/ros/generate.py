@@ -306,6 +306,12 @@ def _check_options(**values: float | None) -> None:
     for key, value in values.items():
         if value is None:
             continue
+        if key in ("sonar_z", "laser_z") and math.isfinite(value) and 0 <= value <= MAX_M:
+            continue
+        if key in ("sonar_z", "laser_z"):  # base_link is on the floor: z is a height
+            raise ArgumentError(f"--{key.replace('_', '-')} {value!r} is not a height in metres "
+                                "p2cfg takes", hint=f"give the height above the floor (base_link is "
+                                                    f"on it): a number of metres from 0 to {MAX_M:g}")
         positive = key in ("wheel_radius", "wheel_separation")
         if not math.isfinite(value) or abs(value) > MAX_M or (positive and value <= 0):
             opt = "--" + key.replace("_", "-")
