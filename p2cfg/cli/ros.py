@@ -96,8 +96,10 @@ def urdf(inputs: tuple[str, ...], out: str | None, force: bool, params_dir: str 
       p2cfg ros urdf params/powerbot-sh.yaml --xacro --out powerbot.urdf.xacro
       p2cfg ros urdf p3at-sh -o json
 
-    Exit codes: 0 written, 1 a file that does not read, 2 usage (a bad option,
-    a name that is no URDF name, a FILE p2cfg will not replace).
+    Exit codes: 0 written, 1 a file that does not read or has a value the
+    description cannot use (p2cfg validate shows it), 2 usage (a bad option,
+    a name that is no URDF name, inputs that are not one type file then name
+    files, a FILE p2cfg will not replace).
     """
     from p2cfg.ros.generate import urdf_output
 

@@ -475,7 +475,28 @@ def read_inputs(inputs: str | Sequence[str], params_dir: str | None = None,
     paths = [*_looked_up(items[0], params_dir, [] if notes is None else notes), *items[1:]]
     for path in paths:
         _not_aria(path)
-    return [read_param_set(p) for p in paths]
+    docs = [read_param_set(p) for p in paths]
+    _one_robot(docs)
+    return docs
+
+
+def _one_robot(docs: Sequence[YamlDoc]) -> None:
+    """ArgumentError unless ``docs`` are one robot as ARIA layers it: a robot-type file, then
+    robot-name files (a name file alone, or a second type file, would describe a robot made
+    of ARIA's generic defaults, or of two robots)."""
+    from p2cfg.errors import ArgumentError
+    from p2cfg.text import safe
+
+    for pos, doc in enumerate(docs):
+        kind = doc.data.get("kind") if isinstance(doc.data, dict) else None
+        if pos == 0 and kind == "robot-name":
+            raise ArgumentError(f"{safe(doc.source)}: is a robot-name file; it layers over the "
+                                "robot's type file", hint="give the type file (or the subclass) first: "
+                                f"p2cfg ros urdf p3dx-sh {safe(doc.source)}")
+        if pos > 0 and kind == "robot-type":
+            raise ArgumentError(f"{safe(doc.source)}: is a second robot-type file; ARIA layers one "
+                                "type file, then name files", hint="give one type file (or subclass), "
+                                "then the robot's name files")
 
 
 def _not_aria(path: str) -> None:
