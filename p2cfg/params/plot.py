@@ -176,10 +176,11 @@ def _entry_pos(doc: YamlDoc, section: str, key: str, index: int) -> int | None:
     units = sec.get(key) if isinstance(sec, dict) else None
     if not isinstance(units, list):
         return None
-    for pos, unit in enumerate(units):
+    found = None
+    for pos, unit in enumerate(units):  # the last entry of an index given twice: its numbers win
         if isinstance(unit, dict) and unit.get("index") == index:
-            return pos
-    return None
+            found = pos
+    return found
 
 
 def where_key(docs: Sequence[YamlDoc], section: str, key: str) -> Where:
@@ -344,7 +345,8 @@ def _irs(r: _Reader, docs: Sequence[YamlDoc]) -> list[Infrared]:
             for i, x, y in _units(r, IR, "IRUnit", ("x", "y"))]
 
 
-_LASER_SECTION = re.compile(r"\ALaser (?:(\d+) )?parameters\Z")
+#: the sections ARIA reads: "Laser parameters" (laser 1), "Laser N parameters" for N from 2
+_LASER_SECTION = re.compile(r"\ALaser (?:([2-9]|[1-9]\d+) )?parameters\Z")
 
 
 def laser_sections(data: dict[str, Any]) -> list[tuple[str, int]]:
