@@ -309,6 +309,7 @@ def describe(docs: Sequence[YamlDoc], *, name: str | None = None, sonar_z: float
                for u in geo.irs]
     frames += _bumpers(geo)
     frames = _unique(frames, notes)
+    notes += _unused(frames, sonar_z=sonar_z, laser_z=laser_z)
     desc = Description(desc_name, geo.robot_class, geo.subclass, list(geo.files), frames, separation,
                        radius, *_rectangle(geo, data), notes=notes)
     desc.assumed = _assumed(desc)
@@ -347,6 +348,21 @@ def _refuse_unusable(docs: Sequence[YamlDoc], data: dict[str, Any], geo: Geometr
                              path=first.file, line=first.line or None,
                              hint="fix it in the file (p2cfg validate FILE lists every problem); "
                                   "p2cfg ros writes no description from a value it cannot use")
+
+
+def _unused(frames: list[Frame], **given: float | None) -> list[str]:
+    """A note for each height option given that no frame takes (it would be ignored unsaid)."""
+    why = {"sonar_z": "the files give no SonarUnit", "laser_z": "every laser's LaserZ is given in "
+           "the files"}
+    kinds = {"sonar_z": "sonar", "laser_z": "laser"}
+    out = []
+    for key, value in given.items():
+        option = "--" + key.replace("_", "-")
+        if value is not None and not any(f.kind == kinds[key] and f.z.rule == option for f in frames):
+            why_not = why[key] if any(f.kind == kinds[key] for f in frames) or key == "sonar_z" \
+                else "the files give no laser"
+            out.append(f"{option} {value:g} is not used: {why_not}")
+    return out
 
 
 def _unique(frames: list[Frame], notes: list[str]) -> list[Frame]:

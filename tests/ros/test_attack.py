@@ -104,3 +104,40 @@ def test_attack_ros_04_two_type_files_refused() -> None:
     r = run("ros", "nav2", str(REPO / "params" / "p3dx-sh.yaml"), str(REPO / "params" / "powerbot-sh.yaml"))
     assert r.exit_code == 2 and r.stdout == ""
     assert "powerbot-sh.yaml: is a second robot-type file" in r.stderr
+
+
+# -- 05: sections ARIA does not read became laser frames; a repeated index cited the wrong line --
+
+
+def test_attack_ros_05_only_aria_laser_sections(tmp_path: Path) -> None:
+    extra = "".join(f"{sec}:\n  LaserType: urg2.0\n  LaserX: 99\n"
+                    for sec in ("Laser 1 parameters", "Laser 0 parameters", "Laser 02 parameters"))
+    path = tmp_path / "robot.yaml"
+    path.write_text(P3DX + extra, encoding="utf-8")
+    r = run("ros", "urdf", str(path), "-o", "json")
+    assert r.exit_code == 0
+    frames = {f["name"]: f for f in json.loads(r.stdout)["description"]["frames"] if f["kind"] == "laser"}
+    assert list(frames) == ["laser"]  # "Laser parameters" only: laser_2 has no LaserType
+    assert frames["laser"]["xyz"][0] == pytest.approx(0.021)
+
+
+def test_attack_ros_05_repeated_index_cites_the_entry_used(tmp_path: Path) -> None:
+    path = variant(tmp_path, '{index: 1, x: 114, "y": 119, th: 50}', '{index: 0, x: 114, "y": 119, th: 50}')
+    r = run("ros", "urdf", str(path), "-o", "json")
+    sonar = next(f for f in json.loads(r.stdout)["description"]["frames"] if f["name"] == "sonar_0")
+    assert sonar["xyz"][:2] == pytest.approx([0.114, 0.119])
+    assert sonar["values"]["x"]["line"] == 63  # the entry whose numbers are used, not line 62
+
+
+# -- 06: an option no frame uses was silently ignored -----------------------------------------
+
+
+def test_attack_ros_06_unused_option_is_a_note() -> None:
+    r = run("ros", "urdf", "pioneer-lx", "--laser-z", "0.5")  # both lasers give LaserZ
+    assert r.exit_code == 0
+    assert ("note: --laser-z 0.5 is not used: every laser's LaserZ is given in the files"
+            in r.stderr.splitlines())
+    r = run("ros", "urdf", "seekur", "--sonar-z", "0.3")  # no SonarUnit
+    assert "note: --sonar-z 0.3 is not used: the files give no SonarUnit" in r.stderr.splitlines()
+    r = run("ros", "urdf", "p3dx-sh", "--sonar-z", "0.3", "--laser-z", "0.4")
+    assert "not used" not in r.stderr
