@@ -106,21 +106,28 @@ class _Writer:
         self.root = ET.Element("robot", {"name": desc.name})
         if xacro:
             self.root.set("xmlns:xacro", XACRO_NS)
-        self.properties: dict[str, str] = {}
+        self.properties: dict[str, Value] = {}
 
     def comment(self, text: str, parent: ET.Element | None = None) -> None:
         (self.root if parent is None else parent).append(ET.Comment(comment_text(text)))
 
     def value(self, prop: str, value: Value, what: str) -> str:
-        """The text of ``value`` (xacro: ``${prop}``, the property defined once)."""
+        """The text of ``value`` (xacro: ``${prop}``, the property defined once).  A name
+        another value took (the laser frame's ``laser_z`` from LaserZ, and the ``--laser-z``
+        height of a laser without one) gets the value's kind, then a number, appended."""
         if not self.xacro or value.how == "fixed":
             return num(value.si)
+        prop = self._free(prop, value)
         if prop not in self.properties:
             aria = f" = {value.aria:g} {value.unit}".rstrip() if value.aria is not None else ""
             self.comment(f"{what}{aria}: {value.source}")
             ET.SubElement(self.root, "xacro:property", {"name": prop, "value": num(value.si)})
-            self.properties[prop] = num(value.si)
+            self.properties[prop] = value
         return "${" + prop + "}"
+
+    def _free(self, prop: str, value: Value) -> str:
+        candidates = [prop, f"{prop}_{value.how}", *(f"{prop}_{n}" for n in range(2, 1000))]
+        return next(c for c in candidates if self.properties.get(c, value) == value)
 
     def expr(self, text: str, value: float) -> str:
         """``${text}`` in xacro mode, else ``value``."""

@@ -141,3 +141,23 @@ def test_attack_ros_06_unused_option_is_a_note() -> None:
     assert "note: --sonar-z 0.3 is not used: the files give no SonarUnit" in r.stderr.splitlines()
     r = run("ros", "urdf", "p3dx-sh", "--sonar-z", "0.3", "--laser-z", "0.4")
     assert "not used" not in r.stderr
+
+
+# -- 07: xacro: two values under one property name -------------------------------------------
+
+
+def test_attack_ros_07_xacro_property_names_do_not_clash(tmp_path: Path) -> None:
+    xacro = pytest.importorskip("xacro")
+    text = P3DX.replace("LaserZ: 0  ", "LaserZ: 250", 1).replace(
+        'Laser 2 parameters:\n  LaserAutoConnect: false', 'Laser 2 parameters:\n  LaserAutoConnect: true', 1)
+    path = tmp_path / "robot.yaml"
+    path.write_text(text, encoding="utf-8")
+    out = tmp_path / "robot.urdf.xacro"
+    assert run("ros", "urdf", str(path), "--xacro", "--out", str(out)).exit_code == 0
+    doc = xacro.process_file(str(out))
+    origins = {j.getElementsByTagName("child")[0].getAttribute("link"):
+               j.getElementsByTagName("origin")[0].getAttribute("xyz")
+               for j in doc.getElementsByTagName("joint")}
+    assert origins["laser"] == "0.021 0.0 0.25"  # LaserZ 250
+    assert origins["laser_2"] == "0.0 0.0 0.3"  # LaserZ 0: --laser-z's default, not laser's 0.25
+    assert '<xacro:property name="laser_z_assumed" value="0.3" />' in out.read_text(encoding="utf-8")
