@@ -492,27 +492,31 @@ def read_inputs(inputs: str | Sequence[str], params_dir: str | None = None,
     for path in paths:
         _not_aria(path)
     docs = [read_param_set(p) for p in paths]
-    _one_robot(docs)
+    _one_robot(docs, notes)
     return docs
 
 
-def _one_robot(docs: Sequence[YamlDoc]) -> None:
-    """ArgumentError unless ``docs`` are one robot as ARIA layers it: a robot-type file, then
-    robot-name files (a name file alone, or a second type file, would describe a robot made
-    of ARIA's generic defaults, or of two robots)."""
+def _one_robot(docs: Sequence[YamlDoc], notes: list[str] | None) -> None:
+    """ArgumentError unless ``docs`` are one robot as ARIA layers it: a robot-type file first,
+    no second one (a name file alone, or two type files, would describe a robot made of
+    ARIA's generic defaults, or of two robots); :func:`p2cfg.layering.layering_warnings`
+    says what else is unlike ARIA (a second name file), as notes."""
     from p2cfg.errors import ArgumentError
+    from p2cfg.layering import layering_warnings
     from p2cfg.text import safe
 
-    for pos, doc in enumerate(docs):
-        kind = doc.data.get("kind") if isinstance(doc.data, dict) else None
-        if pos == 0 and kind == "robot-name":
-            raise ArgumentError(f"{safe(doc.source)}: is a robot-name file; it layers over the "
-                                "robot's type file", hint="give the type file (or the subclass) first: "
-                                f"p2cfg ros urdf p3dx-sh {safe(doc.source)}")
-        if pos > 0 and kind == "robot-type":
-            raise ArgumentError(f"{safe(doc.source)}: is a second robot-type file; ARIA layers one "
-                                "type file, then name files", hint="give one type file (or subclass), "
-                                "then the robot's name files")
+    kinds = [doc.data.get("kind") if isinstance(doc.data, dict) else None for doc in docs]
+    if kinds and kinds[0] == "robot-name":
+        raise ArgumentError(f"{safe(docs[0].source)}: is a robot-name file; it layers over the "
+                            "robot's type file", hint="give the type file (or the subclass) first, "
+                            f"then {safe(docs[0].source)}")
+    if "robot-type" in kinds[1:]:
+        second = docs[kinds.index("robot-type", 1)].source
+        raise ArgumentError(f"{safe(second)}: is a second robot-type file; ARIA layers one "
+                            "type file, then name files", hint="give one type file (or subclass), "
+                            "then the robot's name files")
+    if notes is not None:
+        notes += layering_warnings([(doc.source, kind) for doc, kind in zip(docs, kinds, strict=True)])
 
 
 def _not_aria(path: str) -> None:

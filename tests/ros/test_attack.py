@@ -161,3 +161,14 @@ def test_attack_ros_07_xacro_property_names_do_not_clash(tmp_path: Path) -> None
     assert origins["laser"] == "0.021 0.0 0.25"  # LaserZ 250
     assert origins["laser_2"] == "0.0 0.0 0.3"  # LaserZ 0: --laser-z's default, not laser's 0.25
     assert '<xacro:property name="laser_z_assumed" value="0.3" />' in out.read_text(encoding="utf-8")
+
+
+def test_attack_ros_04_second_name_file_is_a_note(tmp_path: Path) -> None:
+    names = []
+    for stem in ("Rover", "Lab"):
+        names.append(tmp_path / f"{stem}.yaml")
+        names[-1].write_text("kind: robot-name\nLaser parameters:\n  LaserX: 55\n", encoding="utf-8")
+    r = run("ros", "nav2", "p3dx-sh", *map(str, names))
+    assert r.exit_code == 0
+    assert any(line.startswith("note: ") and "Lab.yaml is a second robot-name file" in line
+               for line in r.stderr.splitlines())
