@@ -43,7 +43,10 @@ def test_attack_ros_01_non_xml_characters_in_subclass(tmp_path: Path) -> None:
 @pytest.mark.skipif(os.name == "nt", reason="POSIX file names are bytes")
 def test_attack_ros_01_undecodable_file_name(tmp_path: Path) -> None:
     name = os.fsdecode(b"rob\xffot.yaml")
-    path = variant(tmp_path, "LaserX: 21", "LaserX: 21", name)
+    try:
+        path = variant(tmp_path, "LaserX: 21", "LaserX: 21", name)
+    except (OSError, UnicodeError):
+        pytest.skip("this file system takes no file name that is not UTF-8")
     out, nav = tmp_path / "r.urdf", tmp_path / "fp.yaml"
     assert run("ros", "urdf", str(path), "--out", str(out)).exit_code == 0
     assert run("ros", "nav2", str(path), "--out", str(nav)).exit_code == 0
