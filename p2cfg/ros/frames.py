@@ -64,7 +64,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from p2cfg.params.plot import CONVERSIONS, GENERAL, Where
+from p2cfg.params.plot import ACCESSORIES, CONVERSIONS, GENERAL, Where
 
 if TYPE_CHECKING:
     from p2cfg.params.plot import Geometry, Laser
@@ -288,6 +288,7 @@ def describe(docs: Sequence[YamlDoc], *, name: str | None = None, sonar_z: float
 
     data, notes = effective(docs)
     geo = geometry(docs, data)
+    _refuse_unusable(docs, data, geo)
     notes = notes + geo.notes
     desc_name = robot_name(name, geo, notes)
     radius = metres(wheel_radius, DEFAULT_WHEEL_RADIUS, "--wheel-radius")
@@ -308,10 +309,60 @@ def describe(docs: Sequence[YamlDoc], *, name: str | None = None, sonar_z: float
                for u in geo.irs]
     frames += _bumpers(geo)
     frames = _unique(frames, notes)
+    notes += _unused(frames, sonar_z=sonar_z, laser_z=laser_z)
     desc = Description(desc_name, geo.robot_class, geo.subclass, list(geo.files), frames, separation,
                        radius, *_rectangle(geo, data), notes=notes)
     desc.assumed = _assumed(desc)
     return desc
+
+
+#: the true/false values a description depends on (section ``None``: every laser section)
+_FLAGS = ((None, "LaserFlipped"), (None, "LaserAutoConnect"), (ACCESSORIES, "FrontBumpers"),
+          (ACCESSORIES, "RearBumpers"))
+
+
+def _refuse_unusable(docs: Sequence[YamlDoc], data: dict[str, Any], geo: Geometry) -> None:
+    """ParamFileError (at its file:line) for a value the description would replace by a
+    stand-in (a length that is no finite number, a flag that is no true/false, a wheel
+    separation beyond 100 m): a description must not cite the file for what it made up."""
+    from p2cfg.errors import ParamFileError
+    from p2cfg.params.plot import MAX_MM, Finding, laser_sections, where_key
+    from p2cfg.text import safe
+
+    bad = [Finding(b.file, b.line, b.code, b.message.split("; drawn as ")[0]) for b in geo.bad]
+    for section, key in _FLAGS:
+        for sec in [section] if section else [name for name, _ in laser_sections(data)]:
+            value = (data.get(sec) or {}).get(key)
+            if value is not None and not isinstance(value, bool):
+                at = where_key(docs, sec, key)
+                bad.append(Finding(at.file, at.line, "bad-value",
+                                   f"{sec}.{key}: {safe(repr(value))} is not true or false"))
+    if geo.diff_conv > 0 and 2.0 / geo.diff_conv > MAX_MM:
+        at = where_key(docs, CONVERSIONS, "DiffConvFactor")
+        bad.append(Finding(at.file, at.line, "bad-value", f"{CONVERSIONS}.DiffConvFactor: "
+                           f"{geo.diff_conv:g} makes a wheel separation (2/DiffConvFactor) of "
+                           f"{2.0 / geo.diff_conv:g} mm, more than any robot measures"))
+    if bad:
+        first, more = bad[0], len(bad) - 1
+        raise ParamFileError(first.message + (f" (and {more} more)" if more else ""),
+                             path=first.file, line=first.line or None,
+                             hint="fix it in the file (p2cfg validate FILE lists every problem); "
+                                  "p2cfg ros writes no description from a value it cannot use")
+
+
+def _unused(frames: list[Frame], **given: float | None) -> list[str]:
+    """A note for each height option given that no frame takes (it would be ignored unsaid)."""
+    why = {"sonar_z": "the files give no SonarUnit", "laser_z": "every laser's LaserZ is given in "
+           "the files"}
+    kinds = {"sonar_z": "sonar", "laser_z": "laser"}
+    out = []
+    for key, value in given.items():
+        option = "--" + key.replace("_", "-")
+        if value is not None and not any(f.kind == kinds[key] and f.z.rule == option for f in frames):
+            why_not = why[key] if any(f.kind == kinds[key] for f in frames) or key == "sonar_z" \
+                else "the files give no laser"
+            out.append(f"{option} {value:g} is not used: {why_not}")
+    return out
 
 
 def _unique(frames: list[Frame], notes: list[str]) -> list[Frame]:
@@ -374,7 +425,7 @@ def _text(data: dict[str, Any], section: str, key: str) -> str:
 
 
 def _bumpers(geo: Geometry) -> list[Frame]:
-    from p2cfg.params.plot import ACCESSORIES, bumper_angles
+    from p2cfg.params.plot import bumper_angles
 
     out = []
     z = Value(DEFAULT_BUMPER_Z, None, "", "assumed")
@@ -440,7 +491,32 @@ def read_inputs(inputs: str | Sequence[str], params_dir: str | None = None,
     paths = [*_looked_up(items[0], params_dir, [] if notes is None else notes), *items[1:]]
     for path in paths:
         _not_aria(path)
-    return [read_param_set(p) for p in paths]
+    docs = [read_param_set(p) for p in paths]
+    _one_robot(docs, notes)
+    return docs
+
+
+def _one_robot(docs: Sequence[YamlDoc], notes: list[str] | None) -> None:
+    """ArgumentError unless ``docs`` are one robot as ARIA layers it: a robot-type file first,
+    no second one (a name file alone, or two type files, would describe a robot made of
+    ARIA's generic defaults, or of two robots); :func:`p2cfg.layering.layering_warnings`
+    says what else is unlike ARIA (a second name file), as notes."""
+    from p2cfg.errors import ArgumentError
+    from p2cfg.layering import layering_warnings
+    from p2cfg.text import safe
+
+    kinds = [doc.data.get("kind") if isinstance(doc.data, dict) else None for doc in docs]
+    if kinds and kinds[0] == "robot-name":
+        raise ArgumentError(f"{safe(docs[0].source)}: is a robot-name file; it layers over the "
+                            "robot's type file", hint="give the type file (or the subclass) first, "
+                            f"then {safe(docs[0].source)}")
+    if "robot-type" in kinds[1:]:
+        second = docs[kinds.index("robot-type", 1)].source
+        raise ArgumentError(f"{safe(second)}: is a second robot-type file; ARIA layers one "
+                            "type file, then name files", hint="give one type file (or subclass), "
+                            "then the robot's name files")
+    if notes is not None:
+        notes += layering_warnings([(doc.source, kind) for doc, kind in zip(docs, kinds, strict=True)])
 
 
 def _not_aria(path: str) -> None:

@@ -68,11 +68,27 @@ def num(value: float) -> str:
     return repr(float(value) + 0.0)
 
 
-def comment_text(text: str) -> str:
-    """Text made safe for an XML comment: printable, no ``--``, not ending in ``-``."""
+#: what XML 1.0 and a reader's screen must not get: surrogates (a file name's undecodable
+#: bytes), U+FFFE/U+FFFF (no XML characters), bidirectional overrides (text shown reordered)
+_UNWRITABLE = re.compile("[\ud800-\udfff\ufffe\uffff\u202a-\u202e\u2066-\u2069]")
+
+
+def printable(text: str) -> str:
+    """``text`` (from a file or a file's name) safe to write into a URDF comment or a YAML
+    comment: control characters as ``\\xNN`` (:func:`p2cfg.text.safe`), a file name's
+    undecodable byte as ``\\xNN``, other characters XML cannot hold as ``\\uXXXX``."""
     from p2cfg.text import safe
 
-    out = re.sub(r"--(?=[A-Za-z])", "option ", safe(text))  # --sonar-z: option sonar-z
+    def escape(m: re.Match[str]) -> str:
+        code = ord(m.group())
+        return f"\\x{code - 0xDC00:02x}" if 0xDC80 <= code <= 0xDCFF else f"\\u{code:04x}"
+
+    return _UNWRITABLE.sub(escape, safe(text))
+
+
+def comment_text(text: str) -> str:
+    """Text made safe for an XML comment: printable, no ``--``, not ending in ``-``."""
+    out = re.sub(r"--(?=[A-Za-z])", "option ", printable(text))  # --sonar-z: option sonar-z
     while "--" in out:
         out = out.replace("--", "- -")
     return f" {out.rstrip('-')} "
@@ -90,21 +106,28 @@ class _Writer:
         self.root = ET.Element("robot", {"name": desc.name})
         if xacro:
             self.root.set("xmlns:xacro", XACRO_NS)
-        self.properties: dict[str, str] = {}
+        self.properties: dict[str, Value] = {}
 
     def comment(self, text: str, parent: ET.Element | None = None) -> None:
         (self.root if parent is None else parent).append(ET.Comment(comment_text(text)))
 
     def value(self, prop: str, value: Value, what: str) -> str:
-        """The text of ``value`` (xacro: ``${prop}``, the property defined once)."""
+        """The text of ``value`` (xacro: ``${prop}``, the property defined once).  A name
+        another value took (the laser frame's ``laser_z`` from LaserZ, and the ``--laser-z``
+        height of a laser without one) gets the value's kind, then a number, appended."""
         if not self.xacro or value.how == "fixed":
             return num(value.si)
+        prop = self._free(prop, value)
         if prop not in self.properties:
             aria = f" = {value.aria:g} {value.unit}".rstrip() if value.aria is not None else ""
             self.comment(f"{what}{aria}: {value.source}")
             ET.SubElement(self.root, "xacro:property", {"name": prop, "value": num(value.si)})
-            self.properties[prop] = num(value.si)
+            self.properties[prop] = value
         return "${" + prop + "}"
+
+    def _free(self, prop: str, value: Value) -> str:
+        candidates = [prop, f"{prop}_{value.how}", *(f"{prop}_{n}" for n in range(2, 1000))]
+        return next(c for c in candidates if self.properties.get(c, value) == value)
 
     def expr(self, text: str, value: float) -> str:
         """``${text}`` in xacro mode, else ``value``."""
@@ -236,17 +259,15 @@ def urdf_text(desc: Description, *, xacro: bool = False) -> str:
 
 def nav2_text(desc: Description) -> str:
     """A Nav2 parameter snippet: ``footprint`` and ``robot_radius`` for both costmaps."""
-    from p2cfg.text import safe
-
     d = desc
     corners = ", ".join(f"[{num(x)}, {num(y)}]" for x, y in d.footprint)
-    lines = [f"# {MARK} nav2 from {safe(', '.join(d.files))}: robot {safe(d.name)}",
+    lines = [f"# {MARK} nav2 from {printable(', '.join(d.files))}: robot {printable(d.name)}",
              "# footprint: ARIA's rectangle in base_link (metres), front-left first:",
-             f"#   front {d.front.si:g} m = {d.front.aria:g} mm: {safe(d.front.source)}",
-             f"#   rear {d.rear.si:g} m = {d.rear.aria:g} mm: {safe(d.rear.source)}",
-             f"#   width {d.width.si:g} m = {d.width.aria:g} mm, centred: {safe(d.width.source)}",
+             f"#   front {d.front.si:g} m = {d.front.aria:g} mm: {printable(d.front.source)}",
+             f"#   rear {d.rear.si:g} m = {d.rear.aria:g} mm: {printable(d.rear.source)}",
+             f"#   width {d.width.si:g} m = {d.width.aria:g} mm, centred: {printable(d.width.source)}",
              f"# robot_radius {d.robot_radius.si:g} m = {d.robot_radius.aria:g} mm (RobotRadius): "
-             f"{safe(d.robot_radius.source)}",
+             f"{printable(d.robot_radius.source)}",
              "# Nav2 uses footprint when it is set, robot_radius otherwise."]
     for costmap in ("local_costmap", "global_costmap"):
         lines += [f"{costmap}:", f"  {costmap}:", "    ros__parameters:",
@@ -292,6 +313,12 @@ def _check_options(**values: float | None) -> None:
     for key, value in values.items():
         if value is None:
             continue
+        if key in ("sonar_z", "laser_z") and math.isfinite(value) and 0 <= value <= MAX_M:
+            continue
+        if key in ("sonar_z", "laser_z"):  # base_link is on the floor: z is a height
+            raise ArgumentError(f"--{key.replace('_', '-')} {value!r} is not a height in metres "
+                                "p2cfg takes", hint=f"give the height above the floor (base_link is "
+                                                    f"on it): a number of metres from 0 to {MAX_M:g}")
         positive = key in ("wheel_radius", "wheel_separation")
         if not math.isfinite(value) or abs(value) > MAX_M or (positive and value <= 0):
             opt = "--" + key.replace("_", "-")
