@@ -97,8 +97,10 @@ def apply(a: Mat, v: Vec) -> Vec:
 def angle_between(a: Mat, b: Mat) -> float:
     """The angle (radians, 0..pi) of the rotation that takes ``a`` to ``b``."""
     r = matmul(transpose(a), b)
-    cos = (r[0][0] + r[1][1] + r[2][2] - 1) / 2
-    return math.acos(max(-1.0, min(1.0, cos)))
+    # atan2 of the axis part's norm (2 sin) and the trace's (2 cos): exact near 0 and pi,
+    # where acos of the trace alone turns rounding (1e-16) into 1e-8 rad
+    sin2 = math.hypot(r[2][1] - r[1][2], r[0][2] - r[2][0], r[1][0] - r[0][1])
+    return math.atan2(sin2, r[0][0] + r[1][1] + r[2][2] - 1)
 
 
 # -- the XML tree ------------------------------------------------------------------------
@@ -412,9 +414,13 @@ def _guarded_includes(xacro: Any) -> Iterator[None]:
 
 def expand_xacro(path: str, args: dict[str, str] | None = None) -> str:
     """The URDF text a xacro file expands to (needs the ``xacro`` package), ``args`` its
-    ``$(arg NAME)`` values."""
+    ``$(arg NAME)`` values.
+
+    xacro evaluates ``${...}`` Python expressions, so a file can ask for any amount of memory
+    or time (``${'a' * 10**10}``): it is expanded in a child process with at most
+    :data:`XACRO_MEMORY` bytes and :data:`XACRO_SECONDS` seconds, and refused beyond them."""
     try:
-        import xacro
+        import xacro  # noqa: F401
     except ImportError:
         raise XacroMissing("xacro files are expanded with the 'xacro' package, which is not "
                            "installed", path=path,
@@ -422,19 +428,89 @@ def expand_xacro(path: str, args: dict[str, str] | None = None) -> str:
                                 "xacro FILE > robot.urdf, and check that") from None
     text = _read_file(path).decode("utf-8", "replace")
     parse_xml(text, path)
+    return _expand_in_child(path, dict(args or {}))
+
+
+#: the most memory (bytes) and CPU time (s) expanding one xacro file may take
+XACRO_MEMORY = 1024 * 1024 * 1024
+XACRO_SECONDS = 30
+
+
+def _expand_in_child(path: str, args: dict[str, str]) -> str:
+    import json
+    import subprocess
+    import sys
+
+    def limits() -> None:  # pragma: no cover - runs in the child
+        import resource
+
+        resource.setrlimit(resource.RLIMIT_AS, (XACRO_MEMORY, XACRO_MEMORY))
+        resource.setrlimit(resource.RLIMIT_CPU, (XACRO_SECONDS, XACRO_SECONDS + 1))
+
+    code = "from p2cfg.ros.read import _xacro_child; _xacro_child()"
+    refused = DescriptionError(f"xacro could not expand it within {XACRO_SECONDS} s and "
+                               f"{XACRO_MEMORY // 2**20} MiB", path=path,
+                               hint="a ${...} expression that never ends or builds a huge value")
+    try:
+        done = subprocess.run([sys.executable, "-c", code], input=json.dumps([path, args]),
+                              capture_output=True, text=True, timeout=XACRO_SECONDS,
+                              preexec_fn=limits if sys.platform != "win32" else None)
+    except subprocess.TimeoutExpired:
+        raise refused from None
+    try:
+        reply = json.loads(done.stdout)
+    except ValueError:
+        raise refused from None
+    if "error" in reply:
+        raise DescriptionError(**reply["error"])
+    return str(reply["text"])
+
+
+def _xacro_child() -> None:  # pragma: no cover - runs in the child process
+    """Expand the xacro file named on stdin; print ``{"text": ...}`` or ``{"error": ...}``."""
+    import json
+    import sys
+
+    path, args = json.loads(sys.stdin.read())
+    try:
+        reply: dict[str, Any] = {"text": _expand_here(path, args)}
+    except DescriptionError as exc:
+        reply = {"error": {"message": exc.bare_message, "path": exc.path, "line": exc.line,
+                           "column": exc.column, "hint": exc.hint}}
+    except MemoryError:
+        reply = {}
+    sys.stdout.write(json.dumps(reply))
+
+
+def _expand_here(path: str, args: dict[str, str]) -> str:
+    import xacro
+
+    text = _read_file(path).decode("utf-8", "replace")
     try:
         with _guarded_includes(xacro):
             xacro.init_stacks(path)
             doc = xacro.parse(text)
-            xacro.process_doc(doc, mappings=dict(args or {}))
+            xacro.process_doc(doc, mappings=args)
             return str(doc.toxml())
-    except DescriptionError:
+    except (DescriptionError, MemoryError):
         raise
     except Exception as exc:  # xacro raises many kinds; each is a reason the file does not expand
         message = str(exc) or type(exc).__name__
-        hint = _xacro_hint(message)
+        if _caused_by(exc, MemoryError):
+            message = f"it needs more than {XACRO_MEMORY // 2**20} MiB: {message.strip()}"
         raise DescriptionError(f"xacro could not expand it: {message[:300]}", path=path,
-                               hint=hint) from None
+                               hint=_xacro_hint(message)) from None
+
+
+def _caused_by(exc: BaseException, kind: type[BaseException]) -> bool:
+    seen: BaseException | None = exc
+    for _ in range(20):
+        if seen is None:
+            return False
+        if isinstance(seen, kind) or isinstance(getattr(seen, "exc", None), kind):
+            return True
+        seen = seen.__cause__ or seen.__context__
+    return False
 
 
 def _xacro_hint(message: str) -> str:

@@ -1,0 +1,91 @@
+"""Attacks on ``p2cfg ros check``: descriptions that gave a wrong verdict, or hung."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from p2cfg.cli import cli
+from p2cfg.ros import check
+from p2cfg.ros.read import DescriptionError, read_description, rot_rpy, rpy_of, transpose
+
+try:
+    import xacro  # noqa: F401
+
+    HAVE_XACRO = True
+except ImportError:
+    HAVE_XACRO = False
+
+needs_xacro = pytest.mark.skipif(not HAVE_XACRO, reason="the xacro package is not installed")
+REPO = Path(__file__).resolve().parents[2]
+P3DX_LMS = str(REPO / "params" / "p3dx-sh-lms1xx.yaml")
+
+
+def _mounted(tmp_path: Path, rpy: tuple[float, float, float]) -> str:
+    """A laser on a tilted mount plate whose own joint undoes the tilt: the laser is level."""
+    back = rpy_of(transpose(rot_rpy(*rpy)))
+    path = tmp_path / "robot.urdf"
+    path.write_text(
+        '<robot name="r"><link name="base_link"/><link name="mount"/><link name="laser"/>\n'
+        '<joint name="mount_joint" type="fixed"><parent link="base_link"/><child link="mount"/>\n'
+        f'<origin xyz="0.055 0 0.2" rpy="{rpy[0]} {rpy[1]} {rpy[2]}"/></joint>\n'
+        '<joint name="laser_joint" type="fixed"><parent link="mount"/><child link="laser"/>\n'
+        f'<origin xyz="0 0 0" rpy="{back[0]!r} {back[1]!r} {back[2]!r}"/></joint></robot>\n')
+    return str(path)
+
+
+@pytest.mark.parametrize("rpy", [(-0.943, 0.672, -0.134), (0.443, -0.542, 0.891),
+                                 (0.011, 0.178, -0.931)])
+def test_attack_roscheck_01_tolerance_deg_0_agrees_with_an_exact_chain(
+        tmp_path: Path, rpy: tuple[float, float, float]) -> None:
+    # the chain's rotation is the identity up to 1e-16; acos of the trace made it 1.2e-6 deg
+    result = check(_mounted(tmp_path, rpy), P3DX_LMS, tolerance_deg=0, tolerance_mm=0)
+    assert [m.text for m in result.mismatches] == []
+
+
+def _xacro(tmp_path: Path, expr: str) -> str:
+    path = tmp_path / "robot.urdf.xacro"
+    path.write_text('<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">\n'
+                    f'  <xacro:property name="n" value="${{{expr}}}"/>\n'
+                    '  <link name="base_link"/><link name="x${n}"/>\n</robot>\n')
+    return str(path)
+
+
+@needs_xacro
+def test_attack_roscheck_02_xacro_memory_bomb_is_refused_not_run(tmp_path: Path) -> None:
+    # ${'a' * 10**10} asked the checker's own process for 10 GB: it now runs in a bounded child
+    with pytest.raises(DescriptionError, match="xacro could not expand it: it needs more than "
+                                               "1024 MiB") as info:
+        check(_xacro(tmp_path, "'a' * (10**10)"), P3DX_LMS)
+    assert info.value.exit_code == 2
+
+
+@needs_xacro
+def test_attack_roscheck_03_xacro_that_never_ends_is_stopped(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import p2cfg.ros.read as read
+
+    monkeypatch.setattr(read, "XACRO_SECONDS", 2)
+    runner = CliRunner()
+    got = runner.invoke(cli, ["ros", "check", _xacro(tmp_path, "[i for i in range(10**13) if i == -1]"),
+                              "--params", P3DX_LMS, "-o", "json"])
+    assert got.exit_code == 2, got.output
+    import json
+
+    error = json.loads(got.stdout)["error"]
+    assert error["message"].endswith("robot.urdf.xacro: xacro could not expand it within 2 s "
+                                     "and 1024 MiB")
+
+
+@needs_xacro
+def test_attack_roscheck_04_xacro_errors_still_carry_file_and_hint(tmp_path: Path) -> None:
+    path = tmp_path / "robot.urdf.xacro"
+    path.write_text('<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">'
+                    '<xacro:include filename="$(find p2os_urdf)/defs/wheel.xacro"/>'
+                    '<link name="base_link"/></robot>')
+    with pytest.raises(DescriptionError, match="xacro could not expand it") as info:
+        read_description(str(path))
+    assert info.value.path == str(path)
+    assert "$(find PKG) needs a ROS package index" in info.value.hint
