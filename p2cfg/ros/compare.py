@@ -13,7 +13,8 @@ ros2_control YAML) and compares it with the expected description of the robot
   and their separation, and every drive plugin's ``wheelSeparation`` or controller's
   ``wheel_separation``, with the separation the files give or derive (2/DiffConvFactor,
   said so);
-* each ``footprint`` (its front, rear, left and right extents) with ARIA's rectangle and
+* each ``footprint`` (its front, rear, left and right extents, and a polygon's cover of the
+  corners) with ARIA's rectangle and
   each ``robot_radius`` with RobotRadius.
 
 Heights (ARIA's LaserZ: above the floor) are measured from ``base_footprint`` when the
@@ -308,6 +309,20 @@ class _Checker:
 
     # -- footprint and radius --
 
+    def corners(self, key: str, points: list[tuple[float, float]], where: Where,
+                sides: tuple[Value, Value, Value]) -> None:
+        """A polygon with the rectangle's extents may still cut its corners off (a diamond)."""
+        front, rear, half = sides
+        for x, xv, xk in ((front.si, front, "RobotLengthFront"), (-rear.si, rear, "RobotLengthRear")):
+            for y in (half.si, -half.si):
+                off = _outside((x, y), points)
+                if off <= self.tol_m + 1e-9:
+                    continue
+                self.add(Mismatch("footprint", key, where, f"leaves out the corner {_corner_text(x, y)}",
+                                  "it is inside the robot's rectangle",
+                                  f"{_source(xv, xk)} and {_source(half, 'RobotWidth/2')}",
+                                  self.off_m(off), numbers=(off, 0.0, "m")))
+
     def footprints(self, doc: Document) -> None:
         from p2cfg.ros.read import DescriptionError, footprint_points
 
@@ -334,10 +349,14 @@ class _Checker:
     def footprint(self, key: str, points: list[tuple[float, float]], where: Where) -> None:
         from p2cfg.ros.frames import Value
 
+        if len(points) > 3 and _close(points[0], points[-1]):  # a closed ring: the same polygon
+            points = points[:-1]
         xs, ys = [p[0] for p in points], [p[1] for p in points]
-        if len(points) != 4 or len({round(x, 6) for x in xs}) != 2 or len({round(y, 6) for y in ys}) != 2:
+        rectangle = not (len(points) != 4 or len({round(x, 6) for x in xs}) != 2 or len({round(y, 6) for y in ys}) != 2)
+        if not rectangle:
             self.result.notes.append(f"{_where(where)}: {key} is not an axis-aligned rectangle: "
-                                     "its bounding box is compared")
+                                     "its bounding box and whether it covers ARIA's corners "
+                                     "are compared")
         e = self.exp
         half = Value(e.width.si / 2, None if e.width.aria is None else e.width.aria / 2, "mm",
                      e.width.how, e.width.where, "RobotWidth/2")
@@ -355,6 +374,8 @@ class _Checker:
                                              "RobotWidth/2"), strict=True):
             self.compare_length("footprint", f"{key} {what}", given, where, value, name,
                                 hint=hint if what in ("front", "rear") else "")
+        if not rectangle:
+            self.corners(key, points, where, (e.front, e.rear, half))
         if len(self.result.mismatches) > before:
             owners = _whose(extents, self.tol_m)
             if owners:
@@ -363,6 +384,28 @@ class _Checker:
                                          f"type{'s' if len(owners) > 1 else ''} {shown}: another "
                                          "robot's footprint?")
         self.result.compared.append(key)
+
+
+def _close(a: tuple[float, float], b: tuple[float, float]) -> bool:
+    return abs(a[0] - b[0]) < 1e-9 and abs(a[1] - b[1]) < 1e-9
+
+
+def _outside(point: tuple[float, float], polygon: list[tuple[float, float]]) -> float:
+    """How far ``point`` is outside ``polygon`` (metres; 0 inside or on it)."""
+    x, y = point
+    inside = False
+    nearest = math.inf
+    for (x1, y1), (x2, y2) in zip(polygon, polygon[1:] + polygon[:1], strict=True):
+        if (y1 > y) != (y2 > y) and x < x1 + (y - y1) * (x2 - x1) / (y2 - y1):
+            inside = not inside
+        dx, dy = x2 - x1, y2 - y1
+        t = max(0.0, min(1.0, ((x - x1) * dx + (y - y1) * dy) / (dx * dx + dy * dy or 1.0)))
+        nearest = min(nearest, math.hypot(x - x1 - t * dx, y - y1 - t * dy))
+    return 0.0 if inside else nearest
+
+
+def _corner_text(x: float, y: float) -> str:
+    return f"{_g(x)}, {_g(y)} m ({_g(x * 1000)}, {_g(y * 1000)} mm)"
 
 
 def _whose(extents: tuple[float, float, float, float], tol_m: float) -> list[str]:

@@ -89,3 +89,45 @@ def test_attack_roscheck_04_xacro_errors_still_carry_file_and_hint(tmp_path: Pat
         read_description(str(path))
     assert info.value.path == str(path)
     assert "$(find PKG) needs a ROS package index" in info.value.hint
+
+
+P3DX = str(REPO / "params" / "p3dx-sh.yaml")
+#: p3dx-sh.yaml's rectangle: front 210, rear 301 mm, width 425 mm
+RECT = [(0.21, 0.2125), (0.21, -0.2125), (-0.301, -0.2125), (-0.301, 0.2125)]
+
+
+def _footprint(tmp_path: Path, points: list[tuple[float, float]]) -> str:
+    path = tmp_path / "nav2.yaml"
+    shown = ", ".join(f"[{x}, {y}]" for x, y in points)
+    path.write_text(f'local_costmap:\n  local_costmap:\n    ros__parameters:\n'
+                    f'      footprint: "[{shown}]"\n')
+    return str(path)
+
+
+def test_attack_roscheck_05_a_diamond_in_the_rectangles_box_is_a_mismatch(tmp_path: Path) -> None:
+    # same front, rear, left and right extents as ARIA's rectangle, but every corner cut off
+    diamond = [(0.21, 0.0), (0.0, 0.2125), (-0.301, 0.0), (0.0, -0.2125)]
+    result = check(_footprint(tmp_path, diamond), P3DX)
+    texts = [m.text for m in result.mismatches]
+    assert len(texts) == 4, texts
+    assert texts[0].startswith("local_costmap.local_costmap.ros__parameters.footprint leaves out "
+                               "the corner 0.21, 0.2125 m (210, 212.5 mm), but ")
+    assert texts[0].endswith("says it is inside the robot's rectangle: off by 149.4 mm "
+                             "(tolerance 10 mm)")
+
+
+def test_attack_roscheck_06_a_closed_or_clockwise_rectangle_agrees_without_a_note(
+        tmp_path: Path) -> None:
+    closed = [*reversed(RECT), RECT[-1]]  # clockwise, with the first point repeated at the end
+    result = check(_footprint(tmp_path, closed), P3DX)
+    assert result.ok, [m.text for m in result.mismatches]
+    assert not [n for n in result.notes if "axis-aligned" in n]
+
+
+def test_attack_roscheck_07_an_octagon_cutting_corners_within_tolerance_agrees(
+        tmp_path: Path) -> None:
+    d = 0.005  # 5 mm chamfers: each corner 3.5 mm outside the polygon
+    octagon = [(0.21, 0.2125 - d), (0.21 - d, 0.2125), (-0.301 + d, 0.2125), (-0.301, 0.2125 - d),
+               (-0.301, -0.2125 + d), (-0.301 + d, -0.2125), (0.21 - d, -0.2125), (0.21, -0.2125 + d)]
+    result = check(_footprint(tmp_path, octagon), P3DX)
+    assert result.ok, [m.text for m in result.mismatches]
