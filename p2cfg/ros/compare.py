@@ -211,15 +211,16 @@ class _Checker:
         keys = KEYS[frame.kind]
         what = frame.name if pose.name == frame.name else f"{frame.name} ({pose.name})"
         heights = (pose.xyz[0], pose.xyz[1], pose.xyz[2] - floor)
+        hint = self.swapped_hint(frame, pose)
         for axis, given, value in zip("xyz", heights, (frame.x, frame.y, frame.z), strict=True):
             key = keys[axis].format(i=frame.index)
             if value.how in ("assumed", "given"):
                 self.skip(f"z (ARIA's files give no {'LaserZ' if frame.kind == 'laser' else 'sonar height'}) of",
                           frame.name, "")
                 continue
-            hint = self.swapped_hint(frame, pose) if axis == "x" else ""
-            self.compare_length(f"{frame.kind}-pose", f"{what} {axis}", given, pose.where, value,
-                                key, frame=frame.name, hint=hint)
+            if not self.compare_length(f"{frame.kind}-pose", f"{what} {axis}", given, pose.where,
+                                       value, key, frame=frame.name, hint=hint):
+                hint = ""  # said once, on the first axis that is off (x, or y for a mirror)
         self.orientation(frame, pose, what)
         self.result.compared.append(frame.name)
 
@@ -247,8 +248,9 @@ class _Checker:
         for other in self.exp.of_kind("sonar"):
             if other is not frame and math.hypot(other.x.si - pose.xyz[0],
                                                  other.y.si - pose.xyz[1]) <= self.tol_m:
+                mirror = "left/right" if abs(other.x.si - frame.x.si) <= self.tol_m else "front/back"
                 return (f"it is where SonarUnit {other.index} is ({other.x.aria:g}, "
-                        f"{other.y.aria:g} mm): frames swapped (front/back)?")
+                        f"{other.y.aria:g} mm): frames swapped ({mirror})?")
         return ""
 
     # -- wheels --

@@ -131,3 +131,18 @@ def test_attack_roscheck_07_an_octagon_cutting_corners_within_tolerance_agrees(
                (-0.301, -0.2125 + d), (-0.301 + d, -0.2125), (0.21 - d, -0.2125), (0.21, -0.2125 + d)]
     result = check(_footprint(tmp_path, octagon), P3DX)
     assert result.ok, [m.text for m in result.mismatches]
+
+
+def test_attack_roscheck_08_a_sonar_mirrored_left_right_says_whose_place_it_is(
+        tmp_path: Path) -> None:
+    # SonarUnit 0 is at (69, 136) th 90; this frame is at SonarUnit 7's (69, -136): only y is off
+    path = tmp_path / "robot.urdf"
+    path.write_text('<robot name="r"><link name="base_link"/><link name="sonar_0"/>\n'
+                    '<joint name="sonar_0_joint" type="fixed"><parent link="base_link"/>'
+                    '<child link="sonar_0"/><origin xyz="0.069 -0.136 0.2" rpy="0 0 1.5708"/>'
+                    '</joint></robot>\n')
+    texts = [m.text for m in check(str(path), P3DX).mismatches]
+    assert len(texts) == 1, texts
+    assert texts[0].startswith("sonar_0 y -0.136 m (-136 mm), but ")
+    assert texts[0].endswith("off by 272 mm (tolerance 10 mm); hint: it is where SonarUnit 7 is "
+                             "(69, -136 mm): frames swapped (left/right)?")
