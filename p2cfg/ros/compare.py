@@ -534,9 +534,8 @@ def check(descriptions: str | Sequence[str], params: str | Sequence[str], *,
     try:
         if not files:
             raise ArgumentError("no DESCRIPTION: give URDF, xacro or Nav2 YAML files")
-        for name, tol in (("tolerance_mm", tolerance_mm), ("tolerance_deg", tolerance_deg)):
-            if not isinstance(tol, (int, float)) or not math.isfinite(tol) or tol < 0:
-                raise ArgumentError(f"{name} must be a finite number of at least 0, not {tol!r}")
+        _check_numbers(tolerance_mm=tolerance_mm, tolerance_deg=tolerance_deg,
+                       wheel_separation=wheel_separation)
         rename = dict(frames) if isinstance(frames, dict) else parse_renames(frames or ())
         expected = describe_inputs(params, params_dir=params_dir, wheel_separation=wheel_separation)
         args = dict(xacro_args) if isinstance(xacro_args, dict) else parse_xacro_args(xacro_args or ())
@@ -549,6 +548,20 @@ def check(descriptions: str | Sequence[str], params: str | Sequence[str], *,
         exc.exit_code = EXIT_USAGE
         raise
     return result
+
+
+def _check_numbers(**numbers: float | None) -> None:
+    """Each number option finite, at least 0 (a wheel separation above 0; None: not given)."""
+    from p2cfg.errors import ArgumentError
+
+    for name, value in numbers.items():
+        if value is None and name == "wheel_separation":
+            continue
+        low = "above 0" if name == "wheel_separation" else "at least 0"
+        if (not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value)
+                or value < 0 or (value == 0 and name == "wheel_separation")):
+            raise ArgumentError(f"{name} (--{name.replace('_', '-')}) must be a finite number "
+                                f"{low}, not {value!r}")
 
 
 def _run(checker: _Checker, docs: list[Document]) -> None:

@@ -146,3 +146,24 @@ def test_attack_roscheck_08_a_sonar_mirrored_left_right_says_whose_place_it_is(
     assert texts[0].startswith("sonar_0 y -0.136 m (-136 mm), but ")
     assert texts[0].endswith("off by 272 mm (tolerance 10 mm); hint: it is where SonarUnit 7 is "
                              "(69, -136 mm): frames swapped (left/right)?")
+
+
+@pytest.mark.parametrize("option, value, message", [
+    ("--wheel-separation", "nan", "wheel_separation (--wheel-separation) must be a finite number "
+                                  "above 0, not nan"),
+    ("--wheel-separation", "inf", "wheel_separation (--wheel-separation) must be a finite number "
+                                  "above 0, not inf"),
+    ("--tolerance-deg", "nan", "tolerance_deg (--tolerance-deg) must be a finite number at least "
+                               "0, not nan"),
+])
+def test_attack_roscheck_09_nan_and_inf_options_are_usage_errors(
+        tmp_path: Path, option: str, value: str, message: str) -> None:
+    # --wheel-separation nan was taken, and made 'says nan m: off by nan mm', exit 1
+    import json
+
+    path = tmp_path / "robot.urdf"
+    path.write_text('<robot name="r"><link name="base_link"/></robot>')
+    got = CliRunner().invoke(cli, ["ros", "check", str(path), "--params", P3DX, option, value,
+                                   "-o", "json"])
+    assert got.exit_code == 2, got.output
+    assert json.loads(got.stdout)["error"]["message"] == message
