@@ -574,7 +574,11 @@ def footprint_points(value: Any) -> list[tuple[float, float]] | None:
 def read_yaml_description(path: str) -> Document:
     from p2cfg.yamlio import load_yaml
 
-    doc = load_yaml(_read_file(path, 4 * 1024 * 1024), path)
+    raw = _read_file(path, 4 * 1024 * 1024)
+    if not raw.strip():
+        raise DescriptionError("empty file: a Nav2 or ros2_control YAML mapping was expected "
+                               "(footprint, robot_radius, wheel_separation)", path=path, line=1)
+    doc = load_yaml(raw, path)
     if not isinstance(doc.data, dict):
         first = next((p for p in doc.problems if p.severity == "error"), None)
         raise DescriptionError(first.message if first else "not a YAML mapping", path=path,

@@ -167,3 +167,13 @@ def test_attack_roscheck_09_nan_and_inf_options_are_usage_errors(
                                    "-o", "json"])
     assert got.exit_code == 2, got.output
     assert json.loads(got.stdout)["error"]["message"] == message
+
+
+def test_attack_roscheck_10_an_empty_yaml_is_not_called_a_parameter_file(tmp_path: Path) -> None:
+    # it said "expected a mapping with a 'kind' key", p2cfg's own parameter files' rule
+    path = tmp_path / "nav2.yaml"
+    path.write_text("\n\n")
+    with pytest.raises(DescriptionError) as info:
+        read_description(str(path))
+    assert str(info.value) == (f"{path}:1: empty file: a Nav2 or ros2_control YAML mapping was "
+                               "expected (footprint, robot_radius, wheel_separation)")
