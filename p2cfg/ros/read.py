@@ -327,7 +327,8 @@ def frames_in_base(links: dict[str, Node], joints: list[Joint], source: str) -> 
     children: dict[str, list[Joint]] = {}
     for joint in joints:
         children.setdefault(joint.parent, []).append(joint)
-    root = next(name for name in links if all(j.child != name for j in joints))
+    has_parent = {j.child for j in joints}
+    root = next(name for name in links if name not in has_parent)
     pose: dict[str, tuple[Mat, Vec, Where]] = {
         root: (IDENTITY, (0.0, 0.0, 0.0), Where(source, links[root].line))}
     todo = [root]
