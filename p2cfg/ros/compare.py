@@ -13,7 +13,8 @@ ros2_control YAML) and compares it with the expected description of the robot
   and their separation, and every drive plugin's ``wheelSeparation`` or controller's
   ``wheel_separation``, with the separation the files give or derive (2/DiffConvFactor,
   said so);
-* each ``footprint`` (its front, rear, left and right extents) with ARIA's rectangle and
+* each ``footprint`` (its front, rear, left and right extents, and a polygon's cover of the
+  corners) with ARIA's rectangle and
   each ``robot_radius`` with RobotRadius.
 
 Heights (ARIA's LaserZ: above the floor) are measured from ``base_footprint`` when the
@@ -210,15 +211,16 @@ class _Checker:
         keys = KEYS[frame.kind]
         what = frame.name if pose.name == frame.name else f"{frame.name} ({pose.name})"
         heights = (pose.xyz[0], pose.xyz[1], pose.xyz[2] - floor)
+        hint = self.swapped_hint(frame, pose)
         for axis, given, value in zip("xyz", heights, (frame.x, frame.y, frame.z), strict=True):
             key = keys[axis].format(i=frame.index)
             if value.how in ("assumed", "given"):
                 self.skip(f"z (ARIA's files give no {'LaserZ' if frame.kind == 'laser' else 'sonar height'}) of",
                           frame.name, "")
                 continue
-            hint = self.swapped_hint(frame, pose) if axis == "x" else ""
-            self.compare_length(f"{frame.kind}-pose", f"{what} {axis}", given, pose.where, value,
-                                key, frame=frame.name, hint=hint)
+            if not self.compare_length(f"{frame.kind}-pose", f"{what} {axis}", given, pose.where,
+                                       value, key, frame=frame.name, hint=hint):
+                hint = ""  # said once, on the first axis that is off (x, or y for a mirror)
         self.orientation(frame, pose, what)
         self.result.compared.append(frame.name)
 
@@ -246,8 +248,9 @@ class _Checker:
         for other in self.exp.of_kind("sonar"):
             if other is not frame and math.hypot(other.x.si - pose.xyz[0],
                                                  other.y.si - pose.xyz[1]) <= self.tol_m:
+                mirror = "left/right" if abs(other.x.si - frame.x.si) <= self.tol_m else "front/back"
                 return (f"it is where SonarUnit {other.index} is ({other.x.aria:g}, "
-                        f"{other.y.aria:g} mm): frames swapped (front/back)?")
+                        f"{other.y.aria:g} mm): frames swapped ({mirror})?")
         return ""
 
     # -- wheels --
@@ -308,6 +311,20 @@ class _Checker:
 
     # -- footprint and radius --
 
+    def corners(self, key: str, points: list[tuple[float, float]], where: Where,
+                sides: tuple[Value, Value, Value]) -> None:
+        """A polygon with the rectangle's extents may still cut its corners off (a diamond)."""
+        front, rear, half = sides
+        for x, xv, xk in ((front.si, front, "RobotLengthFront"), (-rear.si, rear, "RobotLengthRear")):
+            for y in (half.si, -half.si):
+                off = _outside((x, y), points)
+                if off <= self.tol_m + 1e-9:
+                    continue
+                self.add(Mismatch("footprint", key, where, f"leaves out the corner {_corner_text(x, y)}",
+                                  "it is inside the robot's rectangle",
+                                  f"{_source(xv, xk)} and {_source(half, 'RobotWidth/2')}",
+                                  self.off_m(off), numbers=(off, 0.0, "m")))
+
     def footprints(self, doc: Document) -> None:
         from p2cfg.ros.read import DescriptionError, footprint_points
 
@@ -334,10 +351,14 @@ class _Checker:
     def footprint(self, key: str, points: list[tuple[float, float]], where: Where) -> None:
         from p2cfg.ros.frames import Value
 
+        if len(points) > 3 and _close(points[0], points[-1]):  # a closed ring: the same polygon
+            points = points[:-1]
         xs, ys = [p[0] for p in points], [p[1] for p in points]
-        if len(points) != 4 or len({round(x, 6) for x in xs}) != 2 or len({round(y, 6) for y in ys}) != 2:
+        rectangle = not (len(points) != 4 or len({round(x, 6) for x in xs}) != 2 or len({round(y, 6) for y in ys}) != 2)
+        if not rectangle:
             self.result.notes.append(f"{_where(where)}: {key} is not an axis-aligned rectangle: "
-                                     "its bounding box is compared")
+                                     "its bounding box and whether it covers ARIA's corners "
+                                     "are compared")
         e = self.exp
         half = Value(e.width.si / 2, None if e.width.aria is None else e.width.aria / 2, "mm",
                      e.width.how, e.width.where, "RobotWidth/2")
@@ -355,6 +376,8 @@ class _Checker:
                                              "RobotWidth/2"), strict=True):
             self.compare_length("footprint", f"{key} {what}", given, where, value, name,
                                 hint=hint if what in ("front", "rear") else "")
+        if not rectangle:
+            self.corners(key, points, where, (e.front, e.rear, half))
         if len(self.result.mismatches) > before:
             owners = _whose(extents, self.tol_m)
             if owners:
@@ -363,6 +386,28 @@ class _Checker:
                                          f"type{'s' if len(owners) > 1 else ''} {shown}: another "
                                          "robot's footprint?")
         self.result.compared.append(key)
+
+
+def _close(a: tuple[float, float], b: tuple[float, float]) -> bool:
+    return abs(a[0] - b[0]) < 1e-9 and abs(a[1] - b[1]) < 1e-9
+
+
+def _outside(point: tuple[float, float], polygon: list[tuple[float, float]]) -> float:
+    """How far ``point`` is outside ``polygon`` (metres; 0 inside or on it)."""
+    x, y = point
+    inside = False
+    nearest = math.inf
+    for (x1, y1), (x2, y2) in zip(polygon, polygon[1:] + polygon[:1], strict=True):
+        if (y1 > y) != (y2 > y) and x < x1 + (y - y1) * (x2 - x1) / (y2 - y1):
+            inside = not inside
+        dx, dy = x2 - x1, y2 - y1
+        t = max(0.0, min(1.0, ((x - x1) * dx + (y - y1) * dy) / (dx * dx + dy * dy or 1.0)))
+        nearest = min(nearest, math.hypot(x - x1 - t * dx, y - y1 - t * dy))
+    return 0.0 if inside else nearest
+
+
+def _corner_text(x: float, y: float) -> str:
+    return f"{_g(x)}, {_g(y)} m ({_g(x * 1000)}, {_g(y * 1000)} mm)"
 
 
 def _whose(extents: tuple[float, float, float, float], tol_m: float) -> list[str]:
@@ -489,9 +534,8 @@ def check(descriptions: str | Sequence[str], params: str | Sequence[str], *,
     try:
         if not files:
             raise ArgumentError("no DESCRIPTION: give URDF, xacro or Nav2 YAML files")
-        for name, tol in (("tolerance_mm", tolerance_mm), ("tolerance_deg", tolerance_deg)):
-            if not isinstance(tol, (int, float)) or not math.isfinite(tol) or tol < 0:
-                raise ArgumentError(f"{name} must be a finite number of at least 0, not {tol!r}")
+        _check_numbers(tolerance_mm=tolerance_mm, tolerance_deg=tolerance_deg,
+                       wheel_separation=wheel_separation)
         rename = dict(frames) if isinstance(frames, dict) else parse_renames(frames or ())
         expected = describe_inputs(params, params_dir=params_dir, wheel_separation=wheel_separation)
         args = dict(xacro_args) if isinstance(xacro_args, dict) else parse_xacro_args(xacro_args or ())
@@ -504,6 +548,20 @@ def check(descriptions: str | Sequence[str], params: str | Sequence[str], *,
         exc.exit_code = EXIT_USAGE
         raise
     return result
+
+
+def _check_numbers(**numbers: float | None) -> None:
+    """Each number option finite, at least 0 (a wheel separation above 0; None: not given)."""
+    from p2cfg.errors import ArgumentError
+
+    for name, value in numbers.items():
+        if value is None and name == "wheel_separation":
+            continue
+        low = "above 0" if name == "wheel_separation" else "at least 0"
+        if (not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value)
+                or value < 0 or (value == 0 and name == "wheel_separation")):
+            raise ArgumentError(f"{name} (--{name.replace('_', '-')}) must be a finite number "
+                                f"{low}, not {value!r}")
 
 
 def _run(checker: _Checker, docs: list[Document]) -> None:
