@@ -72,6 +72,8 @@ _LAZY = {
     "FileBusy": "p2cfg.fileio",
     "MotionStopped": "p2cfg.calibrate",
     "MotionSettingError": "p2cfg.calibrate",
+    "DescriptionError": "p2cfg.ros.read",
+    "XacroMissing": "p2cfg.ros.read",
 }
 
 # a literal list, so that type checkers see what is exported
@@ -124,6 +126,8 @@ __all__ = [
     "FileBusy",
     "MotionStopped",
     "MotionSettingError",
+    "DescriptionError",
+    "XacroMissing",
 ]
 
 if TYPE_CHECKING:
@@ -174,6 +178,7 @@ if TYPE_CHECKING:
     )
     from p2cfg.fileio import FileBusy, WriteRefused
     from p2cfg.params.lookup import LookupResult
+    from p2cfg.ros.read import DescriptionError, XacroMissing
     from p2cfg.version import __version__ as __version__
 
 
