@@ -42,7 +42,9 @@ def test_committed_yaml_matches_the_shipped_files(shipped_p_files):
     for f in shipped_p_files:
         committed = (REPO / "params" / f"{f.stem}.yaml").read_text(encoding="utf-8")
         assert committed == dump_yaml(read_p(f).data), (
-            f"params/{f.stem}.yaml is stale: run tools/import_aria_params.py"
+            f"params/{f.stem}.yaml is not what the reader makes of {f.name} today: if the "
+            "reader changed on purpose and the new values were checked by hand against ARIA's "
+            "file, run tools/import_aria_params.py; otherwise the reader has a bug: fix it"
         )
 
 

@@ -317,4 +317,6 @@ def test_docs_picture_is_current(monkeypatch, tmp_path):
     fresh = tmp_path / "fresh.svg"
     r = run(*DOCS_COMMAND[:-1], str(fresh))
     assert r.exit_code == 0
-    assert DOCS_PICTURE.read_text() == fresh.read_text(), "regenerate it: p2cfg " + " ".join(DOCS_COMMAND)
+    assert DOCS_PICTURE.read_text() == fresh.read_text(), ("the README's picture is not what the command draws today: if the drawing changed "
+        "on purpose and was looked at, regenerate it (p2cfg " + " ".join(DOCS_COMMAND) + "); "
+        "otherwise the renderer has a bug: fix it")

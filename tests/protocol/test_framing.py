@@ -27,6 +27,9 @@ from p2cfg.protocol import (
 DATA = Path(__file__).resolve().parents[1] / "data"
 VECTORS = json.loads((DATA / "golden_vectors.json").read_text())["vectors"]
 IDS = [f"v{v['n']}" for v in VECTORS]
+# bookkeeping of the test data, not a test (it was counted as one): the file transcribes
+# the spec's 25 vectors; the rules they cannot tell apart are in test_golden_rules.py
+assert len(VECTORS) == 25, "tests/data/golden_vectors.json must hold the spec's 25 vectors"
 
 
 def drain(decoder: FrameDecoder) -> list[object]:
@@ -38,10 +41,6 @@ def drain(decoder: FrameDecoder) -> list[object]:
 
 def frames_of(items: list[object]) -> list[bytes]:
     return [i.body for i in items if isinstance(i, Frame)]
-
-
-def test_there_are_25_vectors() -> None:
-    assert len(VECTORS) == 25
 
 
 @pytest.mark.parametrize("vector", VECTORS, ids=IDS)

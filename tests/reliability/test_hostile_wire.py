@@ -31,7 +31,10 @@ ROBOT = [c for c in CASES if c["kind"] == "robot"]
 
 def test_corpus_is_up_to_date() -> None:
     assert (DATA / "wire.yaml").read_text() == expected_wire_text(), (
-        "tests/data/hostile/wire.yaml is stale: run python -m tests.reliability.make_corpus")
+        "tests/data/hostile/wire.yaml differs from what p2cfg makes of the hostile wire cases "
+        "today. If p2cfg changed on purpose, check every changed expectation by hand against "
+        "the protocol spec before running python -m tests.reliability.make_corpus; otherwise "
+        "this is a regression in p2cfg: fix the code, not the corpus")
 
 
 def events_of(data: bytes, chunks: list[int] | None = None) -> tuple[list[str], Connection]:
