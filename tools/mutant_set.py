@@ -33,17 +33,20 @@ EDIT = ("tests/editing",)
 ARIA = ("tests/params/test_aria.py", "tests/params/test_review.py",
         "tests/params/test_review_e9d1daf_values.py", "tests/params/test_attack_values.py",
         "tests/params/test_structure.py", "tests/params/test_aria_golden.py")
-PLOT = ("tests/params/test_plot.py", "tests/params/test_review_e9d1daf_values.py")
+PLOT = ("tests/params/test_plot.py", "tests/params/test_review_e9d1daf_values.py",
+        "tests/params/test_plot_edges.py")
 FLASH = ("tests/flash",)
 PUSH = ("tests/robot/test_plan.py", "tests/robot/test_image.py", "tests/flash")
-RENAME = ("tests/robot/test_name.py", "tests/flash")
+RENAME = ("tests/robot/test_name.py", "tests/robot/test_name_rules.py", "tests/flash")
 FLEET = ("tests/fleet",)
 CAL = ("tests/calibrate", "tests/api/test_calibrate_api.py")
 VALID = ("tests/validation",)
 CLI = ("tests/cli", "tests/validation")
 API = ("tests/api",)
 CMD = ("tests/command",)
-MISC = ("tests/api", "tests/test_memo.py", "tests/robot/test_cli_robot.py")
+ARGS = ("tests/api/test_attack_args.py", "tests/api/test_argument_rules.py", "tests/robot/test_cli_robot.py")
+TEXT = ("tests/api/test_argument_rules.py", "tests/robot/test_cli_robot.py", "tests/editing")
+MEMO = ("tests/test_memo.py",)
 
 
 def m(id: str, file: str, old: str, new: str, why: str, tests: tuple[str, ...]) -> Mutation:
@@ -242,11 +245,11 @@ MUTATIONS: list[Mutation] = [
     m("argcheck-flag", "p2cfg/argcheck.py",
       "    if not isinstance(value, bool):\n        raise SettingError(f\"{name} must be True or False",
       "    if False:\n        raise SettingError(f\"{name} must be True or False",
-      "a skipped argument check: 'no' is a yes", MISC),
+      "a skipped argument check: 'no' is a yes", ARGS),
     m("argcheck-positive", "p2cfg/argcheck.py", "or not isinstance(value, int) or value <= 0:",
-      "or not isinstance(value, int) or value < 0:", "jobs=0 accepted", MISC),
+      "or not isinstance(value, int) or value < 0:", "jobs=0 accepted", ARGS),
     m("text-c1", "p2cfg/text.py", "elif code < 0x20 or code == 0x7F or 0x80 <= code < 0xA0:",
-      "elif code < 0x20 or code == 0x7F:", "C1 controls printed raw", MISC),
+      "elif code < 0x20 or code == 0x7F:", "C1 controls printed raw", TEXT),
     m("memo-maxsize", "p2cfg/memo.py", "if len(values) >= maxsize:", "if len(values) > maxsize:",
-      "the cache holds one entry more", MISC),
+      "the cache holds one entry more", MEMO),
 ]

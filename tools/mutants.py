@@ -17,9 +17,11 @@ The tree (the files git knows, committed or not) is copied once into a
 temporary directory; each mutant is applied to the copy, the area's tests run
 there with ``-x -q -p no:cacheprovider`` and ``PYTHONPATH`` pointing at the copy
 (bytecode writing off, so a stale ``.pyc`` never hides a mutant), and the file
-is restored.  A mutant is ``killed`` when pytest fails, ``survived`` when it
-passes, ``timeout`` when it runs over ``--timeout`` (counted as killed: a hang
-is noticed).  The kill rate is killed / (killed + survived + timeout); exit 1
+is restored.  A mutant is ``killed`` when pytest fails and the first failing
+test fails again when run alone (a test that passes alone failed for the
+machine's load, not the mutant: it is deselected and the area runs again),
+``survived`` when the area passes, ``timeout`` when a run is over ``--timeout``
+(counted as killed: a hang is noticed).  The kill rate is killed / (killed + survived + timeout); exit 1
 when it is below ``--target``.
 
 The copy sits next to a ``shared`` link to ``../shared`` when that exists, so the
@@ -101,25 +103,53 @@ def _link_shared(dest: Path) -> None:
         (dest / "shared").symlink_to(shared)
 
 
+def _pytest(tree: Path, args: list[str], timeout: float) -> subprocess.CompletedProcess[str]:
+    env = dict(os.environ, PYTHONPATH=str(tree), PYTHONDONTWRITEBYTECODE="1")
+    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *args]
+    return subprocess.run(cmd, cwd=tree, env=env, capture_output=True, text=True, timeout=timeout)
+
+
+def _first_failure(out: str) -> str | None:
+    """The node id of the first FAILED/ERROR line of pytest's summary."""
+    for line in out.splitlines():
+        if line.startswith(("FAILED ", "ERROR ")):
+            return line.split(" ", 1)[1].split(" - ", 1)[0].strip()
+    return None
+
+
+def _verdict(tree: Path, tests: list[str], timeout: float) -> tuple[str, str]:
+    """killed / survived / missing and the detail; a kill is confirmed (see the module doc)."""
+    deselected: list[str] = []
+    for _ in range(3):
+        args = [*tests, *(f"--deselect={d}" for d in deselected)]
+        proc = _pytest(tree, args, timeout)
+        if proc.returncode in (4, 5):  # usage error, no tests collected: the set is wrong
+            return "missing", f"pytest exit {proc.returncode}: {proc.stdout[-300:]}"
+        if proc.returncode == 0:
+            tail = proc.stdout.strip().splitlines()[-1:]
+            return "survived", (tail[0] if tail else "") + (
+                f" (flaky, passed alone: {', '.join(deselected)})" if deselected else "")
+        failed = _first_failure(proc.stdout)
+        if failed is None:
+            return "killed", proc.stdout.strip().splitlines()[-1][:200] if proc.stdout.strip() else ""
+        # confirm: the failing test fails again on its own, with the mutant still in
+        if _pytest(tree, [failed], timeout).returncode != 0:
+            return "killed", f"FAILED {failed}"
+        deselected.append(failed)  # it passed alone: a failure of load, not of the mutant
+    return "killed", f"FAILED (each of {', '.join(deselected)} failed in the area run only)"
+
+
 def run_one(tree: Path, m: Mutation, timeout: float) -> Outcome:
     path, why = locate(tree, m)
     if path is None:
         return Outcome(m.id, m.file, "missing", 0.0, why)
     original = path.read_text(encoding="utf-8")
     path.write_text(original.replace(m.old, m.new, 1), encoding="utf-8")
-    env = dict(os.environ, PYTHONPATH=str(tree), PYTHONDONTWRITEBYTECODE="1")
     # a test file the tree does not have yet (--base of an older commit) is left out
     tests = [t for t in m.tests if (tree / t.split("::")[0]).exists()]
-    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests]
     start = time.monotonic()
     try:
-        proc = subprocess.run(cmd, cwd=tree, env=env, capture_output=True, text=True,
-                              timeout=timeout)
-        status = "survived" if proc.returncode == 0 else "killed"
-        lines = [ln for ln in proc.stdout.splitlines() if ln.startswith(("FAILED", "ERROR"))]
-        detail = lines[0] if lines else proc.stdout.strip().splitlines()[-1:][0] if proc.stdout.strip() else ""
-        if proc.returncode in (4, 5):  # usage error, no tests collected: the set is wrong
-            status, detail = "missing", f"pytest exit {proc.returncode}: {proc.stdout[-300:]}"
+        status, detail = _verdict(tree, tests, timeout)
     except subprocess.TimeoutExpired:
         status, detail = "timeout", f"over {timeout:g} s"
     finally:

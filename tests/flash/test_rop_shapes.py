@@ -50,3 +50,27 @@ def test_a_continuation_without_a_space_after_the_semicolon_keeps_only_its_text(
             + " " * 25 + ";3=57.6K 4=115K)\n")
     (entry,) = parse(text).entries
     assert entry.comment == ("range [0, 4],  HostBaud (0=9.6K, 1=19.2K, 2=38.4K", "3=57.6K 4=115K)")
+
+
+def test_build_over_a_base_keeps_every_entry_it_does_not_set_as_it_was() -> None:
+    """A base in its own shape (a key in its own spelling, ';' off column 26): what is not
+    set is kept, value, spelling and comment; only the set key changes."""
+    from p2cfg.flash.rop import build
+
+    base = parse("ticks/MM 164; my own note\n"
+                 "HostBaud 0               ; range [0, 4],  HostBaud\n")
+    text = build({"HostBaud": 2}, base=base)
+    (ticks, baud) = parse(text).entries
+    assert (ticks.key, ticks.value, ticks.comment) == ("ticks/MM", "164", ("my own note",))
+    assert (baud.key, baud.value) == ("HostBaud", "2")
+
+
+def test_values_at_the_edges_of_configs_range_go_to_flash_others_are_kept_aside() -> None:
+    """HostBaud 0 and DriftFactor -32768 are CONFIG's own minimums: FLASH values of the image.
+    LowBattery 1001 is a .rop value CONFIG cannot carry (0..1000): kept in the .rop section."""
+    from p2cfg.flash.convert import rop_to_image_parts
+
+    rop = parse("HostBaud 0\nDriftFactor -32768\nLowBattery 1001\nSipCycle 1000\n")
+    flash, section = rop_to_image_parts(rop)
+    assert flash == {"HostBaud": 0, "DriftFactor": -32768}
+    assert section["values"] == {"LowBattery": 1001, "SipCycle": 1000}
