@@ -19,7 +19,8 @@ there with ``-x -q -p no:cacheprovider`` and ``PYTHONPATH`` pointing at the copy
 (bytecode writing off, so a stale ``.pyc`` never hides a mutant), and the file
 is restored.  A mutant is ``killed`` when pytest fails and the first failing
 test fails again when run alone (a test that passes alone failed for the
-machine's load, not the mutant: it is deselected and the area runs again),
+machine's load, not the mutant; one that fails without the mutant too is
+broken here: either is deselected and the area runs again),
 ``survived`` when the area passes, ``timeout`` when a run is over ``--timeout``
 (counted as killed: a hang is noticed).  The kill rate is killed / (killed + survived + timeout); exit 1
 when it is below ``--target``.
@@ -31,6 +32,7 @@ tests that use the reference material run in the copy as they do in the tree.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import shutil
@@ -38,6 +40,8 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable, Iterator
+from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -117,10 +121,11 @@ def _first_failure(out: str) -> str | None:
     return None
 
 
-def _verdict(tree: Path, tests: list[str], timeout: float) -> tuple[str, str]:
+def _verdict(tree: Path, tests: list[str], timeout: float,
+             unmutated: Callable[[], AbstractContextManager[None]]) -> tuple[str, str]:
     """killed / survived / missing and the detail; a kill is confirmed (see the module doc)."""
     deselected: list[str] = []
-    for _ in range(3):
+    for _ in range(4):
         args = [*tests, *(f"--deselect={d}" for d in deselected)]
         proc = _pytest(tree, args, timeout)
         if proc.returncode in (4, 5):  # usage error, no tests collected: the set is wrong
@@ -128,15 +133,18 @@ def _verdict(tree: Path, tests: list[str], timeout: float) -> tuple[str, str]:
         if proc.returncode == 0:
             tail = proc.stdout.strip().splitlines()[-1:]
             return "survived", (tail[0] if tail else "") + (
-                f" (flaky, passed alone: {', '.join(deselected)})" if deselected else "")
+                f" (not counted: {', '.join(deselected)})" if deselected else "")
         failed = _first_failure(proc.stdout)
         if failed is None:
             return "killed", proc.stdout.strip().splitlines()[-1][:200] if proc.stdout.strip() else ""
-        # confirm: the failing test fails again on its own, with the mutant still in
+        # confirm: the failing test fails again on its own with the mutant, and passes without
         if _pytest(tree, [failed], timeout).returncode != 0:
-            return "killed", f"FAILED {failed}"
-        deselected.append(failed)  # it passed alone: a failure of load, not of the mutant
-    return "killed", f"FAILED (each of {', '.join(deselected)} failed in the area run only)"
+            with unmutated():
+                clean = _pytest(tree, [failed], timeout).returncode == 0
+            if clean:
+                return "killed", f"FAILED {failed}"
+        deselected.append(failed)  # load, or a test that fails here anyway: not the mutant's kill
+    return "killed", f"FAILED (unconfirmed: {', '.join(deselected)})"
 
 
 def run_one(tree: Path, m: Mutation, timeout: float) -> Outcome:
@@ -147,9 +155,19 @@ def run_one(tree: Path, m: Mutation, timeout: float) -> Outcome:
     path.write_text(original.replace(m.old, m.new, 1), encoding="utf-8")
     # a test file the tree does not have yet (--base of an older commit) is left out
     tests = [t for t in m.tests if (tree / t.split("::")[0]).exists()]
+    mutated = original.replace(m.old, m.new, 1)
+
+    @contextlib.contextmanager
+    def unmutated() -> Iterator[None]:
+        path.write_text(original, encoding="utf-8")
+        try:
+            yield
+        finally:
+            path.write_text(mutated, encoding="utf-8")
+
     start = time.monotonic()
     try:
-        status, detail = _verdict(tree, tests, timeout)
+        status, detail = _verdict(tree, tests, timeout, unmutated)
     except subprocess.TimeoutExpired:
         status, detail = "timeout", f"over {timeout:g} s"
     finally:
