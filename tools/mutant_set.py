@@ -130,8 +130,8 @@ MUTATIONS: list[Mutation] = [
     m("fileio-replace-lost", "p2cfg/fileio.py", "        os.replace(tmp, target)\n        tmp = None",
       "        tmp = tmp\n        tmp = None", "the rename is lost", FILEIO),
     # ---------------------------------------------------------------- writeguard
-    m("guard-yaml-name", "p2cfg/writeguard.py", "return kind not in (ROP, SVG, ARIA)", "return True",
-      "a .yaml name accepts a .rop", GUARD),
+    m("guard-name-kind", "p2cfg/writeguard.py", "    return said == kind", "    return True",
+      "a name that says one kind (.rop, .flash.yaml) accepts any", GUARD),
     m("guard-ident-case", "p2cfg/writeguard.py", "mine[key].lower() != theirs[key].lower()",
       "mine[key] != theirs[key]", "identity compared case-sensitively", GUARD),
     m("guard-unreadable-force", "p2cfg/writeguard.py",

@@ -6,18 +6,21 @@ import pytest
 
 from p2cfg import writeguard as wg
 
+# the kinds' names as files say them (kind: ...), spelled out: the same in every layout
+ROBOT_NAME, FLASH, ROP, SVG, ARIA = "robot-name", "flash-image", "rop", "svg", "aria-p"
+
 
 @pytest.mark.parametrize(("name", "kind", "allowed"), [
-    ("rover.yaml", wg.ROBOT_NAME, True),
-    ("rover.yaml", wg.FLASH, True),
-    ("rover.yaml", wg.ROP, False),       # a .rop is never written under a YAML name
-    ("rover.yml", wg.SVG, False),
-    ("rover.yaml", wg.ARIA, False),
-    ("rover.flash.yaml", wg.FLASH, True),
-    ("rover.flash.yaml", wg.ROBOT_NAME, False),
-    ("rover.rop", wg.ROP, True),
-    ("rover.rop", wg.FLASH, False),
-    ("rover", wg.ROP, True),             # no suffix says nothing
+    ("rover.yaml", ROBOT_NAME, True),
+    ("rover.yaml", FLASH, True),
+    ("rover.yaml", ROP, False),       # a .rop is never written under a YAML name
+    ("rover.yml", SVG, False),
+    ("rover.yaml", ARIA, False),
+    ("rover.flash.yaml", FLASH, True),
+    ("rover.flash.yaml", ROBOT_NAME, False),
+    ("rover.rop", ROP, True),
+    ("rover.rop", FLASH, False),
+    ("rover", ROP, True),             # no suffix says nothing
 ])
 def test_which_kind_a_name_allows(name: str, kind: str, allowed: bool) -> None:
     assert wg.name_allows(name, kind) is allowed
