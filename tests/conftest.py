@@ -103,3 +103,17 @@ def _no_leaks(request: pytest.FixtureRequest):
 
 def pytest_configure(config: pytest.Config) -> None:
     config.addinivalue_line("markers", "allow_leaks: skip the autouse leak check for this test")
+    # pytest-xdist's marker, also known when it is disabled (-p no:xdist) under --strict-markers
+    config.addinivalue_line("markers", "xdist_group(name): pytest-xdist runs the group on one worker")
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Modules with a long unit of work first (whole, in their order), then the rest as collected.
+
+    A long unit is an ``xdist_group`` (one worker runs the fault matrix, a docs session) or a
+    test marked ``slow`` (mypy): started first, it overlaps the many short tests the other
+    workers run instead of ending the run alone.  No test depends on this order.
+    """
+    long = {item.path for item in items
+            if item.get_closest_marker("xdist_group") or item.get_closest_marker("slow")}
+    items.sort(key=lambda item: item.path not in long)

@@ -13,6 +13,7 @@ import pytest
 from click.testing import CliRunner
 
 from p2cfg.cli import cli
+from tests.loadsafe import LOADED
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -113,7 +114,7 @@ def test_silent_robot_fails_with_exit_3_within_timeout() -> None:
     assert first.startswith("p2cfg: error: no robot connection on port sim://p3dx-sh?fault=silent&pace=0")
     assert "no answer" in first and "hint:" in result.stderr
     assert "Traceback" not in result.stderr
-    assert elapsed < 1.5 + 2.0
+    assert 1.5 <= elapsed < 1.5 + LOADED  # waited for the --timeout, did not hang
 
 
 def test_nothing_listening_is_exit_3_with_hint() -> None:

@@ -83,6 +83,8 @@ def _param(example: Example) -> object:
     marks = []
     if example.id in KNOWN_FAILURES:
         marks.append(pytest.mark.xfail(reason=KNOWN_FAILURES[example.id], strict=False))
+    # a session's examples run in order in one scratch directory: one worker runs them all
+    marks.append(pytest.mark.xdist_group(f"docs:{example.session}"))
     return pytest.param(example, id=example.id, marks=marks)
 
 

@@ -15,6 +15,7 @@ import pytest
 from p2cfg import editing, fileio
 from p2cfg.errors import EXIT_USAGE, ParamFileError
 from p2cfg.fileio import FileBusy, WriteRefused, locked
+from tests.loadsafe import LOADED
 
 from . import concurrency
 from .concurrency import ENV, KEYS
@@ -128,7 +129,7 @@ def test_a_held_lock_makes_a_writer_wait_then_give_up(tmp_path: Path, monkeypatc
         t0 = time.monotonic()
         with pytest.raises(FileBusy, match=r"could not get the write lock within 0.3 s; nothing written"):
             write_text(target, "new\n")
-        assert time.monotonic() - t0 < 10
+        assert 0.3 <= time.monotonic() - t0 < 0.3 + LOADED  # waited for the lock, then gave up
         assert target.read_text() == "old\n"
     finally:
         holder.communicate("\n", timeout=30)
@@ -297,7 +298,7 @@ def test_two_renames_across_two_directories_in_opposite_orders_both_finish(tmp_p
     rename_mod = importlib.import_module("p2cfg.flash.rename")
     from p2cfg.flash import read_image
 
-    monkeypatch.setattr(fileio, "LOCK_TIMEOUT", 3.0)
+    monkeypatch.setattr(fileio, "LOCK_TIMEOUT", 3.0 + LOADED)
     a, b = tmp_path / "a", tmp_path / "b"
     a.mkdir()
     b.mkdir()
@@ -338,7 +339,7 @@ def test_two_renames_across_two_directories_in_opposite_orders_both_finish(tmp_p
     for t in threads:
         t.join(timeout=20)
     assert not errors, errors
-    assert time.monotonic() - start < 3.0
+    assert time.monotonic() - start < fileio.LOCK_TIMEOUT  # neither waited for a lock to time out
     assert read_image(a / "one.flash.yaml").values["Name"] == "One"
     assert read_image(b / "two.flash.yaml").values["Name"] == "Two"
     assert (b / "One.yaml").is_file() and (a / "Two.yaml").is_file()

@@ -15,6 +15,7 @@ from p2cfg.errors import Interrupted
 from p2cfg.fleet.run import run_all
 from p2cfg.link import Link
 from p2cfg.protocol import Command
+from tests.loadsafe import LOADED
 from tests.sim.helpers import wait_until
 
 REPO = Path(__file__).resolve().parents[2]
@@ -53,7 +54,7 @@ def test_ctrl_c_closes_connected_links_and_skips_the_rest(lab_factory) -> None:
     assert interrupted
     assert [o.result for o in outcomes][:2] == ["done", "stopped"]
     assert outcomes[2].result in (None, "stopped")  # not started, or stopped at once
-    assert time.monotonic() - t0 < 3
+    assert time.monotonic() - t0 < 3 + LOADED  # stopped at once, not after the busy job's 30 s
     wait_until(lambda: busy.commands() and busy.commands()[-1][0] == Command.CLOSE, 5,
                "CLOSE from the stopped link")
 

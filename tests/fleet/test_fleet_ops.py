@@ -39,10 +39,12 @@ def test_status_of_a_faulty_lab(tmp_path: Path, lab_factory, run) -> None:
     assert swap["problems"] == ["the robot on this port is 'Intruder', not 'Swap'"]
     mute = doc["robots"][2]
     assert "no robot connection" in mute["error"]["message"]
-    # the silent robot waits for its own --timeout; the others never wait for it
+    # the silent robot waits for its own --timeout; the others never wait for it: each is
+    # done before the silent one (ordering, not speed: it holds on a loaded machine)
+    assert mute["seconds"] >= 1.5, mute
     for r in doc["robots"]:
         if r["state"] == "ok":
-            assert r["seconds"] < 1.2, r
+            assert r["seconds"] < mute["seconds"], r
 
 
 def test_status_text_table(tmp_path: Path, lab_factory, run) -> None:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import pytest
@@ -11,6 +10,7 @@ from p2cfg.errors import ParamFileError
 from p2cfg.params.aria import parse_double, parse_int, read_p, tokenize, write_p
 from p2cfg.params.io import load_param_file
 from p2cfg.params.model import dump_yaml, schema_errors
+from tests.loadsafe import peak_bytes
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -264,10 +264,9 @@ def test_huge_file_refused_quickly(tmp_path):
     big = tmp_path / "big.p"
     with open(big, "wb") as fh:
         fh.truncate(50 * 1024 * 1024)
-    start = time.perf_counter()
-    with pytest.raises(ParamFileError, match="too large"):
+    with peak_bytes() as peak, pytest.raises(ParamFileError, match="too large"):
         read_p(big)
-    assert time.perf_counter() - start < 1
+    assert peak.bytes < 16 * 1024 * 1024  # refused from the first 4 MiB, not read whole (50 MiB)
 
 
 def test_missing_file_and_directory(tmp_path):

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import pytest
@@ -11,6 +10,7 @@ import yaml
 from p2cfg.errors import ParamFileError
 from p2cfg.params.io import atomic_write, load_param_file
 from p2cfg.params.model import dump_yaml, load_catalog, merge, schema_errors, yaml_scalar
+from tests.loadsafe import peak_bytes
 
 REPO = Path(__file__).resolve().parents[2]
 TYPE_FILES = sorted((REPO / "params").glob("*.yaml"))
@@ -163,20 +163,18 @@ def test_alias_bomb_refused_quickly(tmp_path):
         lines.append(f"a{i}: &a{i} [{refs}]")
     f = tmp_path / "bomb.yaml"
     f.write_text("\n".join(lines) + "\n")
-    start = time.perf_counter()
-    with pytest.raises(ParamFileError, match="anchors and aliases"):
+    with peak_bytes() as peak, pytest.raises(ParamFileError, match="anchors and aliases"):
         load_param_file(f)
-    assert time.perf_counter() - start < 2
+    assert peak.bytes < 16 * 1024 * 1024  # refused, not expanded (10**9 nodes)
 
 
 def test_huge_yaml_refused_quickly(tmp_path):
     f = tmp_path / "big.yaml"
     with open(f, "wb") as fh:
         fh.truncate(50 * 1024 * 1024)
-    start = time.perf_counter()
-    with pytest.raises(ParamFileError, match="too large"):
+    with peak_bytes() as peak, pytest.raises(ParamFileError, match="too large"):
         load_param_file(f)
-    assert time.perf_counter() - start < 1
+    assert peak.bytes < 16 * 1024 * 1024  # refused from the first 4 MiB, not read whole (50 MiB)
 
 
 def test_binary_yaml_refused(tmp_path):

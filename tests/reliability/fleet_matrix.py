@@ -180,7 +180,8 @@ def _states(doc: Any) -> dict[str, str]:
     return {r["name"]: r["state"] for r in doc.get("robots", [])} if isinstance(doc, dict) else {}
 
 
-def violations(res: FleetCell) -> list[str]:
+def violations(res: FleetCell, slack: float = SLACK) -> list[str]:
+    """Everything wrong with one cell; ``slack`` as in :func:`matrix.violations`."""
     cell = (res.row, res.command)
     if res.code is None:
         return [f"hung: killed after {HARD_LIMIT:g} s"]
@@ -191,8 +192,8 @@ def violations(res: FleetCell) -> list[str]:
         bad.append("stdout is not exactly one JSON document")
     # the run's own time (the JSON's seconds: robots handled at once, start-up not counted)
     ran = res.doc.get("seconds") if isinstance(res.doc, dict) else None
-    if isinstance(ran, (int, float)) and ran > TIMEOUT + SLACK:
-        bad.append(f"the run took {ran:.2f} s, over one robot's --timeout {TIMEOUT:g} s + {SLACK:g} s")
+    if isinstance(ran, (int, float)) and ran > TIMEOUT + slack:
+        bad.append(f"the run took {ran:.2f} s, over one robot's --timeout {TIMEOUT:g} s + {slack:g} s")
     states = _states(res.doc)
     if states.get("Healthy") != HEALTHY[res.command]:
         bad.append(f"the healthy robot is {states.get('Healthy')!r}, expected {HEALTHY[res.command]!r}")

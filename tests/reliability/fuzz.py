@@ -9,8 +9,11 @@ from contextlib import contextmanager
 
 from hypothesis import HealthCheck, settings
 
-#: per-example time allowed (generous: the slowest example of a bounded run is far below)
-PER_EXAMPLE_SECONDS = 2.0
+from tests.loadsafe import LOADED
+
+#: per-example time allowed (generous: the slowest example of a bounded run is far below;
+#: catches a hang or a blow-up, on a loaded machine too)
+PER_EXAMPLE_SECONDS = 2.0 + LOADED
 
 
 def fuzz_settings(examples: int = 150) -> settings:

@@ -27,11 +27,17 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from tests.loadsafe import LOADED
+
 ROOT = Path(__file__).resolve().parents[2]
 
-#: the client's --timeout in every cell, and the slack allowed on top of it
+#: the client's --timeout in every cell, and the slack allowed on top of it (what
+#: ``python -m bench.reliability`` measures and docs/reliability.md states)
 TIMEOUT = 3.0
 SLACK = 2.0
+#: the slack in the test suite, which runs in parallel on a loaded machine (where a healthy
+#: cell, 0.3 s of CPU, took 6 s): it catches a hang, the bench measures the 2 s
+SUITE_SLACK = LOADED
 #: hard limit for one subprocess (a hang shows as a violation, not a stuck suite)
 HARD_LIMIT = TIMEOUT + 12.0
 
@@ -375,8 +381,11 @@ def _push_report(res: CellResult, status: str) -> list[str]:
     return []
 
 
-def violations(res: CellResult) -> list[str]:
-    """Everything wrong with one cell's result; empty when it meets its expectation."""
+def violations(res: CellResult, slack: float = SLACK) -> list[str]:
+    """Everything wrong with one cell's result; empty when it meets its expectation.
+
+    ``slack``: the seconds allowed over --timeout (:data:`SUITE_SLACK` in the suite).
+    """
     cell = (res.row, res.command)
     bad: list[str] = []
     if res.code is None:
@@ -385,8 +394,8 @@ def violations(res: CellResult) -> list[str]:
         bad.append("traceback: " + res.stderr.strip().splitlines()[-1][:300])
     if "\x1b" in res.stdout or "\x1b" in res.stderr:
         bad.append("raw ESC on a terminal stream")
-    if res.seconds > TIMEOUT + SLACK:
-        bad.append(f"took {res.seconds:.2f} s, over --timeout {TIMEOUT:g} s + {SLACK:g} s")
+    if res.seconds > TIMEOUT + slack:
+        bad.append(f"took {res.seconds:.2f} s, over --timeout {TIMEOUT:g} s + {slack:g} s")
     if res.code not in (0, 1, 3):
         bad.append(f"exit code {res.code} is not 0, 1 or 3 (README exit-code table)")
     if res.code in (1, 3) and not res.first_error():

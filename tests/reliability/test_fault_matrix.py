@@ -23,6 +23,9 @@ from tests.reliability import matrix
 
 CELLS = [(row.label, cmd) for row in matrix.ROWS for cmd in matrix.COMMANDS]
 
+#: the cells run together in one session fixture: one pytest-xdist worker runs them all
+pytestmark = pytest.mark.xdist_group("fault-matrix")
+
 
 def _param(cell: tuple[str, str]) -> object:
     marks = []
@@ -58,7 +61,7 @@ def test_cell(cell: tuple[str, str], matrix_results: dict[tuple[str, str], matri
     res = matrix_results[cell]
     if res.skipped:
         pytest.skip(res.skipped)
-    problems = matrix.violations(res)
+    problems = matrix.violations(res, slack=matrix.SUITE_SLACK)
     assert not problems, (
         f"{cell}: " + "; ".join(problems)
         + f"\n$ {' '.join(res.argv[1:])}\nexit {res.code} in {res.seconds:.2f} s\n"

@@ -10,6 +10,9 @@ from tests.reliability import fleet_matrix, matrix
 
 CELLS = [(row.label, cmd) for row in fleet_matrix.ROWS for cmd in fleet_matrix.COMMANDS]
 
+#: the cells run together in one session fixture: one pytest-xdist worker runs them all
+pytestmark = pytest.mark.xdist_group("fleet-matrix")
+
 
 @pytest.fixture(scope="session")
 def fleet_results(tmp_path_factory: pytest.TempPathFactory) -> dict[tuple[str, str], fleet_matrix.FleetCell]:
@@ -26,6 +29,6 @@ def test_every_cell_has_an_expectation() -> None:
 @pytest.mark.parametrize("cell", CELLS, ids=[f"{r.split(' ')[0]}-{c.split()[1]}" for r, c in CELLS])
 def test_fleet_cell(cell: tuple[str, str], fleet_results: dict[tuple[str, str], fleet_matrix.FleetCell]) -> None:
     res = fleet_results[cell]
-    problems = fleet_matrix.violations(res)
+    problems = fleet_matrix.violations(res, slack=matrix.SUITE_SLACK)
     assert not problems, (f"{cell}: " + "; ".join(problems) + f"\nexit {res.code} in {res.seconds:.2f} s\n"
                           f"--- stdout\n{res.stdout[-2000:]}\n--- stderr\n{res.stderr[-1500:]}")

@@ -21,7 +21,8 @@ from p2cfg.protocol import (
     encode_frame,
     parse_config,
 )
-from tests.reliability import hostile
+from tests.loadsafe import LOADED
+from tests.reliability import hostile, matrix
 from tests.reliability.make_corpus import DATA, expected_wire_text
 
 CASES = hostile.wire_cases()
@@ -150,7 +151,7 @@ def test_one_megabyte_of_garbage_is_bounded() -> None:
     finally:
         tracemalloc.stop()
     elapsed = time.perf_counter() - t0
-    assert elapsed < 20.0, f"1 MB of garbage took {elapsed:.1f} s"
+    assert elapsed < 20.0 + LOADED, f"1 MB of garbage took {elapsed:.1f} s"  # linear, not quadratic
     assert peak < 64 * 1024 * 1024, f"peak memory {peak} bytes"
 
 
@@ -160,7 +161,7 @@ def test_garbage_of_fa_fb_with_max_counts_is_bounded() -> None:
     t0 = time.perf_counter()
     kinds, conn = events_of(data)
     assert set(kinds) <= {"Garbage", "CorruptFrame"}
-    assert time.perf_counter() - t0 < 30.0
+    assert time.perf_counter() - t0 < 30.0 + LOADED  # linear, not quadratic
 
 
 def test_frame_decoder_alone_never_raises_on_corpus() -> None:
@@ -200,6 +201,7 @@ def e2e_results() -> dict[tuple[str, str], hostile.Result]:
         return {key: fut.result() for key, fut in futures.items()}
 
 
+@pytest.mark.xdist_group("hostile-e2e")  # the cases run together in one module fixture
 @pytest.mark.parametrize("case", ROBOT, ids=[c["name"] for c in ROBOT])
 @pytest.mark.parametrize("command", E2E_COMMANDS)
 def test_fake_robot_end_to_end(case: dict[str, Any], command: str,
@@ -218,7 +220,7 @@ def test_fake_robot_end_to_end(case: dict[str, Any], command: str,
         assert text in res.stdout, (text, res.stdout)
     for text in want.get("stderr", []):
         assert text in res.stderr, (text, res.stderr)
-    assert res.seconds < hostile.TIMEOUT + 3.0
+    assert res.seconds < hostile.TIMEOUT + matrix.SUITE_SLACK  # never waits --timeout twice
 
 
 def test_in_process_link_only_raises_p2cfg_errors() -> None:

@@ -17,6 +17,7 @@ import serial.rfc2217
 from click.testing import CliRunner
 
 from p2cfg.cli import cli
+from tests.loadsafe import LOADED
 
 
 class Rfc2217Bridge:
@@ -112,4 +113,4 @@ def test_rfc2217_to_a_silent_listener_honours_the_timeout(mute: int) -> None:
     assert r.stderr.startswith(f"p2cfg: error: cannot open rfc2217://127.0.0.1:{mute}: ")
     assert "did not negotiate RFC 2217 in time" in r.stderr
     assert "For a raw TCP bridge or a simulator use socket://HOST:PORT" in r.stderr
-    assert took < 0.5 + 1.0, f"took {took:.2f} s with --timeout 0.5"
+    assert 0.5 <= took < 0.5 + LOADED, f"took {took:.2f} s with --timeout 0.5"  # waited, did not hang

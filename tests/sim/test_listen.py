@@ -21,6 +21,7 @@ from p2cfg.cli import cli
 from p2cfg.errors import PortOpenError
 from p2cfg.sim.robot import SimRobot
 from p2cfg.sim.server import ServerThread, SimServer
+from tests.loadsafe import LOADED
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -177,5 +178,5 @@ def test_a_refused_connection_is_retried_up_to_the_bound() -> None:
     assert r.exit_code == 3
     assert f"p2cfg: error: cannot open socket://127.0.0.1:{port}: Connection refused" in r.stderr
     assert "connection refused; retrying" in r.stderr
-    assert 0.25 <= took < 3.0
+    assert 0.25 <= took < 0.3 + LOADED  # retried for the --timeout, then gave up
     assert errno.ECONNREFUSED  # the refusal is the kernel's, as with AMRISim between clients

@@ -20,6 +20,7 @@ from p2cfg.protocol import (
 from p2cfg.sim import install, live_resources
 from p2cfg.sim.protocol_sim import last_robot, share
 from p2cfg.sim.robot import SimRobot
+from tests.loadsafe import LOADED
 
 from .helpers import read_events, wait_until
 
@@ -118,7 +119,7 @@ def test_read_timeout_in_waiting_and_buffers() -> None:
         start = time.monotonic()
         assert port.read(10) == b""
         elapsed = time.monotonic() - start
-        assert 0.14 <= elapsed < 1.0
+        assert 0.14 <= elapsed < 0.15 + LOADED  # waited for the timeout, did not hang
         port.timeout = 0
         assert port.read(10) == b"" and port.in_waiting == 0
     with open_port("sim://p3dx-sh?pace=0", timeout=0.5) as port:

@@ -14,6 +14,7 @@ import pytest
 from p2cfg import yamlio
 from p2cfg.errors import ParamFileError
 from p2cfg.yamlio import atomic_write, load_yaml
+from tests.loadsafe import peak_bytes
 
 TYPED = [
     ("true", True), ("False", False), ("null", None), ("~", None), ("", None),
@@ -69,9 +70,9 @@ def test_alias_bomb_fails_fast():
     for i in range(40):
         prev = "a" if i == 0 else f"n{i - 1}"
         lines.append(f"n{i}: &n{i} [" + ",".join([f"*{prev}"] * 10) + "]")
-    t0 = time.perf_counter()
-    doc = load_yaml("\n".join(lines))
-    assert time.perf_counter() - t0 < 1.0
+    with peak_bytes() as peak:
+        doc = load_yaml("\n".join(lines))
+    assert peak.bytes < 16 * 1024 * 1024  # refused, not expanded (10**41 nodes)
     assert [p.code for p in doc.problems] == ["alias"]
     assert doc.data is None
 
