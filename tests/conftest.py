@@ -103,17 +103,24 @@ def _no_leaks(request: pytest.FixtureRequest):
 
 def pytest_configure(config: pytest.Config) -> None:
     config.addinivalue_line("markers", "allow_leaks: skip the autouse leak check for this test")
-    # pytest-xdist's marker, also known when it is disabled (-p no:xdist) under --strict-markers
-    config.addinivalue_line("markers", "xdist_group(name): pytest-xdist runs the group on one worker")
+
+
+def pytest_xdist_auto_num_workers(config: pytest.Config) -> int:
+    """``-n auto``: two workers per CPU, as most tests wait (timeouts, subprocesses, the
+    simulator's pacing) rather than compute; PYTEST_XDIST_AUTO_NUM_WORKERS overrides."""
+    env = os.environ.get("PYTEST_XDIST_AUTO_NUM_WORKERS")
+    if env:
+        return int(env)
+    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+    return 2 * cpus
 
 
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
-    """Modules with a long unit of work first (whole, in their order), then the rest as collected.
+    """Modules with a test marked ``slow`` first (whole, in their order), then the rest as collected.
 
-    A long unit is an ``xdist_group`` (one worker runs the fault matrix, a docs session) or a
-    test marked ``slow`` (mypy): started first, it overlaps the many short tests the other
-    workers run instead of ending the run alone.  No test depends on this order.
+    pytest-xdist hands out whole files (``--dist loadfile``), so a long file (the docs
+    examples, the fault matrix, mypy) started first overlaps the many short files the other
+    workers run, instead of ending the run alone.  No test depends on this order.
     """
-    long = {item.path for item in items
-            if item.get_closest_marker("xdist_group") or item.get_closest_marker("slow")}
+    long = {item.path for item in items if item.get_closest_marker("slow")}
     items.sort(key=lambda item: item.path not in long)

@@ -33,6 +33,9 @@ KNOWN_FAILURES: dict[str, str] = {
 
 EXAMPLES = all_examples()
 
+#: the longest file of the suite (about 1.5 min): started first (tests/conftest.py)
+pytestmark = pytest.mark.slow
+
 
 class Docs:
     """The sessions of one test run: each runs its examples in order, once."""
@@ -83,8 +86,6 @@ def _param(example: Example) -> object:
     marks = []
     if example.id in KNOWN_FAILURES:
         marks.append(pytest.mark.xfail(reason=KNOWN_FAILURES[example.id], strict=False))
-    # a session's examples run in order in one scratch directory: one worker runs them all
-    marks.append(pytest.mark.xdist_group(f"docs:{example.session}"))
     return pytest.param(example, id=example.id, marks=marks)
 
 

@@ -20,7 +20,7 @@ import json
 import re
 import shutil
 import tempfile
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -164,12 +164,18 @@ def _cell(row: FleetRow, command: str, workdir: Path, images: Path) -> FleetCell
     return res
 
 
-def run_cells(cells: list[tuple[str, str]], workdir: Path, *, jobs: int = 6) -> dict[tuple[str, str], FleetCell]:
+def start_cells(cells: list[tuple[str, str]], workdir: Path,
+                pool: ThreadPoolExecutor) -> dict[tuple[str, str], Future[FleetCell]]:
+    """Submit the cells to ``pool`` (the images are pulled first); a future per cell."""
     images, why = make_images(workdir)
     if images is None:
         raise RuntimeError(why)
+    return {c: pool.submit(_cell, ROW_BY_LABEL[c[0]], c[1], workdir, images) for c in cells}
+
+
+def run_cells(cells: list[tuple[str, str]], workdir: Path, *, jobs: int = 6) -> dict[tuple[str, str], FleetCell]:
     with ThreadPoolExecutor(max_workers=jobs) as pool:
-        futures = {c: pool.submit(_cell, ROW_BY_LABEL[c[0]], c[1], workdir, images) for c in cells}
+        futures = start_cells(cells, workdir, pool)
         return {c: f.result() for c, f in futures.items()}
 
 

@@ -23,7 +23,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -303,26 +303,40 @@ def _cell(row: Row, command: str, workdir: Path, push_image: Path | None) -> Cel
     return res
 
 
-def run_cells(cells: list[tuple[str, str]], workdir: Path, *, jobs: int | None = None) -> dict[tuple[str, str], CellResult]:
-    """Run the given (row, command) cells as subprocesses, ``jobs`` at a time."""
-    results: dict[tuple[str, str], CellResult] = {}
+def default_jobs() -> int:
+    """Cells run at once (most of a failing cell's time is spent waiting for --timeout)."""
+    return max(2, min(6, 3 * (os.cpu_count() or 1)))
+
+
+def start_cells(cells: list[tuple[str, str]], workdir: Path,
+                pool: ThreadPoolExecutor) -> dict[tuple[str, str], Future[CellResult]]:
+    """Submit the given (row, command) cells to ``pool``; each future gives its cell's result.
+
+    The tests wait for one cell each (no test waits for the whole matrix); the push image
+    every push cell sends is pulled first.
+    """
+    futures: dict[tuple[str, str], Future[CellResult]] = {}
     push_image = None
     if any(c == "robot push" for _, c in cells):
         push_image, why = make_push_image(workdir)
         if push_image is None:
             for cell in cells:
                 if cell[1] == "robot push":
-                    results[cell] = CellResult(cell[0], cell[1], [], None, "", "", 0.0, skipped=why)
+                    futures[cell] = Future()
+                    futures[cell].set_result(CellResult(cell[0], cell[1], [], None, "", "", 0.0, skipped=why))
             cells = [c for c in cells if c[1] != "robot push"]
-    jobs = jobs or max(2, min(6, 3 * (os.cpu_count() or 1)))
     # the timing-sensitive rows first, while the machine is quiet
     order = sorted(cells, key=lambda c: 0 if c[0].startswith("delay:0.3") else 1)
-    with ThreadPoolExecutor(max_workers=jobs) as pool:
-        futures = {cell: pool.submit(_cell, ROW_BY_LABEL[cell[0]], cell[1], workdir, push_image)
-                   for cell in order}
-        for cell, fut in futures.items():
-            results[cell] = fut.result()
-    return results
+    for cell in order:
+        futures[cell] = pool.submit(_cell, ROW_BY_LABEL[cell[0]], cell[1], workdir, push_image)
+    return futures
+
+
+def run_cells(cells: list[tuple[str, str]], workdir: Path, *, jobs: int | None = None) -> dict[tuple[str, str], CellResult]:
+    """Run the given (row, command) cells as subprocesses, ``jobs`` at a time."""
+    with ThreadPoolExecutor(max_workers=jobs or default_jobs()) as pool:
+        futures = start_cells(cells, workdir, pool)
+        return {cell: fut.result() for cell, fut in futures.items()}
 
 
 # ----------------------------------------------------------------------------- judging

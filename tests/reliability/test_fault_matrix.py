@@ -8,12 +8,15 @@ within --timeout + 2 s; a failed pull leaves no partial file, a push never
 changes its image file).  What each cell must do is the table
 ``matrix.EXPECTED``, also rendered into docs/reliability.md.
 
-All cells run once per session, several at a time (most failing cells just wait
-for --timeout), in the ``matrix_results`` fixture.
+All cells run once per session (per pytest-xdist worker: the file runs on one), several
+at a time (most failing cells just wait for --timeout): the ``matrix_results`` fixture
+starts them all in the background, and each test waits for its own cell only.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
@@ -23,8 +26,9 @@ from tests.reliability import matrix
 
 CELLS = [(row.label, cmd) for row in matrix.ROWS for cmd in matrix.COMMANDS]
 
-#: the cells run together in one session fixture: one pytest-xdist worker runs them all
-pytestmark = pytest.mark.xdist_group("fault-matrix")
+#: long (the cells wait for --timeout): started first (tests/conftest.py); the file runs on one
+#: pytest-xdist worker (--dist loadfile), so the session fixture runs once
+pytestmark = pytest.mark.slow
 
 
 def _param(cell: tuple[str, str]) -> object:
@@ -35,12 +39,16 @@ def _param(cell: tuple[str, str]) -> object:
 
 
 @pytest.fixture(scope="session")
-def matrix_results(tmp_path_factory: pytest.TempPathFactory) -> dict[tuple[str, str], matrix.CellResult]:
+def matrix_results(tmp_path_factory: pytest.TempPathFactory) -> Iterator[dict[tuple[str, str], Future[matrix.CellResult]]]:
     why = matrix.sim_available()
     if why:
         pytest.skip(why)
     runnable = [c for c in CELLS if not matrix.command_available(c[1])]
-    return matrix.run_cells(runnable, Path(tmp_path_factory.mktemp("matrix")))
+    with ThreadPoolExecutor(max_workers=matrix.default_jobs()) as pool:
+        futures = matrix.start_cells(runnable, Path(tmp_path_factory.mktemp("matrix")), pool)
+        yield futures
+        for fut in futures.values():
+            fut.cancel()  # a run stopped early (-x) does not wait for cells no test wants
 
 
 def test_every_fault_has_a_row() -> None:
@@ -54,11 +62,11 @@ def test_every_cell_has_an_expectation() -> None:
 
 
 @pytest.mark.parametrize("cell", [_param(c) for c in CELLS])
-def test_cell(cell: tuple[str, str], matrix_results: dict[tuple[str, str], matrix.CellResult]) -> None:
+def test_cell(cell: tuple[str, str], matrix_results: dict[tuple[str, str], Future[matrix.CellResult]]) -> None:
     why = matrix.command_available(cell[1])
     if why:
         pytest.skip(why)
-    res = matrix_results[cell]
+    res = matrix_results[cell].result()
     if res.skipped:
         pytest.skip(res.skipped)
     problems = matrix.violations(res, slack=matrix.SUITE_SLACK)

@@ -6,6 +6,8 @@ from __future__ import annotations
 import random
 import time
 import tracemalloc
+from collections.abc import Iterator
+from concurrent.futures import Future, ThreadPoolExecutor
 from typing import Any
 
 import pytest
@@ -191,23 +193,24 @@ def expectation(case: dict[str, Any], command: str) -> dict[str, Any]:
 
 
 @pytest.fixture(scope="module")
-def e2e_results() -> dict[tuple[str, str], hostile.Result]:
-    """Every end-to-end case, run as subprocesses a few at a time (failures wait for --timeout)."""
-    from concurrent.futures import ThreadPoolExecutor
-
+def e2e_results() -> Iterator[dict[tuple[str, str], Future[hostile.Result]]]:
+    """Every end-to-end case, run as subprocesses a few at a time (failures wait for --timeout),
+    started in the background: each test waits for its own case only."""
     with ThreadPoolExecutor(max_workers=6) as pool:
         futures = {(c["name"], cmd): pool.submit(hostile.run_fake_robot, c["name"], cmd)
                    for c in ROBOT for cmd in E2E_COMMANDS}
-        return {key: fut.result() for key, fut in futures.items()}
+        yield futures
+        for fut in futures.values():
+            fut.cancel()
 
 
-@pytest.mark.xdist_group("hostile-e2e")  # the cases run together in one module fixture
+@pytest.mark.slow  # the cases wait for --timeout (one module fixture): started first
 @pytest.mark.parametrize("case", ROBOT, ids=[c["name"] for c in ROBOT])
 @pytest.mark.parametrize("command", E2E_COMMANDS)
 def test_fake_robot_end_to_end(case: dict[str, Any], command: str,
-                               e2e_results: dict[tuple[str, str], hostile.Result]) -> None:
+                               e2e_results: dict[tuple[str, str], Future[hostile.Result]]) -> None:
     want = expectation(case, command)
-    res = e2e_results[(case["name"], command)]
+    res = e2e_results[(case["name"], command)].result()
     assert res.code is not None, f"hung: killed after {hostile.LIMIT} s"
     assert "Traceback" not in res.stderr, res.stderr
     assert "\x1b" not in res.stdout and "\x1b" not in res.stderr, "raw ESC reached the terminal"
