@@ -202,7 +202,9 @@ def test_round_trip_in_noise(command: int, arg: object, before: bytes, after: by
     body = encode_command(command, arg)  # type: ignore[arg-type]
     wire = encode_frame(body)
     decoder = FrameDecoder()
-    for b in before + wire + after:
+    # the stream goes on after the noise (zero bytes never start a header): noise ending in a
+    # false header (FA FB 07) holds the real frame until the false one's 7 bytes have come
+    for b in before + wire + after + bytes(256):
         decoder.feed(bytes((b,)))
     frames = frames_of(drain(decoder))
     assert body in frames
