@@ -103,3 +103,24 @@ def _no_leaks(request: pytest.FixtureRequest):
 
 def pytest_configure(config: pytest.Config) -> None:
     config.addinivalue_line("markers", "allow_leaks: skip the autouse leak check for this test")
+
+
+def pytest_xdist_auto_num_workers(config: pytest.Config) -> int:
+    """``-n auto``: two workers per CPU, as most tests wait (timeouts, subprocesses, the
+    simulator's pacing) rather than compute; PYTEST_XDIST_AUTO_NUM_WORKERS overrides."""
+    env = os.environ.get("PYTEST_XDIST_AUTO_NUM_WORKERS")
+    if env:
+        return int(env)
+    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+    return 2 * cpus
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Modules with a test marked ``slow`` first (whole, in their order), then the rest as collected.
+
+    pytest-xdist hands out whole files (``--dist loadfile``), so a long file (the docs
+    examples, the fault matrix, mypy) started first overlaps the many short files the other
+    workers run, instead of ending the run alone.  No test depends on this order.
+    """
+    long = {item.path for item in items if item.get_closest_marker("slow")}
+    items.sort(key=lambda item: item.path not in long)

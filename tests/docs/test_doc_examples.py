@@ -33,6 +33,9 @@ KNOWN_FAILURES: dict[str, str] = {
 
 EXAMPLES = all_examples()
 
+#: the longest file of the suite (about 1.5 min): started first (tests/conftest.py)
+pytestmark = pytest.mark.slow
+
 
 class Docs:
     """The sessions of one test run: each runs its examples in order, once."""

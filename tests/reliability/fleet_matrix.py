@@ -20,7 +20,7 @@ import json
 import re
 import shutil
 import tempfile
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -164,12 +164,18 @@ def _cell(row: FleetRow, command: str, workdir: Path, images: Path) -> FleetCell
     return res
 
 
-def run_cells(cells: list[tuple[str, str]], workdir: Path, *, jobs: int = 6) -> dict[tuple[str, str], FleetCell]:
+def start_cells(cells: list[tuple[str, str]], workdir: Path,
+                pool: ThreadPoolExecutor) -> dict[tuple[str, str], Future[FleetCell]]:
+    """Submit the cells to ``pool`` (the images are pulled first); a future per cell."""
     images, why = make_images(workdir)
     if images is None:
         raise RuntimeError(why)
+    return {c: pool.submit(_cell, ROW_BY_LABEL[c[0]], c[1], workdir, images) for c in cells}
+
+
+def run_cells(cells: list[tuple[str, str]], workdir: Path, *, jobs: int = 6) -> dict[tuple[str, str], FleetCell]:
     with ThreadPoolExecutor(max_workers=jobs) as pool:
-        futures = {c: pool.submit(_cell, ROW_BY_LABEL[c[0]], c[1], workdir, images) for c in cells}
+        futures = start_cells(cells, workdir, pool)
         return {c: f.result() for c, f in futures.items()}
 
 
@@ -180,7 +186,8 @@ def _states(doc: Any) -> dict[str, str]:
     return {r["name"]: r["state"] for r in doc.get("robots", [])} if isinstance(doc, dict) else {}
 
 
-def violations(res: FleetCell) -> list[str]:
+def violations(res: FleetCell, slack: float = SLACK) -> list[str]:
+    """Everything wrong with one cell; ``slack`` as in :func:`matrix.violations`."""
     cell = (res.row, res.command)
     if res.code is None:
         return [f"hung: killed after {HARD_LIMIT:g} s"]
@@ -191,8 +198,8 @@ def violations(res: FleetCell) -> list[str]:
         bad.append("stdout is not exactly one JSON document")
     # the run's own time (the JSON's seconds: robots handled at once, start-up not counted)
     ran = res.doc.get("seconds") if isinstance(res.doc, dict) else None
-    if isinstance(ran, (int, float)) and ran > TIMEOUT + SLACK:
-        bad.append(f"the run took {ran:.2f} s, over one robot's --timeout {TIMEOUT:g} s + {SLACK:g} s")
+    if isinstance(ran, (int, float)) and ran > TIMEOUT + slack:
+        bad.append(f"the run took {ran:.2f} s, over one robot's --timeout {TIMEOUT:g} s + {slack:g} s")
     states = _states(res.doc)
     if states.get("Healthy") != HEALTHY[res.command]:
         bad.append(f"the healthy robot is {states.get('Healthy')!r}, expected {HEALTHY[res.command]!r}")

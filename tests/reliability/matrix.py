@@ -23,15 +23,21 @@ import subprocess
 import sys
 import tempfile
 import time
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from tests.loadsafe import LOADED
+
 ROOT = Path(__file__).resolve().parents[2]
 
-#: the client's --timeout in every cell, and the slack allowed on top of it
+#: the client's --timeout in every cell, and the slack allowed on top of it (what
+#: ``python -m bench.reliability`` measures and docs/reliability.md states)
 TIMEOUT = 3.0
 SLACK = 2.0
+#: the slack in the test suite, which runs in parallel on a loaded machine (where a healthy
+#: cell, 0.3 s of CPU, took 6 s): it catches a hang, the bench measures the 2 s
+SUITE_SLACK = LOADED
 #: hard limit for one subprocess (a hang shows as a violation, not a stuck suite)
 HARD_LIMIT = TIMEOUT + 12.0
 
@@ -297,26 +303,40 @@ def _cell(row: Row, command: str, workdir: Path, push_image: Path | None) -> Cel
     return res
 
 
-def run_cells(cells: list[tuple[str, str]], workdir: Path, *, jobs: int | None = None) -> dict[tuple[str, str], CellResult]:
-    """Run the given (row, command) cells as subprocesses, ``jobs`` at a time."""
-    results: dict[tuple[str, str], CellResult] = {}
+def default_jobs() -> int:
+    """Cells run at once (most of a failing cell's time is spent waiting for --timeout)."""
+    return max(2, min(6, 3 * (os.cpu_count() or 1)))
+
+
+def start_cells(cells: list[tuple[str, str]], workdir: Path,
+                pool: ThreadPoolExecutor) -> dict[tuple[str, str], Future[CellResult]]:
+    """Submit the given (row, command) cells to ``pool``; each future gives its cell's result.
+
+    The tests wait for one cell each (no test waits for the whole matrix); the push image
+    every push cell sends is pulled first.
+    """
+    futures: dict[tuple[str, str], Future[CellResult]] = {}
     push_image = None
     if any(c == "robot push" for _, c in cells):
         push_image, why = make_push_image(workdir)
         if push_image is None:
             for cell in cells:
                 if cell[1] == "robot push":
-                    results[cell] = CellResult(cell[0], cell[1], [], None, "", "", 0.0, skipped=why)
+                    futures[cell] = Future()
+                    futures[cell].set_result(CellResult(cell[0], cell[1], [], None, "", "", 0.0, skipped=why))
             cells = [c for c in cells if c[1] != "robot push"]
-    jobs = jobs or max(2, min(6, 3 * (os.cpu_count() or 1)))
     # the timing-sensitive rows first, while the machine is quiet
     order = sorted(cells, key=lambda c: 0 if c[0].startswith("delay:0.3") else 1)
-    with ThreadPoolExecutor(max_workers=jobs) as pool:
-        futures = {cell: pool.submit(_cell, ROW_BY_LABEL[cell[0]], cell[1], workdir, push_image)
-                   for cell in order}
-        for cell, fut in futures.items():
-            results[cell] = fut.result()
-    return results
+    for cell in order:
+        futures[cell] = pool.submit(_cell, ROW_BY_LABEL[cell[0]], cell[1], workdir, push_image)
+    return futures
+
+
+def run_cells(cells: list[tuple[str, str]], workdir: Path, *, jobs: int | None = None) -> dict[tuple[str, str], CellResult]:
+    """Run the given (row, command) cells as subprocesses, ``jobs`` at a time."""
+    with ThreadPoolExecutor(max_workers=jobs or default_jobs()) as pool:
+        futures = start_cells(cells, workdir, pool)
+        return {cell: fut.result() for cell, fut in futures.items()}
 
 
 # ----------------------------------------------------------------------------- judging
@@ -375,8 +395,11 @@ def _push_report(res: CellResult, status: str) -> list[str]:
     return []
 
 
-def violations(res: CellResult) -> list[str]:
-    """Everything wrong with one cell's result; empty when it meets its expectation."""
+def violations(res: CellResult, slack: float = SLACK) -> list[str]:
+    """Everything wrong with one cell's result; empty when it meets its expectation.
+
+    ``slack``: the seconds allowed over --timeout (:data:`SUITE_SLACK` in the suite).
+    """
     cell = (res.row, res.command)
     bad: list[str] = []
     if res.code is None:
@@ -385,8 +408,8 @@ def violations(res: CellResult) -> list[str]:
         bad.append("traceback: " + res.stderr.strip().splitlines()[-1][:300])
     if "\x1b" in res.stdout or "\x1b" in res.stderr:
         bad.append("raw ESC on a terminal stream")
-    if res.seconds > TIMEOUT + SLACK:
-        bad.append(f"took {res.seconds:.2f} s, over --timeout {TIMEOUT:g} s + {SLACK:g} s")
+    if res.seconds > TIMEOUT + slack:
+        bad.append(f"took {res.seconds:.2f} s, over --timeout {TIMEOUT:g} s + {slack:g} s")
     if res.code not in (0, 1, 3):
         bad.append(f"exit code {res.code} is not 0, 1 or 3 (README exit-code table)")
     if res.code in (1, 3) and not res.first_error():

@@ -6,6 +6,8 @@ from __future__ import annotations
 import random
 import time
 import tracemalloc
+from collections.abc import Iterator
+from concurrent.futures import Future, ThreadPoolExecutor
 from typing import Any
 
 import pytest
@@ -21,7 +23,8 @@ from p2cfg.protocol import (
     encode_frame,
     parse_config,
 )
-from tests.reliability import hostile
+from tests.loadsafe import LOADED
+from tests.reliability import hostile, matrix
 from tests.reliability.make_corpus import DATA, expected_wire_text
 
 CASES = hostile.wire_cases()
@@ -153,7 +156,7 @@ def test_one_megabyte_of_garbage_is_bounded() -> None:
     finally:
         tracemalloc.stop()
     elapsed = time.perf_counter() - t0
-    assert elapsed < 20.0, f"1 MB of garbage took {elapsed:.1f} s"
+    assert elapsed < 20.0 + LOADED, f"1 MB of garbage took {elapsed:.1f} s"  # linear, not quadratic
     assert peak < 64 * 1024 * 1024, f"peak memory {peak} bytes"
 
 
@@ -163,7 +166,7 @@ def test_garbage_of_fa_fb_with_max_counts_is_bounded() -> None:
     t0 = time.perf_counter()
     kinds, conn = events_of(data)
     assert set(kinds) <= {"Garbage", "CorruptFrame"}
-    assert time.perf_counter() - t0 < 30.0
+    assert time.perf_counter() - t0 < 30.0 + LOADED  # linear, not quadratic
 
 
 def test_frame_decoder_alone_never_raises_on_corpus() -> None:
@@ -193,22 +196,24 @@ def expectation(case: dict[str, Any], command: str) -> dict[str, Any]:
 
 
 @pytest.fixture(scope="module")
-def e2e_results() -> dict[tuple[str, str], hostile.Result]:
-    """Every end-to-end case, run as subprocesses a few at a time (failures wait for --timeout)."""
-    from concurrent.futures import ThreadPoolExecutor
-
+def e2e_results() -> Iterator[dict[tuple[str, str], Future[hostile.Result]]]:
+    """Every end-to-end case, run as subprocesses a few at a time (failures wait for --timeout),
+    started in the background: each test waits for its own case only."""
     with ThreadPoolExecutor(max_workers=6) as pool:
         futures = {(c["name"], cmd): pool.submit(hostile.run_fake_robot, c["name"], cmd)
                    for c in ROBOT for cmd in E2E_COMMANDS}
-        return {key: fut.result() for key, fut in futures.items()}
+        yield futures
+        for fut in futures.values():
+            fut.cancel()
 
 
+@pytest.mark.slow  # the cases wait for --timeout (one module fixture): started first
 @pytest.mark.parametrize("case", ROBOT, ids=[c["name"] for c in ROBOT])
 @pytest.mark.parametrize("command", E2E_COMMANDS)
 def test_fake_robot_end_to_end(case: dict[str, Any], command: str,
-                               e2e_results: dict[tuple[str, str], hostile.Result]) -> None:
+                               e2e_results: dict[tuple[str, str], Future[hostile.Result]]) -> None:
     want = expectation(case, command)
-    res = e2e_results[(case["name"], command)]
+    res = e2e_results[(case["name"], command)].result()
     assert res.code is not None, f"hung: killed after {hostile.LIMIT} s"
     assert "Traceback" not in res.stderr, res.stderr
     assert "\x1b" not in res.stdout and "\x1b" not in res.stderr, "raw ESC reached the terminal"
@@ -221,7 +226,7 @@ def test_fake_robot_end_to_end(case: dict[str, Any], command: str,
         assert text in res.stdout, (text, res.stdout)
     for text in want.get("stderr", []):
         assert text in res.stderr, (text, res.stderr)
-    assert res.seconds < hostile.TIMEOUT + 3.0
+    assert res.seconds < hostile.TIMEOUT + matrix.SUITE_SLACK  # never waits --timeout twice
 
 
 def test_in_process_link_only_raises_p2cfg_errors() -> None:

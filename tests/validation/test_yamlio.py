@@ -15,6 +15,7 @@ from p2cfg import yamlio
 from p2cfg.errors import ParamFileError
 from p2cfg.params.io import atomic_write  # moved from p2cfg.yamlio (issue 25: a writer is domain)
 from p2cfg.yamlio import load_yaml
+from tests.loadsafe import peak_bytes
 
 TYPED = [
     ("true", True), ("False", False), ("null", None), ("~", None), ("", None),
@@ -70,9 +71,9 @@ def test_alias_bomb_fails_fast():
     for i in range(40):
         prev = "a" if i == 0 else f"n{i - 1}"
         lines.append(f"n{i}: &n{i} [" + ",".join([f"*{prev}"] * 10) + "]")
-    t0 = time.perf_counter()
-    doc = load_yaml("\n".join(lines))
-    assert time.perf_counter() - t0 < 1.0
+    with peak_bytes() as peak:
+        doc = load_yaml("\n".join(lines))
+    assert peak.bytes < 16 * 1024 * 1024  # refused, not expanded (10**41 nodes)
     assert [p.code for p in doc.problems] == ["alias"]
     assert doc.data is None
 

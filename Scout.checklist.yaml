@@ -1,0 +1,2 @@
+kind: checklist
+robot: Scout
