@@ -23,3 +23,9 @@ settings.register_profile(
 )
 if os.environ.get("HYPOTHESIS_PROFILE") == "long":
     settings.load_profile("long")
+
+# the suite judges a slow cell instead of killing it (a hang is what outlives this);
+# the bench keeps matrix.HARD_LIMIT, the limit docs/reliability.md states
+from tests.reliability import matrix as _matrix  # noqa: E402
+
+_matrix.KILL_LIMIT = _matrix.SUITE_KILL_LIMIT

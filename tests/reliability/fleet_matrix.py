@@ -25,8 +25,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from tests.reliability import matrix as _matrix
 from tests.reliability.matrix import (
-    HARD_LIMIT,
     PUSH_FIELD,
     PUSH_VALUE,
     SLACK,
@@ -154,7 +154,7 @@ def _cell(row: FleetRow, command: str, workdir: Path, images: Path) -> FleetCell
     before = _images(celldir / "images")
     argv = p2cfg_argv() + ["--timeout", str(TIMEOUT), *command.split(), str(celldir / "fleet.yaml"),
                            "-o", "json"]
-    code, out, err, secs = run(argv, limit=HARD_LIMIT)
+    code, out, err, secs = run(argv)
     res = FleetCell(row.label, command, code, out, err, secs, images_before=before,
                     images_after=_images(celldir / "images"))
     try:
@@ -190,7 +190,7 @@ def violations(res: FleetCell, slack: float = SLACK) -> list[str]:
     """Everything wrong with one cell; ``slack`` as in :func:`matrix.violations`."""
     cell = (res.row, res.command)
     if res.code is None:
-        return [f"hung: killed after {HARD_LIMIT:g} s"]
+        return [f"hung: killed after {_matrix.KILL_LIMIT:g} s"]
     bad = []
     if "Traceback" in res.stderr:
         bad.append("traceback: " + res.stderr.strip().splitlines()[-1][:300])

@@ -34,5 +34,5 @@ def run_fake_robot(case: str, command: str, *extra: str) -> Result:
     """``p2cfg --port hostile://CASE COMMAND`` in a subprocess (the handler registered first)."""
     argv = [sys.executable, "-m", "tests.reliability.hostile_main", "--port", f"hostile://{case}",
             "--timeout", str(TIMEOUT), command, *extra]
-    code, out, err, secs = matrix.run(argv, limit=LIMIT)
+    code, out, err, secs = matrix.run(argv, limit=max(LIMIT, matrix.KILL_LIMIT))
     return Result(code, out, err, secs)

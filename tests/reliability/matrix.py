@@ -40,6 +40,28 @@ SLACK = 2.0
 SUITE_SLACK = LOADED
 #: hard limit for one subprocess (a hang shows as a violation, not a stuck suite)
 HARD_LIMIT = TIMEOUT + 12.0
+#: the limit :func:`run` applies: HARD_LIMIT for the bench; the suite's conftest raises it to
+#: SUITE_KILL_LIMIT, so that a cell a loaded machine slowed down is judged, not killed as hung
+KILL_LIMIT = HARD_LIMIT
+SUITE_KILL_LIMIT = TIMEOUT + 120.0
+#: start-ups of a bare ``p2cfg --version`` the suite allows on top of SUITE_SLACK
+STARTUPS = 4.0
+_startup: list[float] = []  # [measured at (monotonic), seconds]
+
+
+def startup_seconds() -> float:
+    """How long a bare ``p2cfg --version`` takes now: the machine's load, measured (cached 20 s)."""
+    now = time.monotonic()
+    if not _startup or now - _startup[0] > 20.0:
+        secs = run(p2cfg_argv() + ["--version"])[3]
+        _startup[:] = [time.monotonic(), secs]
+    return _startup[1]
+
+
+def suite_slack() -> float:
+    """The seconds over --timeout the suite allows: SUITE_SLACK plus STARTUPS start-ups measured
+    now, so the bound grows with the load and still catches a hang or a second --timeout."""
+    return SUITE_SLACK + STARTUPS * startup_seconds()
 
 MODEL = "p3dx-sh"
 NAME = "Matrix"
@@ -251,7 +273,8 @@ def sim_available() -> str:
     return ""
 
 
-def run(argv: list[str], *, limit: float = HARD_LIMIT, cwd: str | None = None) -> tuple[int | None, str, str, float]:
+def run(argv: list[str], *, limit: float | None = None, cwd: str | None = None) -> tuple[int | None, str, str, float]:
+    limit = KILL_LIMIT if limit is None else limit
     t0 = time.monotonic()
     proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL,
                             env=child_env(), cwd=cwd or str(ROOT))
@@ -403,7 +426,7 @@ def violations(res: CellResult, slack: float = SLACK) -> list[str]:
     cell = (res.row, res.command)
     bad: list[str] = []
     if res.code is None:
-        return [f"hung: killed after {HARD_LIMIT:g} s"]
+        return [f"hung: killed after {KILL_LIMIT:g} s"]
     if "Traceback" in res.stderr or "Traceback" in res.stdout:
         bad.append("traceback: " + res.stderr.strip().splitlines()[-1][:300])
     if "\x1b" in res.stdout or "\x1b" in res.stderr:

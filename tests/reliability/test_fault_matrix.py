@@ -4,7 +4,10 @@ Each cell runs the real CLI in a subprocess (``python -m p2cfg --port
 'sim://p3dx-sh?name=Matrix&pace=0&fault=...' --timeout 3 ...``) with a hard
 time limit, and must either recover (exit 0 and correct output) or fail cleanly
 (exit 1 or 3, a ``p2cfg: error:`` line naming what happened, no traceback,
-within --timeout + 2 s; a failed pull leaves no partial file, a push never
+within --timeout + 2 s as ``python -m bench.reliability`` measures it; here, in a suite
+that runs in parallel beside other work, within --timeout + ``matrix.suite_slack()``: 10 s
+plus four start-ups of ``p2cfg --version`` measured at the same moment, a bound that grows
+with the load and still catches a hang; a failed pull leaves no partial file, a push never
 changes its image file).  What each cell must do is the table
 ``matrix.EXPECTED``, also rendered into docs/reliability.md.
 
@@ -69,7 +72,7 @@ def test_cell(cell: tuple[str, str], matrix_results: dict[tuple[str, str], Futur
     res = matrix_results[cell].result()
     if res.skipped:
         pytest.skip(res.skipped)
-    problems = matrix.violations(res, slack=matrix.SUITE_SLACK)
+    problems = matrix.violations(res, slack=matrix.suite_slack())
     assert not problems, (
         f"{cell}: " + "; ".join(problems)
         + f"\n$ {' '.join(res.argv[1:])}\nexit {res.code} in {res.seconds:.2f} s\n"

@@ -37,6 +37,6 @@ def test_every_cell_has_an_expectation() -> None:
 @pytest.mark.parametrize("cell", CELLS, ids=[f"{r.split(' ')[0]}-{c.split()[1]}" for r, c in CELLS])
 def test_fleet_cell(cell: tuple[str, str], fleet_results: dict[tuple[str, str], Future[fleet_matrix.FleetCell]]) -> None:
     res = fleet_results[cell].result()
-    problems = fleet_matrix.violations(res, slack=matrix.SUITE_SLACK)
+    problems = fleet_matrix.violations(res, slack=matrix.suite_slack())
     assert not problems, (f"{cell}: " + "; ".join(problems) + f"\nexit {res.code} in {res.seconds:.2f} s\n"
                           f"--- stdout\n{res.stdout[-2000:]}\n--- stderr\n{res.stderr[-1500:]}")

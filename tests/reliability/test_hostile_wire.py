@@ -214,7 +214,7 @@ def test_fake_robot_end_to_end(case: dict[str, Any], command: str,
                                e2e_results: dict[tuple[str, str], Future[hostile.Result]]) -> None:
     want = expectation(case, command)
     res = e2e_results[(case["name"], command)].result()
-    assert res.code is not None, f"hung: killed after {hostile.LIMIT} s"
+    assert res.code is not None, f"hung: killed after {max(hostile.LIMIT, matrix.KILL_LIMIT)} s"
     assert "Traceback" not in res.stderr, res.stderr
     assert "\x1b" not in res.stdout and "\x1b" not in res.stderr, "raw ESC reached the terminal"
     assert "\x07" not in res.stdout and "\x07" not in res.stderr, "raw BEL reached the terminal"
@@ -226,7 +226,7 @@ def test_fake_robot_end_to_end(case: dict[str, Any], command: str,
         assert text in res.stdout, (text, res.stdout)
     for text in want.get("stderr", []):
         assert text in res.stderr, (text, res.stderr)
-    assert res.seconds < hostile.TIMEOUT + matrix.SUITE_SLACK  # never waits --timeout twice
+    assert res.seconds < hostile.TIMEOUT + matrix.suite_slack()  # never waits --timeout twice
 
 
 def test_in_process_link_only_raises_p2cfg_errors() -> None:

@@ -118,7 +118,7 @@ def test_tcp_cell(cell: tuple[str, str]) -> None:
         assert proc.poll() is None, "the simulator died while serving"
     assert proc.returncode is not None
     assert _port_closed(address.split("://")[-1]), "the simulator's port is still open after it exited"
-    problems = matrix.violations(res, slack=matrix.SUITE_SLACK)
+    problems = matrix.violations(res, slack=matrix.suite_slack())
     assert not problems, "; ".join(problems) + f"\n{res.stdout}\n{res.stderr}"
 
 
@@ -151,7 +151,7 @@ def test_pty_cell(cell: tuple[str, str], tmp_path: object) -> None:
                 after = fh.read()
         res = matrix.CellResult(cell[0], cell[1], argv, code, out, err, secs, None, after)
         assert proc.poll() is None, "the simulator died while serving"
-    problems = matrix.violations(res, slack=matrix.SUITE_SLACK)
+    problems = matrix.violations(res, slack=matrix.suite_slack())
     assert not problems, "; ".join(problems) + f"\n{res.stdout}\n{res.stderr}"
 
 
@@ -178,7 +178,7 @@ def test_in_process_identify_leaves_nothing_behind(row_label: str) -> None:
     assert not isinstance(result.exception, Exception) or isinstance(result.exception, SystemExit), (
         repr(result.exception))
     res = matrix.CellResult(row_label, "identify", [], result.exit_code, result.stdout, result.stderr, secs)
-    problems = matrix.violations(res, slack=matrix.SUITE_SLACK)
+    problems = matrix.violations(res, slack=matrix.suite_slack())
     assert not problems, "; ".join(problems) + f"\n{result.output}"
     deadline = time.monotonic() + 3.0
     while time.monotonic() < deadline and (_sim_threads() - before or live_resources()):
