@@ -27,6 +27,8 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "command": ("p2cfg.cli.command", "command", "Send one client command to the robot."),
     "calibrate": ("p2cfg.cli.calibrate", "calibrate",
                   "Calibrate TicksMM, DriftFactor, RevCount and the gyro by driving and measuring."),
+    "doctor": ("p2cfg.cli.doctor", "doctor",
+               "Check the robot's health and configuration from its own data, without moving it."),
     "console": ("p2cfg.cli.console", "console", "Interactive console on an open robot connection."),
     "fleet": ("p2cfg.cli.fleet", "fleet", "Inventory, back up, audit and push every robot of a lab at once."),
     "sim": ("p2cfg.cli.sim", "sim", "Serve simulated P2OS robots on TCP or a pseudo-terminal."),

@@ -36,7 +36,7 @@ from p2cfg.doctor.model import (
 # ---------------------------------------------------------------- facts
 
 #: FLAGS bits
-MOTORS_BIT, SONAR_BITS, ESTOP_BITS, HOT_BIT = 0x0001, 0x001E, 0x0060, 0x0800
+MOTORS_BIT, SONAR_BITS, ESTOP_BITS, CHARGER_BIT, HOT_BIT = 0x0001, 0x001E, 0x0060, 0x0400, 0x0800
 #: STALL AND BUMPERS bits (ARIA's reading)
 LEFT_STALL, RIGHT_STALL = 0x0001, 0x0100
 FRONT_BUMPERS, REAR_BUMPERS = 0xFE00, 0x00FE
@@ -216,7 +216,10 @@ def check_battery(obs: Observation) -> Check:
     else:
         raw = _values(obs, "battery")
         if not raw:
-            return _not_reported("battery", "the battery voltage (BATTERY, BATTERYX10)")
+            ev: list[Evidence] = []
+            _, summary, _ = _charge(obs, ev, NOT_REPORTED, "voltage not reported (BATTERY, "
+                                    "BATTERYX10)", "")
+            return Check("battery", NOT_REPORTED, summary, ev)
         volts, fld = _median(raw) / 10.0 * (2 if system == 24 else 1), "BATTERY"
     low, low_src = _threshold(obs, ("LowBattery",), BUILTIN_LOW, system)
     shut, shut_src = _threshold(obs, ("ShutdownVoltage", "ShutdownVolts"), BUILTIN_SHUTDOWN, system)
@@ -249,6 +252,10 @@ def _charge(obs: Observation, ev: list[Evidence], verdict: str, summary: str,
         ev.append(Evidence("CHARGESTATE", f"{state} ({CHARGE_STATES.get(state, 'unknown code')})"))
         if state in (1, 2, 3, 4):
             summary += f", charging ({CHARGE_STATES[state]})"
+    flags = _last(obs, "flags")
+    if flags is not None and flags & CHARGER_BIT:
+        ev.append(Evidence("FLAGS bit 10 (charger power good)", 1, None, SIP))
+        summary += ", on the charger (power good)"
     soc = _last(obs, "state_of_charge")
     if soc is None:
         return verdict, summary, hint
@@ -387,7 +394,8 @@ def _io_cross_check(obs: Observation, held: int, ev: list[Evidence], problems: l
     last = samples[-1]
     ev.append(Evidence("IOpac FRONTBUMPS/REARBUMPS (raw, idle high)",
                        f"{last.front_bumps:#04x}/{last.rear_bumps:#04x}", None, "IOpac"))
-    for label, raw, shift in (("front", last.front_bumps, 9), ("rear", last.rear_bumps or 0, 1)):
+    for label, raw, shift in (("front", last.front_bumps or 0, 9),
+                              ("rear", last.rear_bumps or 0, 1)):
         sip_pressed = (held >> shift) & 0x7F
         raw_pressed = ~raw & 0x7F
         if sip_pressed and not (sip_pressed & raw_pressed):
@@ -463,7 +471,11 @@ def check_sonar(obs: Observation) -> Check:
                         f"reported but the parameter file says SonarNum {num}")
     sequences = _ping_sequences(obs)
     dead = [d for d in range(num) if d not in readings]
-    if dead and obs.seconds >= interval:
+    if dead and obs.seconds < interval:
+        return Check("sonar", NOT_REPORTED, f"{len(readings)} of {num} discs fired in a "
+                     f"{obs.seconds:.2f} s watch, shorter than one disc interval", ev,
+                     "watch longer (--seconds)")
+    if dead:
         verdict, hint = _dead(obs, dead, sequences, flags, problems, verdict)
     verdict = _stuck(readings, problems, verdict)
     if not problems:
@@ -628,8 +640,9 @@ def check_config(obs: Observation) -> Check:
         return Check("config", NOT_REPORTED if not problems else FAIL,
                      "; ".join(problems) or "no CONFIG packet (old firmware)", ev, hint)
     for key, top in CAPS:
-        limit, cap = _param(obs, key), obs.config.get(top)
-        if _num(limit) and _num(cap) and limit > cap > 0:
+        limit: Any = _param(obs, key)
+        cap: Any = obs.config.get(top)
+        if _num(limit) and _num(cap) and cap > 0 and limit > cap:
             verdict = verdict if verdict == FAIL else WARN
             problems.append(f"{key} {limit:g} in the parameter file is above the robot's {top} "
                             f"{cap} (ARIA silently caps it)")

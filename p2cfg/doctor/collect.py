@@ -62,8 +62,9 @@ def open_link(url: str, *, baud_rates: list[int] | None, timeout: float,
     from p2cfg.link import Link
 
     def make() -> Any:
-        extra = {"clock": clock} if clock is not None else {}
-        return Link(url, baud_rates=baud_rates, timeout=timeout, trace=trace, log=log, **extra)
+        if clock is None:
+            return Link(url, baud_rates=baud_rates, timeout=timeout, trace=trace, log=log)
+        return Link(url, baud_rates=baud_rates, timeout=timeout, trace=trace, log=log, clock=clock)
 
     link = make()
     try:
