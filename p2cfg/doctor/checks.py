@@ -163,9 +163,10 @@ def check_link(obs: Observation) -> Check:
     for what, count in big:
         ev.append(Evidence(f"{what} packet size", count, f"{BIG_PACKET - 1} for every ARIA",
                            BUILTIN, ARIA_BIG_NOTE if count >= BIG_PACKET else ""))
-    if any(c >= BIG_PACKET for _, c in big):
-        problems.append("packets of 128 bytes or more (fine for the robot; some ARIA builds "
-                        "reject them)")
+    large = [f"{what} of {c} bytes" for what, c in big if c >= BIG_PACKET]
+    if large:
+        problems.append(f"{' and '.join(large)}: fine for the robot, but some ARIA builds "
+                        "reject packets of 128 bytes or more")
     if lk.stale_retry:
         verdict = WARN
         problems.append("stale session: the robot refused the first connection; sent CLOSE, "
@@ -191,8 +192,8 @@ def battery_system(obs: Observation) -> tuple[int, str]:
         return (24 if conv else 12), f"BattConv {conv}, {IMAGE}"
     sub = obs.subclass.lower()
     if any(sub.startswith(p) for p in SUBCLASSES_24V):
-        return 24, f"subclass {obs.subclass} implies 24 V ({BUILTIN})"
-    return 12, f"subclass {obs.subclass or '?'} implies 12 V ({BUILTIN})"
+        return 24, f"subclass {obs.subclass}, {BUILTIN}"
+    return 12, f"subclass {obs.subclass or '?'}, {BUILTIN}"
 
 
 def _threshold(obs: Observation, names: tuple[str, ...], builtin: int,
@@ -261,7 +262,8 @@ def _charge(obs: Observation, ev: list[Evidence], verdict: str, summary: str,
         return verdict, summary, hint
     low, src, _ = _setting(obs, "StateOfChargeLow")
     shut, shut_src, _ = _setting(obs, "StateOfChargeShutdown")
-    ev.append(Evidence("STATEOFCHARGE", f"{soc} %", f"warn {low} %" if low else None, src))
+    ev.append(Evidence("STATEOFCHARGE", f"{soc} %", f"warn {low} %" if low else None,
+                       src if low else SIP))
     if shut and soc <= shut:
         ev.append(Evidence("STATEOFCHARGE", f"{soc} %", f"fail {shut} %", shut_src))
         return FAIL, summary + f"; state of charge {soc} % at or below {shut} %", hint or "charge now"
@@ -301,8 +303,8 @@ def check_motors(obs: Observation) -> Check:
     if last & ESTOP_BITS:
         return Check("motors", FAIL, "motors off because the e-stop is pressed", ev,
                      "release the e-stop; the motors cannot be enabled while it is pressed")
-    return Check("motors", OK, "motors off, no e-stop: they enable when a client sends ENABLE "
-                 "(doctor sends none) or with the motors button", ev)
+    return Check("motors", OK, "motors off, no e-stop (ENABLE or the motors button turns them "
+                 "on; doctor sends none)", ev)
 
 
 def check_stall(obs: Observation) -> Check:
