@@ -28,6 +28,7 @@ from p2cfg.errors import InvalidParams, RefusedCommand, SettingError
 
 if TYPE_CHECKING:
     from p2cfg.calibrate import MeasurementRequest
+    from p2cfg.doctor import Report as DoctorReport
     from p2cfg.calibrate import Report as CalibrateReport
     from p2cfg.flash import PushReport
     from p2cfg.link import Link, RobotInfo
@@ -334,6 +335,25 @@ class Robot:
                          force=force, p2cfg_sim=sim, identity=robot_identity(self._info))
         return PullResult(target, len(saved.pull.sources), tuple(saved.pull.missing), (),
                           dict(saved.pull.sources), saved.vendor_step, dict(saved.pull.not_written))
+
+    def doctor(self, *, seconds: float | None = None, image: PathLike | None = None,
+               params_dir: PathLike | None = None) -> DoctorReport:
+        """Check the robot's health and configuration, as ``p2cfg doctor`` (nothing moves).
+
+        Watches the SIPs for ``seconds`` (default: long enough for every sonar disc to
+        fire twice), reads one IOpac, finds the robot's parameter files (in
+        ``params_dir``, as :func:`lookup`) and compares with the FLASH ``image`` if given.
+        Returns a :class:`p2cfg.doctor.Report`: ``checks`` (name, verdict ``ok``, ``warn``,
+        ``fail`` or ``not reported``, summary, evidence, hint), ``ok`` (no check failed),
+        ``as_dict()`` (what ``p2cfg doctor -o json`` prints, less its ``error`` object).
+        """
+        from p2cfg.doctor import examine
+
+        target = argcheck.optional_path(image, "image")
+        where = argcheck.optional_path(params_dir, "params_dir")
+        with self._lock:
+            return examine(self._link, self._info, seconds=seconds, image=target,
+                           params_dir=where)
 
     def command(self, name: str | int, payload: CommandPayload = None, *,
                 raw: bool = False) -> Sent:
