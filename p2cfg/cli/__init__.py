@@ -30,7 +30,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "doctor": ("p2cfg.cli.doctor", "doctor",
                "Check the robot's health and configuration from its own data, without moving it."),
     "console": ("p2cfg.cli.console", "console", "Interactive console on an open robot connection."),
-    "fleet": ("p2cfg.cli.fleet", "fleet", "Inventory, back up, audit and push every robot of a lab at once."),
+    "fleet": ("p2cfg.cli.fleet", "fleet", "Inventory, back up, audit, push and check every robot of a lab at once."),
     "sim": ("p2cfg.cli.sim", "sim", "Serve simulated P2OS robots on TCP or a pseudo-terminal."),
     "demo": ("p2cfg.cli.demo", "demo", "Walk through the main job against an embedded simulated robot."),
 }

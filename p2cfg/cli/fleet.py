@@ -231,6 +231,7 @@ def fleet() -> None:
       p2cfg fleet pull fleet.yaml                   # back up every robot's FLASH values
       p2cfg fleet audit fleet.yaml --format github  # in a scheduled CI job
       p2cfg fleet push fleet.yaml --only Rover --dry-run
+      p2cfg fleet doctor fleet.yaml                 # every robot's health, one table
 
     Exit codes: 0 every robot as expected, 1 a robot differs, drifted or a
     file (or a robot's port URL) is invalid, 2 usage, 3 a robot could not be
@@ -569,3 +570,51 @@ def push_cmd(fleet_file: str, only: tuple[str, ...], dry_run: bool, force: bool,
     result = _run("push", jobs, lambda settings: push(fleet_obj, settings, only=only,
                                                       dry_run=dry_run, force=force))
     _finish(result, output, _render_push)
+
+
+def _render_doctor(result: Any) -> None:
+    from p2cfg.doctor.fleet import notes, table_rows
+    from p2cfg.text import safe
+
+    for line in _table(table_rows(result)):
+        click.echo(line)
+    for res in result.robots:
+        lines = notes(res)
+        if lines:
+            click.echo(f"{safe(res.robot.name)}: {res.state}")
+            for line in lines:
+                click.echo(line)
+    click.echo(_summary(result))
+
+
+@fleet.command("doctor")
+@click.argument("fleet_file", metavar="FLEET", type=click.Path(dir_okay=False))
+@click.option("--seconds", "-s", type=click.FloatRange(0.1, 600), default=None, metavar="S",
+              help="How long to watch each robot's SIPs (default: every sonar disc twice).")
+@output_option
+@jobs_option
+@handle_errors
+def doctor_cmd(fleet_file: str, seconds: float | None, output: str, jobs: int) -> None:
+    """Run p2cfg doctor on every robot at once: one summary table.
+
+    Each robot is checked as p2cfg doctor checks it (nothing moves), with its
+    FLASH image (when the file exists) and parameter directory from the fleet
+    file.  A robot's state is the worst of its checks (ok, warn, fail), or
+    unreachable, different, simulator or invalid as for fleet status.  The
+    table has one column per check (ok, warn, FAIL, - for not reported); the
+    findings of each robot that is not ok follow it.
+
+    \b
+    Examples:
+      p2cfg fleet doctor fleet.yaml
+      p2cfg fleet doctor fleet.yaml --seconds 2 -o json | jq '.robots[].doctor.worst'
+
+    Exit codes: 0 no check failed on any robot, 1 a check failed (or a robot
+    is different, a simulator or invalid), 3 a robot is unreachable (the
+    others are still checked), 130 interrupted.
+    """
+    from p2cfg.doctor.fleet import fleet_doctor
+
+    fleet_obj = _load(fleet_file)
+    result = _run("doctor", jobs, lambda settings: fleet_doctor(fleet_obj, settings, seconds=seconds))
+    _finish(result, output, _render_doctor)

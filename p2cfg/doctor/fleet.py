@@ -1,0 +1,123 @@
+"""``p2cfg fleet doctor``: the doctor's checks on every robot of a fleet file, concurrently.
+
+Each robot runs on its own link and thread through the fleet runner
+(:func:`p2cfg.fleet.run.run_all`: a silent robot never holds up the others,
+Ctrl-C closes every link); its FLASH image (when the file exists) and its
+parameter directory come from the fleet file.  A robot's state is the worst
+verdict of its checks (``ok``, ``warn``, ``fail``), or the fleet's own states
+(``unreachable``, ``different``, ``simulator``, ``invalid``, ``interrupted``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from p2cfg.doctor.model import FAIL, OK, WARN, Report
+from p2cfg.fleet.model import FleetLike, FleetRobot, as_fleet
+from p2cfg.fleet.ops import (
+    DIFFERENT,
+    ROBOT_FAILURES,
+    SIMULATOR,
+    FleetResult,
+    RobotResult,
+    Settings,
+    identity_state,
+    session,
+)
+from p2cfg.fleet.run import StopClock, run_all
+
+OK_STATES = (OK, WARN)
+
+
+@dataclass
+class DoctorResult(RobotResult):
+    report: Report | None = None
+
+    def as_dict(self) -> dict[str, Any]:
+        out = super().as_dict()
+        out["doctor"] = self.report.as_dict() if self.report is not None else None
+        return out
+
+
+@dataclass
+class DoctorFleetResult(FleetResult[DoctorResult]):
+    @property
+    def ok_states(self) -> tuple[str, ...]:
+        return OK_STATES
+
+
+def _work(settings: Settings, seconds: float | None) -> Any:
+    from p2cfg.doctor import examine
+    from p2cfg.errors import P2cfgError
+    from p2cfg.fleet.ops import _link_failed
+
+    def work(robot: FleetRobot, clock: StopClock) -> DoctorResult:
+        res = DoctorResult(robot)
+        image = str(robot.image) if robot.image is not None and robot.image.is_file() else None
+        params = str(robot.params) if robot.params is not None else None
+        try:
+            with session(robot, settings, clock) as (link, info, _config):
+                res.info = info
+                res.report = examine(link, info, seconds=seconds, image=image, params_dir=params)
+        except ROBOT_FAILURES as exc:
+            _link_failed(res, exc)
+            return res
+        except P2cfgError as exc:  # an image that does not read: this robot's failure
+            res.state, res.error, res.hint = FAIL, str(exc), exc.hint
+            return res
+        state, res.problems = identity_state(robot, res.info)
+        res.state = state if state in (DIFFERENT, SIMULATOR) else res.report.worst
+        return res
+
+    return work
+
+
+def fleet_doctor(fleet: FleetLike, settings: Settings | None = None, *,
+                 seconds: float | None = None) -> DoctorFleetResult:
+    """Run the doctor on every robot of ``fleet`` at once; one result per robot, in order."""
+    import time
+
+    from p2cfg.fleet.ops import _settings
+
+    settings = _settings(settings)
+    fleet_obj = as_fleet(fleet)
+    start = time.monotonic()
+    outcomes, interrupted = run_all(fleet_obj.robots, _work(settings, seconds),
+                                    jobs=settings.jobs, progress=settings.progress)
+    robots = []
+    for robot, out in zip(fleet_obj.robots, outcomes, strict=True):
+        res = out.result if out.result is not None else DoctorResult(robot)
+        res.seconds = out.seconds
+        robots.append(res)
+    return DoctorFleetResult("doctor", str(fleet_obj.path), robots, interrupted,
+                             time.monotonic() - start)
+
+
+def table_rows(result: DoctorFleetResult) -> list[list[str]]:
+    """The summary table: one row per robot, one column per check."""
+    from p2cfg.doctor.model import CHECKS
+    from p2cfg.text import safe
+
+    short = {OK: "ok", WARN: "warn", FAIL: "FAIL", "not reported": "-"}
+    rows = [["robot", "state", *CHECKS]]
+    for res in result.robots:
+        verdicts = ({c.name: short.get(c.verdict, c.verdict) for c in res.report.checks}
+                    if res.report is not None else {})
+        rows.append([safe(res.robot.name), res.state, *(verdicts.get(n, "") for n in CHECKS)])
+    return rows
+
+
+def notes(res: DoctorResult) -> list[str]:
+    """What a robot that is not ok shows under the table."""
+    from p2cfg.text import safe
+
+    out = [f"  {safe(p)}" for p in res.problems]
+    if res.report is not None:
+        out += [f"  {c.name}: {c.verdict}: {safe(c.summary)}" for c in res.report.checks
+                if c.verdict in (WARN, FAIL)]
+    if res.error:
+        out.append(f"  {safe(res.error)}")
+        if res.hint:
+            out.append(f"  hint: {safe(res.hint)}")
+    return out
