@@ -28,8 +28,8 @@ from p2cfg.errors import InvalidParams, RefusedCommand, SettingError
 
 if TYPE_CHECKING:
     from p2cfg.calibrate import MeasurementRequest
-    from p2cfg.doctor import Report as DoctorReport
     from p2cfg.calibrate import Report as CalibrateReport
+    from p2cfg.doctor import Report as DoctorReport
     from p2cfg.flash import PushReport
     from p2cfg.link import Link, RobotInfo
     from p2cfg.params.lookup import LookupResult
