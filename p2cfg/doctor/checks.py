@@ -719,13 +719,21 @@ def check_encoders(obs: Observation) -> Check:
 
 
 def check_stall_motion(obs: Observation) -> Check:
-    moving = [s for s in obs.sips if s.moving and "stall_bumpers" in s.fields]
-    if not moving:
-        return _not_reported("stall-motion", "STALL bits under motion (the robot did not move)")
+    moving = [s for s in obs.motion.get("sips", []) if "stall_bumpers" in s.fields]
+    stopped = obs.motion.get("stopped", "")
+    ev = [Evidence("commanded", obs.motion.get("what", "nothing"), None, "")]
+    if stopped:
+        ev.append(Evidence("run stopped", stopped))
+    if "stall" in stopped:
+        return Check("stall-motion", FAIL, f"the run was stopped: {stopped}", ev,
+                     "clear the path; check the wheels, and StallVal against PwmMax")
+    if not any(s.moving for s in moving):
+        return Check("stall-motion", NOT_REPORTED, "the robot did not move, so no stall under "
+                     f"motion could be seen{': ' + stopped if stopped else ''}", ev)
     seen = 0
     for s in moving:
         seen |= s.fields["stall_bumpers"] & (LEFT_STALL | RIGHT_STALL)
-    ev = [Evidence("STALL bits under motion", f"{seen:#06x}", None, SIP)]
+    ev.append(Evidence("STALL bits under motion", f"{seen:#06x}", None, SIP))
     if seen:
         return Check("stall-motion", FAIL, "a wheel stalled during the short run", ev,
                      "clear the path; check the wheels, and StallVal against PwmMax")
