@@ -46,8 +46,9 @@ def doctor(seconds: float | None, image: str | None, params_dir: str | None,
     Examples:
       p2cfg --port /dev/ttyUSB0 doctor
       p2cfg --port 'sim://p3dx-sh' doctor -o json
-      p2cfg --port 'sim://powerbot-sh' doctor --seconds 2 --format github
-      p2cfg --port /dev/ttyUSB0 doctor --image Rover.flash.yaml   # not run in the doc tests: needs an image
+      p2cfg --port 'sim://p3dx-sh?name=Rover' doctor --seconds 2 --format github
+      p2cfg -v --port /dev/ttyUSB0 doctor --image Rover.flash.yaml
+      p2cfg --port /dev/ttyUSB0 doctor --allow-motion   # drives 200 mm forward
 
     Exit codes: 0 no check failed, 1 a check failed, 2 usage, 3 the robot
     could not be reached.

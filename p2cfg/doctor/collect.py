@@ -188,7 +188,18 @@ def params_for(obs: Observation, params_dir: str | None) -> None:
         obs.params_error = f"no parameter file: {exc}"
         return
     obs.params = found.effective
-    obs.params_files = [str(f.path) for f in found.files if f.exists]
+    obs.params_files = [_shown_path(str(f.path)) for f in found.files if f.exists]
     if not found.known_subclass and not obs.params_files:
         obs.params_error = (f"no parameter file for subclass {obs.subclass!r}: ARIA would use "
                             "its generic defaults")
+
+
+def _shown_path(path: str) -> str:
+    """``path`` relative to the current directory when it lies below it."""
+    import os
+
+    try:
+        rel = os.path.relpath(path)
+    except ValueError:  # another drive (Windows)
+        return path
+    return path if rel.startswith("..") else rel
