@@ -513,7 +513,11 @@ def _dead(obs: Observation, dead: list[int], sequences: dict[int, set[int]] | No
 def _stuck(readings: dict[int, list[int]], problems: list[str], verdict: str) -> str:
     varied = [d for d, r in readings.items() if len(set(r)) > 1]
     at_max = [d for d, r in readings.items() if r and min(r) >= SONAR_MAX]
-    if at_max and len(at_max) < len(readings):
+    if at_max and len(at_max) == len(readings):
+        problems.append("every disc always at maximum range: an open space, or no echo comes "
+                        "back (the sonar board or its power)")
+        verdict = verdict if verdict == FAIL else WARN
+    elif at_max:
         problems.append(f"disc{'s' if len(at_max) > 1 else ''} {','.join(map(str, at_max))} "
                         "always at maximum range")
         verdict = verdict if verdict == FAIL else WARN

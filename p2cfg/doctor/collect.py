@@ -8,7 +8,6 @@ checks are in :mod:`p2cfg.doctor.motion`, run only with ``allow_motion``).
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable
 from typing import Any
 
@@ -70,16 +69,16 @@ def open_link(url: str, *, baud_rates: list[int] | None, timeout: float,
     try:
         return link, link.connect(), False
     except HandshakeError as exc:
-        if "received: nothing" in str(exc):
-            link.close()
-            raise
         first = exc
-    _close_stale(link)
     if say is not None:
-        say(f"note: the handshake failed ({first}); a stale session? sent CLOSE, waiting "
+        say(f"note: the handshake failed ({first}); a stale session? sending CLOSE, waiting "
             f"{STALE_WAIT:g} s for the robot's close loop, then connecting again")
-    time.sleep(STALE_WAIT)
-    link = make()
+    try:
+        _close_stale(link)
+        return link, link.connect(), True
+    except LinkError:
+        link.close()
+    link = make()  # the transport itself may be gone (a TCP server that dropped us)
     try:
         return link, link.connect(), True
     except LinkError as exc:
@@ -89,15 +88,20 @@ def open_link(url: str, *, baud_rates: list[int] | None, timeout: float,
 
 
 def _close_stale(link: Any) -> None:
-    """CLOSE on the open port whatever state the handshake left, then close it."""
+    """CLOSE at every rate the handshake may have left the port at, then wait STALE_WAIT s
+    on the link's own clock (simulated time on a virtual-clock sim://)."""
     from p2cfg.protocol import Command
 
-    try:
-        if link.port is not None:
-            link.send(Command.CLOSE, 1)
-    except Exception:  # noqa: BLE001 - closing anyway
+    if link.port is None:
+        link.open()
+    for rate in link.bauds or (None,):
+        if rate is not None:
+            link.port.baudrate = rate
+        link.send(Command.CLOSE, 1)
+    if link.bauds:
+        link.port.baudrate = link.bauds[0]
+    for _ in link.events(STALE_WAIT):
         pass
-    link.close()
 
 
 # ---------------------------------------------------------------- watching
@@ -129,7 +133,7 @@ def parse_io(t: float, data: bytes) -> IoSample:
     if len(data) < 8:
         return IoSample(round(t, 4), raw=bytes(data))
     n_an = data[7]
-    if data[0] != 1 or data[5] != 1 or len(data) != 8 + 2 * n_an:
+    if data[0] < 1 or data[5] < 1 or len(data) != 8 + 2 * n_an:
         return IoSample(round(t, 4), raw=bytes(data))
     return IoSample(round(t, 4), front_bumps=data[2], rear_bumps=data[3], digin=data[1],
                     raw=bytes(data))

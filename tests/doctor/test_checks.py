@@ -223,10 +223,11 @@ def test_stuck_and_maximum_range_discs_warn() -> None:
     assert "disc 4 the same reading throughout" in check.summary
 
 
-def test_an_open_room_is_not_a_finding() -> None:
+def test_every_disc_at_maximum_range_warns() -> None:
     obs = observe()
     obs.sips = [SipSample(s.t, s.fields, tuple((d, 5000) for d, _ in s.sonar)) for s in obs.sips]
-    assert verdict("sonar", obs) == OK
+    check = CHECK_FUNCTIONS["sonar"](obs)
+    assert check.verdict == WARN and check.summary.startswith("every disc always at maximum range")
 
 
 def test_discs_beyond_sonarnum_and_unit_count_warn() -> None:
