@@ -180,6 +180,6 @@ def test_a_stale_session_is_closed_waited_for_and_retried(monkeypatch: pytest.Mo
     said: list[str] = []
     report = doctor.run(SIM, say=said.append)
     assert len(calls) == 2
-    assert any("stale session" in s and "sent CLOSE" in s for s in said)
+    assert any("stale session" in s and "sending CLOSE" in s for s in said)
     link = report.check("link")
     assert link.verdict == WARN and "stale session" in link.summary
