@@ -457,6 +457,8 @@ def check_sonar(obs: Observation) -> Check:
         cycle, src = BUILTIN_SONAR_CYCLE, BUILTIN
     interval = cycle * min(DISCS_PER_ARRAY, max(num, 1)) / 1000.0
     ev.append(Evidence("disc interval", f"{interval:.2f} s", None, f"SonarCycle {cycle} ms, {src}"))
+    if flags is not None:
+        ev.append(Evidence("FLAGS bits 1-4 (arrays on)", f"{flags & SONAR_BITS:#04x}", None, SIP))
     problems: list[str] = []
     verdict = OK
     hint = ""
