@@ -15,7 +15,8 @@ import traceback
 from bench._util import ROOT, machine
 
 MODULES = ["bench.core_bench", "bench.params_bench", "bench.rop_bench", "bench.validate_bench",
-           "bench.sim_bench", "bench.calibrate_bench", "bench.fleet_bench", "bench.plot_bench"]
+           "bench.sim_bench", "bench.calibrate_bench", "bench.fleet_bench", "bench.plot_bench",
+           "bench.doctor_bench"]
 
 
 def _fmt(value: object, unit: str = "") -> str:

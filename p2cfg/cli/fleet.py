@@ -592,7 +592,9 @@ def _render_doctor(result: Any) -> None:
 @click.option("--seconds", "-s", type=click.FloatRange(0.1, 600), default=None, metavar="S",
               help="How long to watch each robot's SIPs (default: every sonar disc twice).")
 @output_option
-@jobs_option
+@click.option("-j", "--jobs", type=click.IntRange(1, 256), default=64, show_default=True,
+              metavar="N", help="Robots checked at once, each on its own link (the watch is "
+              "mostly waiting, so more than for the other fleet commands).")
 @handle_errors
 def doctor_cmd(fleet_file: str, seconds: float | None, output: str, jobs: int) -> None:
     """Run p2cfg doctor on every robot at once: one summary table.

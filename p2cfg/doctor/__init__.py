@@ -68,17 +68,15 @@ def observe(link: Any, info: Any, *, seconds: float | None = None,
     from p2cfg.doctor import collect
     from p2cfg.flash.push import with_config
 
+    start = link.clock()
     info, config = with_config(link, info, min(link.timeout, 2.0))
     ident = info.identity
     obs = Observation(name=ident.name, robot_class=ident.robot_class, subclass=ident.subclass,
                       port=info.port, config=dict(config.values), image=image,
                       image_path=image_path)
-    collect.params_for(obs, params_dir)
-    from p2cfg.doctor.checks import _param
-
-    sonar_num = _param(obs, "SonarNum")
-    watch = seconds if seconds is not None else collect.default_seconds(obs.config, sonar_num)
-    collect.watch(link, watch, obs)
+    watch = seconds if seconds is not None else collect.default_seconds(obs.config, None)
+    with collect.in_background(collect.params_for, obs, params_dir):  # YAML parsing meanwhile
+        collect.watch(link, watch, obs, start=start)
     obs.link = collect.link_stats(link, info, obs, stale)
     return obs
 

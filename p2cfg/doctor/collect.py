@@ -8,7 +8,8 @@ checks are in :mod:`p2cfg.doctor.motion`, run only with ``allow_motion``).
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import contextlib
+from collections.abc import Callable, Iterator
 from typing import Any
 
 from p2cfg.doctor.model import IoSample, LinkStats, Observation, SipSample
@@ -107,13 +108,14 @@ def _close_stale(link: Any) -> None:
 # ---------------------------------------------------------------- watching
 
 
-def watch(link: Any, seconds: float, obs: Observation) -> None:
-    """Collect SIPs and IOpacs for ``seconds`` (on the link's clock), asking for one IOpac."""
+def watch(link: Any, seconds: float, obs: Observation, *, start: float | None = None) -> None:
+    """Collect SIPs and IOpacs for ``seconds`` on the link's clock from ``start`` (default now;
+    the end of the handshake: the SIPs since OPEN wait in the port), asking for one IOpac."""
     from p2cfg.protocol import OtherPacket, SipReceived
 
-    start = link.clock()
+    start = link.clock() if start is None else start
     _guarded(link, IOREQUEST, 1)
-    for event in link.events(seconds):
+    for event in link.events(max(0.0, start + seconds - link.clock())):
         t = link.clock() - start
         if isinstance(event, SipReceived):
             sip = event.sip
@@ -167,6 +169,29 @@ def link_stats(link: Any, info: Any, obs: Observation, stale: bool) -> LinkStats
 
 
 # ---------------------------------------------------------------- files
+
+
+@contextlib.contextmanager
+def in_background(func: Callable[..., None], *args: Any) -> Iterator[None]:
+    """Run ``func(*args)`` in a thread while the block runs; its exception is raised after."""
+    import threading
+
+    failure: list[BaseException] = []
+
+    def target() -> None:
+        try:
+            func(*args)
+        except BaseException as exc:  # noqa: BLE001 - raised in the caller's thread
+            failure.append(exc)
+
+    thread = threading.Thread(target=target, name="p2cfg-doctor-files", daemon=True)
+    thread.start()
+    try:
+        yield
+    finally:
+        thread.join()
+    if failure:
+        raise failure[0]
 
 
 def read_image_values(path: str) -> dict[str, Any]:
