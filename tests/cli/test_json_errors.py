@@ -84,6 +84,8 @@ def _failing(command: str, tmp: Path, image: Path) -> tuple[list[str], int, str]
         "fleet pull": (["fleet", "pull", str(tmp / "missing.yaml")], 1, "param-file-error"),
         "fleet audit": (["fleet", "audit", str(tmp / "missing.yaml")], 1, "param-file-error"),
         "fleet push": (["fleet", "push", str(tmp / "missing.yaml")], 1, "param-file-error"),
+        "fleet doctor": (["fleet", "doctor", str(tmp / "missing.yaml")], 1, "param-file-error"),
+        "doctor": (["--port", SIM + "&battery=10.4", "doctor"], 1, "unhealthy"),
         "calibrate": (["--port", SIM, "calibrate", "ticks", "--allow-motion", "--distance", "50"], 2,
                       "motion-setting-error"),  # review e9d1daf #39: a usage error
     }
