@@ -561,12 +561,26 @@ def check_gyro(obs: Observation) -> Check:
                          "none", ev, "make GyroType and HasGyro agree in FLASH")
         return Check("gyro", OK, f"firmware gyro (GyroType {gtype}) running", ev)
     if gtype == 1:
-        return Check("gyro", NOT_REPORTED, "GyroType 1: a client-side gyro (its packets are not "
-                     "requested by doctor)", ev)
+        return _client_gyro(obs, ev)
     if has:
         return Check("gyro", WARN, f"HasGyro {has} but GyroType {gtype} (no gyro)", ev,
                      "make GyroType and HasGyro agree in FLASH")
     return Check("gyro", OK, f"no gyro (GyroType {gtype})", ev)
+
+
+def _client_gyro(obs: Observation, ev: list[Evidence]) -> Check:
+    packets = obs.gyro_packets
+    if packets is None:
+        return Check("gyro", NOT_REPORTED, "GyroType 1: a client-side gyro, its packets not asked "
+                     "for", ev)
+    ev.append(Evidence("GYROpacs after GYRO 1", packets, "1 or more", BUILTIN))
+    faulted = obs.sips and obs.sips[-1].fields.get("fault_flags", 0) & 0x10
+    if packets and not faulted:
+        return Check("gyro", OK, f"client-side gyro (GyroType 1): {packets} gyro packets", ev)
+    why = " and FAULTFLAGS bit 4 is set" if faulted else ""
+    return Check("gyro", FAIL, f"client-side gyro (GyroType 1): no gyro packets{why}" if not packets
+                 else "client-side gyro (GyroType 1): FAULTFLAGS bit 4 (gyro fault) is set", ev,
+                 "check the gyro board and its cable; GYRO 1 restarts the packets")
 
 
 def check_temperature(obs: Observation) -> Check:

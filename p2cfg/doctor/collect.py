@@ -20,7 +20,8 @@ Say = Callable[[str], None]
 #: ARCOS's close loop: how long to wait after CLOSE before connecting again to a stale session
 STALE_WAIT = 1.0
 IOREQUEST = 40
-IO_PACKET, ENCODER_PACKET = 0xF0, 0x90
+IO_PACKET, ENCODER_PACKET, GYRO_PACKET = 0xF0, 0x90, 0x98
+GYRO = 58
 #: the watch is never shorter than this (seconds)
 MIN_WATCH = 1.0
 
@@ -115,6 +116,21 @@ def watch(link: Any, seconds: float, obs: Observation, *, start: float | None = 
 
     start = link.clock() if start is None else start
     _guarded(link, IOREQUEST, 1)
+    client_gyro = (obs.config or {}).get("GyroType") == 1
+    if client_gyro:  # a client-side gyro sends GYROpacs after GYRO 1 (as ARIA asks on connect)
+        _guarded(link, GYRO, 1)
+        obs.gyro_packets = 0
+    try:
+        _collect(link, start, seconds, obs)
+    finally:
+        if client_gyro:
+            _guarded(link, GYRO, 0)
+    obs.seconds = link.clock() - start
+
+
+def _collect(link: Any, start: float, seconds: float, obs: Observation) -> None:
+    from p2cfg.protocol import OtherPacket, SipReceived
+
     for event in link.events(max(0.0, start + seconds - link.clock())):
         t = link.clock() - start
         if isinstance(event, SipReceived):
@@ -126,7 +142,8 @@ def watch(link: Any, seconds: float, obs: Observation, *, start: float | None = 
             left = int.from_bytes(event.data[0:4], "little", signed=True)
             right = int.from_bytes(event.data[4:8], "little", signed=True)
             obs.encoders.append((round(t, 4), left, right))
-    obs.seconds = link.clock() - start
+        elif isinstance(event, OtherPacket) and event.type == GYRO_PACKET and obs.gyro_packets is not None:
+            obs.gyro_packets += 1
 
 
 def parse_io(t: float, data: bytes) -> IoSample:

@@ -89,6 +89,8 @@ class Observation:
     params_files: list[str] = field(default_factory=list)
     #: why no parameter file applies ("" when one does)
     params_error: str = ""
+    #: GYROpacs (0x98) seen: a client-side gyro (GyroType 1) asked with GYRO 1 (None: not asked)
+    gyro_packets: int | None = None
     #: with allow_motion: (t, left, right) encoder counts and what was commanded
     encoders: list[tuple[float, int, int]] = field(default_factory=list)
     motion: dict[str, Any] = field(default_factory=dict)

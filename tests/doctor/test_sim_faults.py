@@ -28,6 +28,8 @@ FAULTS = [
     ("p3dx-sh", "sonar_stuck=5", "sonar", WARN, "disc 5 the same reading throughout"),
     ("p3dx-sh", "open_space=1", "sonar", WARN, "every disc always at maximum range"),
     ("p3dx-sh", "gyro_fault=1&GyroType=2", "gyro", FAIL, "gyro fault"),
+    ("p3dx-sh", "gyro_fault=1&GyroType=1", "gyro", FAIL, "client-side gyro (GyroType 1): no gyro "
+     "packets"),
     ("p3dx-sh", "temperature=75", "temperature", WARN, "75 C: within 10 C"),
     ("p3dx-sh", "temperature=90", "temperature", FAIL, "high temperature"),
     ("p3dx-sh", "faultflags=0200", "faults", FAIL, "FAULTFLAGS bit 9: drive fault"),
@@ -98,3 +100,9 @@ def test_a_dead_encoder_is_found_with_allow_motion(wheel: str) -> None:
                         allow_motion=True)
     encoders = report.check("encoders")
     assert encoders.verdict == FAIL and f"the {wheel} encoder did not count" in encoders.summary
+
+
+def test_a_client_side_gyro_is_asked_for_its_packets() -> None:
+    report = doctor.run(SIM.format(model="p3dx-sh", query="&GyroType=1"))
+    gyro = report.check("gyro")
+    assert gyro.verdict == OK and "gyro packets" in gyro.summary
