@@ -112,7 +112,6 @@ def _close_stale(link: Any) -> None:
 def watch(link: Any, seconds: float, obs: Observation, *, start: float | None = None) -> None:
     """Collect SIPs and IOpacs for ``seconds`` on the link's clock from ``start`` (default now;
     the end of the handshake: the SIPs since OPEN wait in the port), asking for one IOpac."""
-    from p2cfg.protocol import OtherPacket, SipReceived
 
     start = link.clock() if start is None else start
     _guarded(link, IOREQUEST, 1)
