@@ -106,3 +106,21 @@ def test_a_client_side_gyro_is_asked_for_its_packets() -> None:
     report = doctor.run(SIM.format(model="p3dx-sh", query="&GyroType=1"))
     gyro = report.check("gyro")
     assert gyro.verdict == OK and "gyro packets" in gyro.summary
+
+
+def test_a_stale_session_over_tcp_is_closed_waited_for_and_retried() -> None:
+    """``p2cfg sim --stale-close`` on TCP: the first connection is refused until CLOSE and the
+    close loop; doctor says so and checks the robot."""
+    from p2cfg.sim.health import Health
+    from p2cfg.sim.robot import SimRobot
+    from p2cfg.sim.server import ServerThread, SimServer
+
+    server = SimServer()
+    host, port = server.add_tcp(SimRobot("p3dx-sh", health=Health(stale_close=True)), "127.0.0.1", 0)
+    said: list[str] = []
+    with ServerThread(server):
+        report = doctor.run(f"socket://{host}:{port}", timeout=1.5, seconds=1, say=said.append)
+    assert any("a stale session? sending CLOSE" in s for s in said)
+    link = report.check("link")
+    assert link.verdict == WARN and "stale session" in link.summary
+    assert report.check("battery").verdict == OK
