@@ -717,6 +717,10 @@ def check_encoders(obs: Observation) -> Check:
     if not enc:
         return _not_reported("encoders", "ENCODERpac")
     ev = [Evidence("commanded", obs.motion.get("what", "?"), None, "")]
+    stopped = obs.motion.get("stopped", "")
+    if stopped and not any(s.moving for s in obs.motion.get("sips", [])):
+        return Check("encoders", NOT_REPORTED, f"the robot did not move ({stopped}), so the "
+                     "encoders could not be followed", ev + [Evidence("run stopped", stopped)])
     rest = obs.motion.get("rest", [])
     if len(rest) >= 2 and (rest[0][1:] != rest[-1][1:]):
         ev.append(Evidence("counts while stopped", f"{rest[0][1:]} -> {rest[-1][1:]}"))

@@ -74,3 +74,12 @@ def test_the_cli_says_it_on_stderr_and_prints_the_motion_checks() -> None:
     assert "the robot will drive 200 mm straight forward" in result.stderr
     names = [line.split()[0] for line in result.stdout.splitlines()[:-1]]
     assert names[-2:] == ["encoders", "stall-motion"]
+
+
+def test_with_the_estop_pressed_the_motion_checks_say_why_nothing_moved() -> None:
+    from p2cfg.doctor import NOT_REPORTED
+
+    report = doctor.run(SIM + "&estop=1", allow_motion=True)
+    for name in MOTION_CHECKS:
+        check = report.check(name)
+        assert check.verdict == NOT_REPORTED and "emergency stop" in check.summary, check
