@@ -183,3 +183,25 @@ def test_a_stale_session_is_closed_waited_for_and_retried(monkeypatch: pytest.Mo
     assert any("stale session" in s and "sending CLOSE" in s for s in said)
     link = report.check("link")
     assert link.verdict == WARN and "stale session" in link.summary
+
+
+def test_the_api_returns_the_checks_the_cli_prints() -> None:
+    import p2cfg
+
+    port = SIM + "&battery=11.2&sonar_dead=4"
+    with p2cfg.connect(port) as robot:
+        api = robot.doctor(seconds=1)
+    cli_doc = json.loads(invoke("-o", "json", "--seconds", "1", port=port).stdout)
+    assert [(c.name, c.verdict, c.summary) for c in api.checks] == [
+        (c["name"], c["verdict"], c["summary"]) for c in cli_doc["checks"]]
+
+
+def test_the_default_watch_lets_every_disc_fire_twice() -> None:
+    from p2cfg.doctor.collect import default_seconds
+
+    assert default_seconds({"SonarCycle": 40, "SipCycle": 100}, None) == 1.0  # 0.64 s + 2 SIPs
+    assert default_seconds({"SonarCycle": 120, "SipCycle": 100}, None) == 2.12  # 2 x 8 x 120 ms
+    assert default_seconds(None, None) == 1.0
+    report = doctor.run(SIM + "&SonarCycle=120")
+    assert 2.0 <= report.seconds <= 2.3
+    assert report.check("sonar").verdict == "ok"
