@@ -175,6 +175,10 @@ def check_link(obs: Observation) -> Check:
                         "after the last client left: end clients with CLOSE, or wait before "
                         "reconnecting")
     ev.append(Evidence("handshake tries", lk.handshake_tries, None, ""))
+    if lk.handshake_corrupt or lk.handshake_garbage:
+        ev.append(Evidence("handshake damage", f"{lk.handshake_corrupt} checksum errors, "
+                           f"{lk.handshake_garbage} garbage bytes", None, "",
+                           "a baud scan at the wrong rates makes some: not counted above"))
     summary = "; ".join(problems) if problems else f"{n} SIPs at {rate:.1f}/s, no damaged packets"
     if verdict == OK and problems:
         summary = f"{n} SIPs at {rate:.1f}/s; " + summary

@@ -173,7 +173,9 @@ def config_count_byte(config: Any) -> int:
 
 
 def link_stats(link: Any, info: Any, obs: Observation, stale: bool) -> LinkStats:
-    stats = LinkStats(corrupt_frames=link.conn.corrupt_frames, garbage_bytes=link.conn.garbage_bytes,
+    stats = LinkStats(corrupt_frames=link.conn.corrupt_frames - info.corrupt_frames,
+                      garbage_bytes=link.conn.garbage_bytes - info.garbage_bytes,
+                      handshake_corrupt=info.corrupt_frames, handshake_garbage=info.garbage_bytes,
                       handshake_tries=info.tries, stale_retry=stale, notes=list(info.notes))
     if info.config is not None:
         stats.config_count = config_count_byte(info.config)

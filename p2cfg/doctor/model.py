@@ -53,10 +53,14 @@ class IoSample:
 
 @dataclass
 class LinkStats:
-    """How the link went: damage, sizes, the handshake."""
+    """How the link went: damage while watching, sizes, the handshake."""
 
+    #: packets with bad checksums and bytes of line garbage while the SIPs were watched
     corrupt_frames: int = 0
     garbage_bytes: int = 0
+    #: the same during the handshake (a baud scan at wrong rates makes some: not a finding)
+    handshake_corrupt: int = 0
+    handshake_garbage: int = 0
     #: the count byte of the CONFIG packet and of the largest SIP (None: none seen)
     config_count: int | None = None
     largest_sip_count: int | None = None

@@ -311,3 +311,9 @@ def test_the_real_patrolbot_snapshot_decodes_as_the_spec_says() -> None:
     battery = got["battery"]
     assert "charging (float)" in battery.summary and "on the charger (power good)" in battery.summary
     assert battery.verdict == NOT_REPORTED  # no voltage in the snapshot
+
+
+def test_damage_during_the_handshake_alone_is_not_a_finding() -> None:
+    check = CHECK_FUNCTIONS["link"](observe(link=LinkStats(handshake_corrupt=4, handshake_garbage=90)))
+    assert check.verdict == OK
+    assert any(e.field == "handshake damage" for e in check.evidence)

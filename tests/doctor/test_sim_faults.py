@@ -124,3 +124,11 @@ def test_a_stale_session_over_tcp_is_closed_waited_for_and_retried() -> None:
     link = report.check("link")
     assert link.verdict == WARN and "stale session" in link.summary
     assert report.check("battery").verdict == OK
+
+
+def test_checksum_errors_while_watching_are_a_link_warning() -> None:
+    report = doctor.run(SIM.format(model="p3dx-sh", query="&fault=badchecksum:0.5"))
+    link = report.check("link")
+    assert link.verdict == WARN and "checksum errors in" in link.summary
+    rate = next(e.value for e in link.evidence if e.field == "checksum errors/s")
+    assert rate > 0
