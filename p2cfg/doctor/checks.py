@@ -673,7 +673,12 @@ def check_config(obs: Observation) -> Check:
             problems.append(f"{key} {limit:g} in the parameter file is above the robot's {top} "
                             f"{cap} (ARIA silently caps it)")
             ev.append(Evidence(key, limit, f"{top} {cap}", CONFIG))
-    if obs.image is not None:
+    other = _other_robot(obs)
+    if other:
+        verdict = verdict if verdict == FAIL else WARN
+        problems.append(f"the FLASH image is of another robot ({other}): not compared")
+        hint = hint or "give the image pulled from this robot (p2cfg robot pull FILE)"
+    elif obs.image is not None:
         changed = _changed(obs.config, obs.image)
         for name, live, flash in changed:
             ev.append(Evidence(name, live, f"{flash} in FLASH", IMAGE))
@@ -687,6 +692,17 @@ def check_config(obs: Observation) -> Check:
         return Check("config", OK, "the parameter file and CONFIG agree", ev)
     return Check("config", verdict, "; ".join(problems), ev,
                  hint or "p2cfg robot show compares the working values; p2cfg params show the file")
+
+
+def _other_robot(obs: Observation) -> str:
+    """What says the image is another robot's (its Name or SubType), "" if nothing does."""
+    image = obs.image or {}
+    name, sub = image.get("Name"), image.get("SubType")
+    if isinstance(sub, str) and obs.subclass and sub.lower() != obs.subclass.lower():
+        return f"SubType {sub!r}, the robot is {obs.subclass!r}"
+    if isinstance(name, str) and obs.name and name != obs.name:
+        return f"Name {name!r}, the robot is {obs.name!r}"
+    return ""
 
 
 def _num(value: Any) -> bool:

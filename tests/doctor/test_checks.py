@@ -281,7 +281,7 @@ def test_config_findings() -> None:
     capped = CHECK_FUNCTIONS["config"](observe(config={"TransVelTop": 1200}))
     assert capped.verdict == WARN and "MaxVelocity 2200" in capped.summary
     assert "ARIA silently caps" in capped.summary
-    drifted = CHECK_FUNCTIONS["config"](observe(image={"StallVal": 300, "Name": "x"}))
+    drifted = CHECK_FUNCTIONS["config"](observe(image={"StallVal": 300, "Name": "Rover"}))
     assert drifted.verdict == WARN and "StallVal" in drifted.summary
     missing = CHECK_FUNCTIONS["config"](observe(params_error="no parameter file for subclass 'zz'"))
     assert missing.verdict == FAIL
@@ -317,3 +317,12 @@ def test_damage_during_the_handshake_alone_is_not_a_finding() -> None:
     check = CHECK_FUNCTIONS["link"](observe(link=LinkStats(handshake_corrupt=4, handshake_garbage=90)))
     assert check.verdict == OK
     assert any(e.field == "handshake damage" for e in check.evidence)
+
+
+def test_an_image_of_another_robot_is_not_compared() -> None:
+    check = CHECK_FUNCTIONS["config"](observe(image={"Name": "Scout", "StallVal": 1}))
+    assert check.verdict == WARN
+    assert "of another robot (Name 'Scout', the robot is 'Rover'): not compared" in check.summary
+    assert "StallVal" not in check.summary
+    sub = CHECK_FUNCTIONS["config"](observe(image={"SubType": "amigo-sh"}))
+    assert "SubType 'amigo-sh'" in sub.summary
