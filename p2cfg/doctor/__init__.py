@@ -68,12 +68,18 @@ def observe(link: Any, info: Any, *, seconds: float | None = None,
     from p2cfg.doctor import collect
     from p2cfg.flash.push import with_config
 
-    start = link.clock()
-    info, config = with_config(link, info, min(link.timeout, 2.0))
+    from p2cfg.errors import LinkTimeout
+
+    values: dict[str, Any] | None
+    try:
+        info, config = with_config(link, info, min(link.timeout, 2.0))
+        values = dict(config.values)
+    except LinkTimeout:  # old PSOS firmware has no CONFIG packet: its checks say not reported
+        values = None
+    start = link.clock()  # the SIPs since the handshake (or a late CONFIG) wait in the port
     ident = info.identity
     obs = Observation(name=ident.name, robot_class=ident.robot_class, subclass=ident.subclass,
-                      port=info.port, config=dict(config.values), image=image,
-                      image_path=image_path)
+                      port=info.port, config=values, image=image, image_path=image_path)
     watch = seconds if seconds is not None else collect.default_seconds(obs.config, None)
     with collect.in_background(collect.params_for, obs, params_dir):  # YAML parsing meanwhile
         collect.watch(link, watch, obs, start=start)

@@ -440,6 +440,8 @@ def _readings(obs: Observation) -> dict[int, list[int]]:
 
 
 def check_sonar(obs: Observation) -> Check:
+    if not obs.sips:
+        return _not_reported("sonar", "sonar (no SIPs)")
     num = _param(obs, "SonarNum")
     units = _param(obs, "SonarUnit")
     readings = _readings(obs)

@@ -132,3 +132,14 @@ def test_checksum_errors_while_watching_are_a_link_warning() -> None:
     assert link.verdict == WARN and "checksum errors in" in link.summary
     rate = next(e.value for e in link.evidence if e.field == "checksum errors/s")
     assert rate > 0
+
+
+def test_a_robot_without_config_is_checked_with_built_in_thresholds() -> None:
+    """Old PSOS firmware sends no CONFIG: what needs it is not reported, the rest is checked."""
+    report = doctor.run(SIM.format(model="p3dx-sh", query="&fault=ignore:CONFIG"))
+    assert report.check("config").verdict == NOT_REPORTED
+    assert report.check("gyro").verdict == NOT_REPORTED
+    battery = report.check("battery")
+    assert battery.verdict == OK
+    assert any(e.source == "LowBattery 115, built-in" for e in battery.evidence)
+    assert report.sips >= 8 and report.ok
