@@ -66,9 +66,8 @@ def observe(link: Any, info: Any, *, seconds: float | None = None,
             params_dir: str | None = None, stale: bool = False) -> Observation:
     """Collect an Observation on a connected link (nothing moves)."""
     from p2cfg.doctor import collect
-    from p2cfg.flash.push import with_config
-
     from p2cfg.errors import LinkTimeout
+    from p2cfg.flash.push import with_config
 
     values: dict[str, Any] | None
     try:
