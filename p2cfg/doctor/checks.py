@@ -399,11 +399,13 @@ def _io_cross_check(obs: Observation, held: int, ev: list[Evidence], problems: l
         return
     last = samples[-1]
     ev.append(Evidence("IOpac FRONTBUMPS/REARBUMPS (raw, idle high)",
-                       f"{last.front_bumps:#04x}/{last.rear_bumps:#04x}", None, "IOpac"))
-    for label, raw, shift in (("front", last.front_bumps or 0, 9),
-                              ("rear", last.rear_bumps or 0, 1)):
-        sip_pressed = (held >> shift) & 0x7F
-        raw_pressed = ~raw & 0x7F
+                       f"{last.front_bumps:#04x}/{last.rear_bumps:#04x}", None, "IOpac",
+                       "bits 1-7 of each byte read at the SIP's positions (the manual gives the "
+                       "bytes, not the bits)"))
+    for label, raw, shift in (("front", last.front_bumps or 0, 8),
+                              ("rear", last.rear_bumps or 0, 0)):
+        sip_pressed = (held >> shift) & 0xFE
+        raw_pressed = ~raw & 0xFE
         if sip_pressed and not (sip_pressed & raw_pressed):
             problems.append(f"the {label} raw inputs read idle where the SIP says pressed: "
                             f"inverted polarity (InvertBumps {invert if invert is not None else 'unknown'})")

@@ -170,7 +170,7 @@ def test_bumpers_cross_checked_against_the_raw_inputs() -> None:
     inverted = CHECK_FUNCTIONS["bumpers"](observe({"stall_bumpers": 0x3E00}, io=idle,
                                                   image={"InvertBumps": 1}))
     assert "inverted polarity (InvertBumps 1)" in inverted.summary
-    pressed = [IoSample(0.0, front_bumps=0xFE, rear_bumps=0xFF, digin=0xFF)]
+    pressed = [IoSample(0.0, front_bumps=0xFD, rear_bumps=0xFF, digin=0xFF)]  # bit 1: SIP bit 9
     real = CHECK_FUNCTIONS["bumpers"](observe({"stall_bumpers": 0x0200}, io=pressed))
     assert "not the polarity" in real.summary
 

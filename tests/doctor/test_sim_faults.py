@@ -21,6 +21,8 @@ FAULTS = [
     ("p3dx-sh", "stall=left", "stall", FAIL, "the left wheel reports a stall at rest"),
     ("p3dx-sh", "stall=right", "stall", FAIL, "the right wheel reports a stall at rest"),
     ("patrolbot-sh", "bumpers=1000", "bumpers", FAIL, "bit 12 held for the whole watch"),
+    ("patrolbot-sh", "bumpers=1000", "bumpers", FAIL, "the front raw inputs read triggered too: "
+     "the switch or its wiring, not the polarity"),
     ("p3dx-sh", "bumpers=0400", "bumpers", FAIL, "front bumper bit 10 set where FrontBumps 0 says"),
     ("patrolbot-sh", "invert_bumps=1", "bumpers", FAIL, "raw inputs read idle where the SIP says "
      "pressed: inverted polarity"),
