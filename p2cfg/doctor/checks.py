@@ -1,6 +1,6 @@
 """The doctor's checks: one pure function per check, an :class:`Observation` in, a :class:`Check` out.
 
-Facts (docs/doctor.md and the README give the sources): the standard SIP's
+Facts and the readings chosen where sources disagree: docs/doctor.md.  The standard SIP's
 optional tail is read only while bytes remain, so a field a firmware does not
 send is "not reported", never 0 and never "ok".  Where sources disagree the
 check says which reading it used:
