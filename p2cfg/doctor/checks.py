@@ -142,8 +142,7 @@ def check_link(obs: Observation) -> Check:
                      [Evidence("SIP rate", 0, f"{expected:g}/s", src)],
                      "the robot answered the handshake but sends no SIPs: another client may "
                      "hold it, or the firmware is stuck; power-cycle the controller")
-    span = obs.sips[-1].t - obs.sips[0].t
-    rate = (n - 1) / span if n > 1 and span > 0 else float(n) / max(obs.seconds, 1e-9)
+    rate = n / max(obs.seconds, 1e-9)
     ev.append(Evidence("SIP rate", round(rate, 1), f"{expected:g}/s from SipCycle {cycle} ms", src))
     if rate < 0.5 * expected:
         verdict = WARN

@@ -67,6 +67,7 @@ def test_link_damage_and_stale_session_warn() -> None:
 def test_link_slow_sips_warn() -> None:
     obs = observe()
     obs.sips = [SipSample(i * 0.5, dict(HEALTHY_SIP)) for i in range(4)]
+    obs.seconds = 2.0
     check = CHECK_FUNCTIONS["link"](obs)
     assert check.verdict == WARN and "2.0/s" in check.summary
 

@@ -34,7 +34,7 @@ def test_exact_text_of_a_failing_robot() -> None:
     result = invoke(port=SIM + "&ShutdownVoltage=140")
     assert result.exit_code == 1, result.output
     assert result.stdout.splitlines() == [
-        "link         ok           10 SIPs at 10.5/s; CONFIG of 159 bytes: fine for the robot, but "
+        "link         ok           10 SIPs at 10.0/s; CONFIG of 159 bytes: fine for the robot, but "
         "some ARIA builds reject packets of 128 bytes or more",
         "battery      fail         13.0 V: at or below the shutdown voltage 14.0 V",
         "    battery system 12 V (subclass p3dx-sh, built-in)",
