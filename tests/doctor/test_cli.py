@@ -121,9 +121,11 @@ def sent(monkeypatch: pytest.MonkeyPatch) -> list[tuple[int, Any]]:
     return record
 
 
-def test_no_motion_command_is_sent_without_allow_motion(sent: list[tuple[int, Any]]) -> None:
-    result = invoke()
-    assert result.exit_code == 0, result.output
+@pytest.mark.parametrize("extra", ["", "&GyroType=1", "&stale_close=1", "&estop=1&stall=left"])
+def test_no_motion_command_is_sent_without_allow_motion(sent: list[tuple[int, Any]],
+                                                         extra: str) -> None:
+    result = invoke(port=SIM + extra)
+    assert result.exit_code in (0, 1), result.output
     assert sent, "the recorder saw nothing"
     moving = [(n, a) for n, a in sent if n in BY_NUMBER and BY_NUMBER[n].moves_with(a)]
     assert moving == []
