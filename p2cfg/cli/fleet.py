@@ -592,7 +592,7 @@ def _render_doctor(result: Any) -> None:
 @click.option("--seconds", "-s", type=click.FloatRange(0.1, 600), default=None, metavar="S",
               help="How long to watch each robot's SIPs (default: every sonar disc twice).")
 @output_option
-@click.option("-j", "--jobs", type=click.IntRange(1, 256), default=64, show_default=True,
+@click.option("-j", "--jobs", type=click.IntRange(1, 256), default=64, show_default=True,  # DOCTOR_JOBS
               metavar="N", help="Robots checked at once, each on its own link (the watch is "
               "mostly waiting, so more than for the other fleet commands).")
 @handle_errors

@@ -28,6 +28,21 @@ from p2cfg.fleet.ops import (
 from p2cfg.fleet.run import StopClock, run_all
 
 OK_STATES = (OK, WARN)
+#: robots checked at once by default: the watch is waiting, not working
+DOCTOR_JOBS = 64
+
+
+def _warm() -> None:
+    """Import what every robot's thread needs once, here, before the threads start: otherwise
+    they queue on the import lock behind the first one and start hundreds of ms late."""
+    import serial  # noqa: F401
+    import serial.urlhandler.protocol_socket  # noqa: F401
+
+    import p2cfg.doctor.collect  # noqa: F401
+    import p2cfg.flash.push  # noqa: F401
+    import p2cfg.link  # noqa: F401
+    import p2cfg.params.lookup  # noqa: F401
+    import p2cfg.sim  # noqa: F401
 
 
 @dataclass
@@ -80,8 +95,9 @@ def fleet_doctor(fleet: FleetLike, settings: Settings | None = None, *,
 
     from p2cfg.fleet.ops import _settings
 
-    settings = _settings(settings)
+    settings = _settings(settings) if settings is not None else Settings(jobs=DOCTOR_JOBS)
     fleet_obj = as_fleet(fleet)
+    _warm()
     start = time.monotonic()
     outcomes, interrupted = run_all(fleet_obj.robots, _work(settings, seconds),
                                     jobs=settings.jobs, progress=settings.progress)
