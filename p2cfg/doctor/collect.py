@@ -1,7 +1,8 @@
 """The doctor's collector: connect, watch the SIPs, read the files, close; an Observation.
 
 Nothing here moves the robot: the only commands sent are the handshake's,
-CONFIG, IOREQUEST 1 (one IOpac), PULSE and CLOSE; every command goes through
+CONFIG, IOREQUEST 1 (one IOpac), GYRO 1 and GYRO 0 (a client-side gyro's
+packets, GyroType 1 only), PULSE and CLOSE; every command goes through
 :func:`_guarded`, which refuses one that can move something (the motion
 checks are in :mod:`p2cfg.doctor.motion`, run only with ``allow_motion``).
 """
@@ -56,9 +57,10 @@ def open_link(url: str, *, baud_rates: list[int] | None, timeout: float,
               clock: Callable[[], float] | None = None, say: Say | None = None) -> tuple[Any, Any, bool]:
     """A connected link, its RobotInfo, and whether a stale session was retried.
 
-    A handshake that fails after the robot answered something (ARCOS refusing a new
-    connection until its close loop ran after the last client) is retried once:
-    CLOSE, a wait of STALE_WAIT s, a new connection; ``say`` is told.
+    A handshake that fails (ARCOS refusing a new connection until its close loop ran
+    after the last client left) is retried once on the same port: CLOSE at every rate,
+    a wait of STALE_WAIT s, the handshake again; then once on a new connection (the
+    transport may be gone).  ``say`` is told before the retry.
     """
     from p2cfg.link import Link
 
@@ -112,7 +114,6 @@ def _close_stale(link: Any) -> None:
 def watch(link: Any, seconds: float, obs: Observation, *, start: float | None = None) -> None:
     """Collect SIPs and IOpacs for ``seconds`` on the link's clock from ``start`` (default now;
     the end of the handshake: the SIPs since OPEN wait in the port), asking for one IOpac."""
-
     start = link.clock() if start is None else start
     _guarded(link, IOREQUEST, 1)
     client_gyro = (obs.config or {}).get("GyroType") == 1
