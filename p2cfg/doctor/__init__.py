@@ -123,8 +123,13 @@ def run(url: str, *, seconds: float | None = None, image: str | None = None,
     from p2cfg import argcheck
     from p2cfg.doctor.collect import open_link
 
+    url = argcheck.url(url)
+    timeout = argcheck.timeout(timeout)
+    baud_rates = argcheck.baud_rates(baud_rates, "baud_rates")
     argcheck.flag(allow_motion, "allow_motion")
     watch = _check_seconds(seconds)
+    image = argcheck.optional_path(image, "image")
+    params_dir = argcheck.optional_path(params_dir, "params_dir")
     values = _image(image)
     link, info, stale = open_link(url, baud_rates=baud_rates, timeout=timeout, trace=trace,
                                   log=log, say=say)

@@ -207,3 +207,14 @@ def test_the_default_watch_lets_every_disc_fire_twice() -> None:
     report = doctor.run(SIM + "&SonarCycle=120")
     assert 2.0 <= report.seconds <= 2.3
     assert report.check("sonar").verdict == "ok"
+
+
+@pytest.mark.parametrize("kwargs", [{"timeout": -1}, {"allow_motion": "yes"}, {"image": 3},
+                                    {"seconds": float("nan")}, {"baud_rates": ["fast"]}])
+def test_the_api_refuses_bad_arguments_before_connecting(kwargs: dict[str, Any],
+                                                          sent: list[tuple[int, Any]]) -> None:
+    from p2cfg.errors import SettingError
+
+    with pytest.raises(SettingError):
+        doctor.run(SIM, **kwargs)
+    assert sent == []
