@@ -17,8 +17,11 @@ from p2cfg.doctor.model import FAIL, OK, WARN, Report
 from p2cfg.fleet.model import FleetLike, FleetRobot, as_fleet
 from p2cfg.fleet.ops import (
     DIFFERENT,
+    INTERRUPTED,
+    INVALID,
     ROBOT_FAILURES,
     SIMULATOR,
+    UNREACHABLE,
     FleetResult,
     RobotResult,
     Settings,
@@ -64,8 +67,7 @@ class DoctorFleetResult(FleetResult[DoctorResult]):
 
 def _work(settings: Settings, seconds: float | None) -> Any:
     from p2cfg.doctor import examine
-    from p2cfg.errors import P2cfgError
-    from p2cfg.fleet.ops import _link_failed
+    from p2cfg.errors import Interrupted, P2cfgError, PortURLError
 
     def work(robot: FleetRobot, clock: StopClock) -> DoctorResult:
         res = DoctorResult(robot)
@@ -75,8 +77,10 @@ def _work(settings: Settings, seconds: float | None) -> Any:
             with session(robot, settings, clock) as (link, info, _config):
                 res.info = info
                 res.report = examine(link, info, seconds=seconds, image=image, params_dir=params)
-        except ROBOT_FAILURES as exc:
-            _link_failed(res, exc)
+        except ROBOT_FAILURES as exc:  # as the other fleet commands: the robot's state
+            res.state = (INTERRUPTED if isinstance(exc, Interrupted) else
+                         INVALID if isinstance(exc, PortURLError) else UNREACHABLE)
+            res.error, res.hint = str(exc), exc.hint
             return res
         except P2cfgError as exc:  # an image that does not read: this robot's failure
             res.state, res.error, res.hint = FAIL, str(exc), exc.hint
@@ -93,9 +97,12 @@ def fleet_doctor(fleet: FleetLike, settings: Settings | None = None, *,
     """Run the doctor on every robot of ``fleet`` at once; one result per robot, in order."""
     import time
 
-    from p2cfg.fleet.ops import _settings
+    from p2cfg.errors import SettingError
 
-    settings = _settings(settings) if settings is not None else Settings(jobs=DOCTOR_JOBS)
+    if settings is None:
+        settings = Settings(jobs=DOCTOR_JOBS)
+    elif not isinstance(settings, Settings):
+        raise SettingError(f"settings must be a p2cfg.fleet.Settings (or None), not {settings!r:.60}")
     fleet_obj = as_fleet(fleet)
     _warm()
     start = time.monotonic()
