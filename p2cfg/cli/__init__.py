@@ -27,9 +27,11 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "command": ("p2cfg.cli.command", "command", "Send one client command to the robot."),
     "calibrate": ("p2cfg.cli.calibrate", "calibrate",
                   "Calibrate TicksMM, DriftFactor, RevCount and the gyro by driving and measuring."),
+    "doctor": ("p2cfg.cli.doctor", "doctor",
+               "Check the robot's health and configuration from its own data, without moving it."),
     "console": ("p2cfg.cli.console", "console", "Interactive console on an open robot connection."),
-    "fleet": ("p2cfg.cli.fleet", "fleet", "Inventory, back up, audit and push every robot of a lab at once."),
-    "ros": ("p2cfg.cli.ros", "ros", "Generate ROS descriptions (URDF, xacro, Nav2) from parameter files."),
+    "fleet": ("p2cfg.cli.fleet", "fleet", "Inventory, back up, audit, push and check every robot of a lab at once."),
+    "ros": ("p2cfg.cli.ros", "ros", "Generate ROS descriptions (URDF, xacro, Nav2) from parameter files, and check hand-written ones."),
     "sim": ("p2cfg.cli.sim", "sim", "Serve simulated P2OS robots on TCP or a pseudo-terminal."),
     "demo": ("p2cfg.cli.demo", "demo", "Walk through the main job against an embedded simulated robot."),
 }
