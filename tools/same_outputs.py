@@ -23,7 +23,8 @@ through the library API:
 
 Each case records its exit code, stdout, stderr and every file under the work
 directory afterwards, in OUT_DIR/<case>.txt.  The work directory is always
-OUT_DIR/work, so the paths printed are the same from run to run; OUT_DIR, the
+OUT_DIR/work (removed at the end: the case files hold its files, masked), so the
+paths printed are the same from run to run; OUT_DIR, the
 repository's path, timestamps and durations are masked (so a checkout of
 another commit, run with ``PYTHONPATH=CHECKOUT python CHECKOUT/tools/...``,
 compares too).  Not a test: a tool for before/after comparisons.
@@ -378,6 +379,9 @@ def main() -> int:
         params_cases(rec)
     if "command" in only:
         command_cases(rec)
+    # the case files hold every file the cases wrote, masked; the raw copies (timestamps
+    # inside them) would make ``diff -r`` of two unchanged runs differ
+    shutil.rmtree(out / "work")
     print(f"{rec.n} cases recorded in {out}", file=sys.stderr)
     return 0
 

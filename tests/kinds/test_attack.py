@@ -1,0 +1,43 @@
+"""Hostile review of issue 25's restructuring: what following the documents literally breaks.
+
+* docs/development.md "Adding a document kind": the kind module it shows, saved as
+  ``p2cfg/kinds/checklist.py`` as the section says, must pass ``tests/test_lint.py``'s
+  mypy (it did not: ``enumerate`` of ``Any | list | None``).
+* tools/same_outputs.py: two runs of an unchanged tree must leave ``diff -r`` empty, as
+  its docstring says (the raw work directory it left behind held unmasked timestamps).
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from test_adding_a_kind import _blocks  # noqa: E402
+
+
+def test_the_documented_kind_module_is_type_clean(tmp_path: Path) -> None:
+    """Saved where the section says, with the project's mypy settings, mypy exits 0."""
+    pkg = tmp_path / "p2cfg"
+    shutil.copytree(ROOT / "p2cfg", pkg, ignore=shutil.ignore_patterns("__pycache__"))
+    (pkg / "kinds" / "checklist.py").write_text(_blocks("python")[0], encoding="utf-8")
+    shutil.copy(ROOT / "pyproject.toml", tmp_path / "pyproject.toml")
+    run = subprocess.run([sys.executable, "-m", "mypy", "--cache-dir", str(tmp_path / ".mypy"),
+                          "p2cfg/kinds/checklist.py"], cwd=tmp_path, capture_output=True, text=True,
+                         timeout=600)
+    assert run.returncode == 0, run.stdout + run.stderr
+
+
+def test_same_outputs_leaves_no_unmasked_work_directory(tmp_path: Path) -> None:
+    """What the cases wrote is recorded, masked, in the case files; the raw work
+    directory (timestamps inside the files) is not left for ``diff -r`` to trip on."""
+    out = tmp_path / "out"
+    run = subprocess.run([sys.executable, str(ROOT / "tools" / "same_outputs.py"), str(out),
+                          "--only", "params"], capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stderr
+    assert sorted(p.name for p in out.iterdir() if p.is_dir()) == []
+    assert any(out.glob("*.txt"))
