@@ -1,7 +1,9 @@
 """Imports only point down: the layers of p2cfg, and no cycle between its modules.
 
 Every module of ``p2cfg/`` is parsed with ``ast``; every ``import`` counts, also those
-inside functions (the lazy ones), under ``if TYPE_CHECKING:`` and in ``try:``.  A module
+inside functions (the lazy ones), under ``if TYPE_CHECKING:`` and in ``try:``, and so do
+``importlib.import_module("p2cfg.x")`` and ``__import__("p2cfg.x")``, and, in a module
+that calls ``import_module``, every string that names a module of p2cfg (a lazy table).  A module
 belongs to the layer of the longest prefix below that names it.  A module may import a
 lower layer, or its own layer without a cycle; an upward import, or a cycle between
 modules (of any layers), fails the test, named as ``file:line``.
@@ -14,6 +16,7 @@ import of ``p2cfg.argcheck``, and ``from p2cfg import __version__`` one of the r
 from __future__ import annotations
 
 import ast
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -91,14 +94,56 @@ def _nearest(name: str) -> str | None:
     return name or None
 
 
+def _tree(module: str) -> ast.Module:
+    path = MODULES[module]
+    return ast.parse(path.read_text(encoding="utf-8"), str(path))
+
+
 def imports_of(module: str) -> list[tuple[str, int]]:
     """(imported p2cfg module, line) for every import in ``module``."""
+    tree = _tree(module)
+    return _resolved(module, ast.walk(tree), tree)
+
+
+def eager_imports_of(module: str) -> list[tuple[str, int]]:
+    """(imported p2cfg module, line) for the imports that run when ``module`` is loaded: at
+    its top level, in a top-level ``try:``, ``with`` or class body, or an ``if`` that is not
+    ``if TYPE_CHECKING:`` -- not those inside a function."""
+    tree = _tree(module)
+    found: list[ast.AST] = []
+    todo: list[ast.stmt] = list(tree.body)
+    while todo:
+        node = todo.pop()
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            continue
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            todo.extend(node.orelse)
+            continue
+        found.extend(ast.walk(node) if isinstance(node, (ast.Import, ast.ImportFrom, ast.Expr,
+                                                          ast.Assign, ast.AnnAssign)) else [node])
+        for field in ("body", "orelse", "finalbody", "handlers"):
+            todo.extend(getattr(node, field, []))
+    return _resolved(module, iter(found), tree, by_name=False)
+
+
+def _resolved(module: str, nodes: Iterator[ast.AST], tree: ast.Module,
+              by_name: bool = True) -> list[tuple[str, int]]:
+    """The p2cfg modules that ``nodes`` import; ``by_name``: with a lazy table's strings."""
     path = MODULES[module]
     package = module if path.name == "__init__.py" else module.rpartition(".")[0]
     out = []
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"), str(path))):
+    lazy_table = by_name and any(isinstance(n, ast.Call) and _called(n) == "import_module"
+                                 for n in ast.walk(tree))
+    for node in nodes:
         targets: list[str] = []
-        if isinstance(node, ast.Import):
+        if isinstance(node, ast.Call) and _called(node) in ("import_module", "__import__") and node.args:
+            first = node.args[0]
+            if isinstance(first, ast.Constant) and isinstance(first.value, str):
+                targets = [first.value]
+        elif lazy_table and isinstance(node, ast.Constant) and node.value in MODULES:
+            # a lazy table (``{"name": "p2cfg.pkg.mod"}`` fed to ``import_module``)
+            targets = [node.value]
+        elif isinstance(node, ast.Import):
             targets = [a.name for a in node.names]
         elif isinstance(node, ast.ImportFrom):
             base = node.module or ""
@@ -112,6 +157,12 @@ def imports_of(module: str) -> list[tuple[str, int]]:
                 if found is not None and found != module:
                     out.append((found, node.lineno))
     return out
+
+
+def _called(call: ast.Call) -> str | None:
+    """The name a call calls: ``import_module`` for ``importlib.import_module(...)``."""
+    func = call.func
+    return func.id if isinstance(func, ast.Name) else func.attr if isinstance(func, ast.Attribute) else None
 
 
 def _where(module: str, line: int) -> str:
@@ -132,6 +183,25 @@ def test_no_module_imports_a_higher_layer() -> None:
                 upward.append(f"{_where(module, line)}: {module} ({LAYERS[mine][0]}) imports "
                               f"{target} ({LAYERS[theirs][0]})")
     assert upward == []
+
+
+def test_loading_a_module_loads_nothing_above_it() -> None:
+    """Python runs a package's ``__init__`` before any module in it: what a package imports
+    when it is loaded lies no higher than the lowest module under it (``p2cfg.flash.fields``
+    is a format, in "link and files"; loading it must not load the domain's ``flash.push``)."""
+    upward = []
+    for package, path in MODULES.items():
+        if path.name != "__init__.py":
+            continue
+        under = [m for m in MODULES if m.startswith(package + ".")]
+        low = min([layer_of(m) for m in under] + [layer_of(package)])
+        for target, line in eager_imports_of(package):
+            if layer_of(target) > low:
+                lowest = min(under, key=layer_of)
+                upward.append(f"{_where(package, line)}: {package} loads {target} "
+                              f"({LAYERS[layer_of(target)][0]}) whenever {lowest} "
+                              f"({LAYERS[low][0]}) is imported")
+    assert sorted(set(upward)) == []
 
 
 def _cycles() -> list[list[str]]:
@@ -202,6 +272,37 @@ def test_the_check_sees_an_upward_import_also_a_lazy_one(module: str, source: st
     monkeypatch.setitem(MODULES, module, planted)
     assert target in {t for t, _ in imports_of(module)}
     assert layer_of(target) > layer_of(module)
+
+
+@pytest.mark.parametrize(("module", "source", "target"), [
+    ("p2cfg.fleet.audit", "import importlib\n_CLI = importlib.import_module('p2cfg.cli')\n", "p2cfg.cli"),
+    ("p2cfg.fleet.audit", "_CLI = __import__('p2cfg.cli')\n", "p2cfg.cli"),
+    ("p2cfg.validation.runner",
+     "import importlib\n_T = {'x': 'p2cfg.kinds.check'}\n\n\ndef f(n):\n"
+     "    return importlib.import_module(_T[n])\n", "p2cfg.kinds.check"),
+])
+def test_the_check_sees_an_import_by_name(module: str, source: str, target: str,
+                                          monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    """An import spelled as a string (``import_module``, ``__import__``, a lazy table) counts."""
+    planted = tmp_path / MODULES[module].name
+    planted.write_text(MODULES[module].read_text(encoding="utf-8") + "\n" + source, encoding="utf-8")
+    monkeypatch.setitem(MODULES, module, planted)
+    assert target in {t for t, _ in imports_of(module)}
+    assert layer_of(target) > layer_of(module)
+
+
+def test_the_check_sees_a_package_that_loads_a_higher_layer(monkeypatch: pytest.MonkeyPatch,
+                                                            tmp_path: Path) -> None:
+    """``p2cfg/flash/__init__.py`` importing ``.push`` at its top level is seen (flash.fields
+    lies lower); the same import inside a function or under TYPE_CHECKING is not eager."""
+    module = "p2cfg.flash"
+    planted = tmp_path / "__init__.py"
+    text = MODULES[module].read_text(encoding="utf-8")
+    planted.write_text(text + "\nfrom .push import Plan as _P\n", encoding="utf-8")
+    monkeypatch.setitem(MODULES, module, planted)
+    assert ("p2cfg.flash.push", text.count("\n") + 2) in eager_imports_of(module)
+    planted.write_text(text + "\n\ndef _f():\n    from .push import Plan\n", encoding="utf-8")
+    assert "p2cfg.flash.push" not in {t for t, _ in eager_imports_of(module)}
 
 
 def test_the_check_sees_a_cycle(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:

@@ -114,7 +114,8 @@ def _writable_params_dir(params_dir: str | None) -> Path:
 
 def _rename_image(image: str, new: str, params_dir: str | None, force: bool, output: str) -> None:
     """``name NEW --image FILE``: rename the image and the override file, say what to enter."""
-    from p2cfg.flash import cf_tool, read_image, rename
+    from p2cfg.flash import cf_tool, read_image
+    from p2cfg.flash.rename import rename
 
     result = rename(image, new, _writable_params_dir(params_dir), force=force)
     img = read_image(image)

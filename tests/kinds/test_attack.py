@@ -41,3 +41,19 @@ def test_same_outputs_leaves_no_unmasked_work_directory(tmp_path: Path) -> None:
     assert run.returncode == 0, run.stderr
     assert sorted(p.name for p in out.iterdir() if p.is_dir()) == []
     assert any(out.glob("*.txt"))
+
+
+def test_every_name_of_the_flash_package_is_its_modules_own() -> None:
+    """``p2cfg.flash`` loads its domain modules on first use (tests/test_layers.py): with every
+    submodule loaded, each name it exports is still the object its module defines (a name
+    that is also a submodule's, as ``rename`` was, would turn into the module)."""
+    import importlib
+    import pkgutil
+
+    import p2cfg.flash as flash
+
+    for info in pkgutil.iter_modules(flash.__path__):
+        importlib.import_module(f"p2cfg.flash.{info.name}")
+    for name in flash.__all__:
+        module = flash._LAZY.get(name, "fields")
+        assert getattr(flash, name) is getattr(importlib.import_module(f"p2cfg.flash.{module}"), name), name
