@@ -58,10 +58,29 @@ def with_checklist(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> dict[str,
     return {"module": module, "schemas": schemas, "dir": tmp_path}
 
 
+def shown_fits(shown: str, real: str) -> bool:
+    """The registry shown is the real one plus the checklist line: its imports are real
+    modules of the registry's import line, and its table the real table's lines in order,
+    the checklist's last.  A kind added since (at the end, or anywhere) does not make the
+    section wrong, so adding a kind needs no edit here."""
+    def imported(text: str) -> set[str]:
+        line = next(x for x in text.splitlines() if x.startswith("from p2cfg.kinds import "))
+        return {n.strip() for n in line.removeprefix("from p2cfg.kinds import ").split(",")}
+
+    def table(text: str) -> list[str]:
+        body = text[text.index("KINDS: tuple[Kind, ...] = ("):]
+        return [x.strip() for x in body[:body.index("\n)")].splitlines()[1:]]
+
+    rows, real_rows = table(shown), table(real)
+    ordered = iter(real_rows)
+    return (imported(shown) - {"checklist"} <= imported(real) and rows[-1] == "checklist.KIND,"
+            and all(row in ordered for row in rows[:-1]) and "checklist" not in real)
+
+
 def test_the_registry_shown_is_the_real_one_plus_one_line() -> None:
     shown = _blocks("python")[1]
     real = (ROOT / "p2cfg" / "kinds" / "registry.py").read_text(encoding="utf-8")
-    assert shown.replace(" checklist,", "").replace("    checklist.KIND,\n", "") in real
+    assert shown_fits(shown, real)
     assert shown.count("checklist") == 2
 
 

@@ -57,3 +57,18 @@ def test_every_name_of_the_flash_package_is_its_modules_own() -> None:
     for name in flash.__all__:
         module = flash._LAZY.get(name, "fields")
         assert getattr(flash, name) is getattr(importlib.import_module(f"p2cfg.flash.{module}"), name), name
+
+
+def test_adding_a_kind_needs_no_edit_of_the_section() -> None:
+    """"Adding a document kind" says a kind is its module and its registry line: a real kind
+    added to the registry (here ``foo``) leaves the section's own test passing, so the
+    section need not be edited; a shown line the registry does not have is still caught."""
+    from test_adding_a_kind import shown_fits
+
+    shown = _blocks("python")[1]
+    real = (ROOT / "p2cfg" / "kinds" / "registry.py").read_text(encoding="utf-8")
+    grown = real.replace("from p2cfg.kinds import aria_p,", "from p2cfg.kinds import aria_p, foo,")
+    grown = grown.replace("    ros.NAV2_KIND,\n)", "    ros.NAV2_KIND,\n    foo.KIND,\n)")
+    assert grown != real and shown_fits(shown, grown)
+    assert not shown_fits(shown.replace("    svg.KIND,\n", "    svg.KIND,\n    bar.KIND,\n"), real)
+    assert not shown_fits(shown.replace("aria_p, checklist,", "aria_p, bar, checklist,"), real)
