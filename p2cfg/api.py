@@ -5,7 +5,7 @@ Everything here is built on the library the CLI uses (:mod:`p2cfg.link`,
 :mod:`p2cfg.calibrate`); the ``identify``, ``lookup`` and ``validate`` commands
 call these functions, :meth:`Robot.pull` and ``robot pull`` write their files with
 :mod:`p2cfg.flash.pull`, :func:`load_params` and ``params show --effective`` layer with
-:func:`p2cfg.editing.layer`, and :func:`calibrate_robot` runs the session ``p2cfg
+:func:`p2cfg.layering.layer`, and :func:`calibrate_robot` runs the session ``p2cfg
 calibrate`` runs, so a script and the CLI get the same answers.  Every error raised on purpose is a
 :class:`p2cfg.errors.P2cfgError`; a robot that does not answer raises a
 :class:`p2cfg.errors.LinkError` (the CLI's exit code 3).
@@ -566,7 +566,7 @@ def load_params(*files: PathLike, check: bool = True) -> Params:
     that is not a parameter file (a ``.rop``, a FLASH image, a fleet file), raises
     :class:`~p2cfg.errors.ParamFileError`.
     """
-    from p2cfg import editing
+    from p2cfg import editing, layering
 
     if not files:
         raise SettingError("load_params needs at least one file (a type file, then name files)")
@@ -582,7 +582,7 @@ def load_params(*files: PathLike, check: bool = True) -> Params:
                 hint="run p2cfg validate on the files for the full report, or pass check=False",
             )
     # the layering ``params show --effective`` does; each file is read just before it is merged
-    data, notes = editing.layer(editing.read_param_set(Path(n)).data for n in names)
+    data, notes = layering.layer(editing.read_param_set(Path(n)).data for n in names)
     return Params(data, files=names, notes=notes)
 
 

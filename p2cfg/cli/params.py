@@ -104,13 +104,13 @@ def show(files: tuple[str, ...], from_robot: bool, params_dir: str | None, effec
 
 def _show_layered(files: tuple[str, ...], output: str) -> None:
     """One parameter file, or several layered as :func:`p2cfg.load_params` layers them."""
-    from p2cfg import editing
+    from p2cfg import editing, layering
     from p2cfg.text import safe
 
     docs = [_read(f, params_only=len(files) > 1).data for f in files]
-    data, notes = editing.layer(docs)
+    data, notes = layering.layer(docs)
     app = get_app()
-    for warning in editing.layering_warnings([(f, d.get("kind")) for f, d in zip(files, docs, strict=True)]):
+    for warning in layering.layering_warnings([(f, d.get("kind")) for f, d in zip(files, docs, strict=True)]):
         app.info(f"warning: {safe(warning)}")
     for note in notes:
         app.info(f"note: {safe(note)}")
@@ -333,13 +333,13 @@ def diff(a: str, b: str, exit_code: bool, output: str) -> None:
       p2cfg params diff old/Rover.yaml new/Rover.yaml -o json
       p2cfg params diff factory.rop tuned.rop
     """
-    from p2cfg import editing
+    from p2cfg import layering
     from p2cfg.text import safe
 
     da = _data(a)
     db = _data(b)
     _note_kinds(a, da, b, db)
-    changes = editing.semantic_diff(da, db)
+    changes = layering.semantic_diff(da, db)
     if output == "json":
         echo_json(_jsonable([{"op": {"-": "removed", "+": "added", "~": "changed"}[op], "key": k, "a": x, "b": y}
                              for op, k, x, y in changes]))

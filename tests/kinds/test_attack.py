@@ -72,3 +72,16 @@ def test_adding_a_kind_needs_no_edit_of_the_section() -> None:
     assert grown != real and shown_fits(shown, grown)
     assert not shown_fits(shown.replace("    svg.KIND,\n", "    svg.KIND,\n    bar.KIND,\n"), real)
     assert not shown_fits(shown.replace("aria_p, checklist,", "aria_p, bar, checklist,"), real)
+
+
+def test_nothing_in_p2cfg_reaches_layering_through_editing() -> None:
+    """editing.py was split (issue 25): layering is ``p2cfg.layering``; ``p2cfg.editing``
+    keeps its old names importable for others, but p2cfg itself calls the module that has
+    them (api.py and cli/params.py called ``editing.layer``, ``editing.semantic_diff``)."""
+    import re
+
+    via_editing = re.compile(r"\bediting\.(layer|layering_warnings|semantic_diff|merge)\b")
+    found = [f"{path.relative_to(ROOT)}:{n}" for path in sorted((ROOT / "p2cfg").rglob("*.py"))
+             for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1)
+             if via_editing.search(line)]
+    assert found == []
