@@ -79,10 +79,11 @@ def check(descriptions: tuple[str, ...], params: tuple[str, ...], params_dir: st
 
     \b
     Examples:
-      p2cfg ros check robot.urdf --params p3dx-sh
-      p2cfg ros check robot.urdf.xacro nav2_params.yaml --params params/p3dx-sh.yaml my/Rover.yaml
-      p2cfg ros check robot.urdf --params p3dx-sh-lms1xx --frame laser=laser_frame -o json
-      p2cfg ros check robot.urdf --params powerbot --format github    # in a CI job
+      p2cfg ros urdf p3dx-sh --out p3dx.urdf
+      p2cfg ros nav2 p3dx-sh --out nav2_p3dx.yaml
+      p2cfg ros check p3dx.urdf nav2_p3dx.yaml --params params/p3dx-sh.yaml
+      p2cfg ros check robot.urdf --params p3dx-sh-lms1xx -o json       # exit 1: a mismatch
+      p2cfg ros check p3dx.urdf --params powerbot-sh --format github   # exit 1: in a CI job
 
     Exit codes: 0 they agree, 1 any mismatch, 2 usage (a bad option, a file
     that does not read, a broken URDF tree, xacro not installed).

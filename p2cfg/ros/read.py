@@ -31,7 +31,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
-from p2cfg.errors import ParamFileError
+from p2cfg.errors import EXIT_USAGE, ParamFileError
 from p2cfg.params.plot import Where
 
 #: URDF and xacro files larger than this are refused before they are parsed
@@ -51,7 +51,10 @@ Mat = tuple[Vec, Vec, Vec]
 
 
 class DescriptionError(ParamFileError):
-    """A robot description (URDF, xacro, YAML) that cannot be read or makes no robot."""
+    """A robot description (URDF, xacro, YAML) that cannot be read or makes no robot (exit 2,
+    as ``ros check`` documents: 1 is kept for a mismatch)."""
+
+    exit_code = EXIT_USAGE
 
 
 class XacroMissing(DescriptionError):

@@ -178,6 +178,8 @@ def make_seed(cache: Path, servers: Servers) -> Path:
     for name, text in texts.items():
         (seed / name).parent.mkdir(parents=True, exist_ok=True)
         (seed / name).write_text(text, encoding="utf-8")
+    for name in ("robot.urdf", "nav2_params.yaml"):  # hand-written descriptions (README: ros check)
+        shutil.copy(ROOT / "tests" / "ros" / "data" / name, seed / name)
     for p in (DATA / "aria" / "lab").glob("*.p"):
         for d in ("lab", "old", "."):
             (seed / d).mkdir(exist_ok=True)

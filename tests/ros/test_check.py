@@ -464,8 +464,9 @@ def test_the_readme_listing_is_real_output(tmp_path: Path, monkeypatch: pytest.M
     command = "$ p2cfg ros check robot.urdf nav2_params.yaml"
     block = readme.split(command, 1)[1].split("```", 1)[0]
     first, *shown = block.splitlines()
-    status = shown[shown.index("$ echo $?") + 1]
-    shown = [line for line in shown[:shown.index("$ echo $?")] if line != "..."]
+    first, _, comment = first.partition("#")
+    status = comment.strip().removeprefix("exit ")
+    shown = [line for line in shown if line != "..."]
     for name in ("robot.urdf", "nav2_params.yaml"):
         shutil.copy(REPO / "tests" / "ros" / "data" / name, tmp_path / name)
     (tmp_path / "params").symlink_to(SHIPPED, target_is_directory=True)
