@@ -51,19 +51,19 @@ Say = Callable[[str], None]
 def _check_seconds(seconds: object) -> float | None:
     import math
 
-    from p2cfg.errors import SettingError
+    from p2cfg.errors import ArgumentError
 
     if seconds is None:
         return None
     if (isinstance(seconds, bool) or not isinstance(seconds, (int, float))
             or not math.isfinite(seconds) or not 0.1 <= seconds <= 600):
-        raise SettingError(f"seconds={seconds!r}: give 0.1..600 seconds (or None for the default)")
+        raise ArgumentError(f"seconds={seconds!r}: give 0.1..600 seconds (or None for the default)")
     return float(seconds)
 
 
 def observe(link: Any, info: Any, *, seconds: float | None = None,
             image: dict[str, Any] | None = None, image_path: str | None = None,
-            params_dir: str | None = None, stale: bool = False) -> Observation:
+            params_dir: str | None = None, stale: bool | str = False) -> Observation:
     """Collect an Observation on a connected link (nothing moves)."""
     from p2cfg.doctor import collect
     from p2cfg.errors import LinkTimeout
@@ -140,5 +140,6 @@ def run(url: str, *, seconds: float | None = None, image: str | None = None,
             from p2cfg.doctor.motion import drive_checks
 
             drive_checks(link, obs, say=say)
-    notes = ["stale session: sent CLOSE, waited, connected again"] if stale else []
+    notes = [f"stale session: the first handshake failed ({stale}); sent CLOSE, waited, "
+             "connected again"] if stale else []
     return report_for(obs, motion=allow_motion, notes=notes)

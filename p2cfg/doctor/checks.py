@@ -69,6 +69,11 @@ FIRMWARE_GYROS = (2, 3, 4)
 #: sonar ranges top out near 5 m: a reading at or above this is "maximum range"
 SONAR_MAX = 4999
 DISCS_PER_ARRAY = 8
+#: a disc is judged dead only after this many disc intervals (one may have fired just before
+#: the watch began, and its reading comes a SIP later)
+FIRES = 2
+#: a bumper bit held for less than this (seconds of SIPs) was pressed, not proven stuck
+STUCK_SECONDS = 1.0
 #: built-in SipCycle (ms) and SonarCycle (ms, legacy 40)
 BUILTIN_SIP_CYCLE, BUILTIN_SONAR_CYCLE = 100, 40
 #: temperature readings at or below this are "no sensor" (-128; p2cfg's simulator sends -127)
@@ -144,7 +149,8 @@ def check_link(obs: Observation) -> Check:
                      "hold it, or the firmware is stuck; power-cycle the controller")
     rate = n / max(obs.seconds, 1e-9)
     ev.append(Evidence("SIP rate", round(rate, 1), f"{expected:g}/s from SipCycle {cycle} ms", src))
-    if rate < 0.5 * expected:
+    # one SIP of slack: a short watch holds n or n+1 SIPs of a healthy robot by chance
+    if (n + 1) / max(obs.seconds, 1e-9) < 0.5 * expected:
         verdict = WARN
         problems.append(f"SIPs come at {rate:.1f}/s, under half of the {expected:g}/s SipCycle gives")
         hint = "a slow line (9600 baud with sonar) or a busy bridge; check --baud and the cable"
@@ -173,6 +179,10 @@ def check_link(obs: Observation) -> Check:
         hint = hint or ("ARCOS 2.1 and later refuse a new connection until their close loop ran "
                         "after the last client left: end clients with CLOSE, or wait before "
                         "reconnecting")
+        if lk.stale_error:
+            ev.append(Evidence("first handshake", lk.stale_error, None, "",
+                               "retried once after CLOSE and a wait; if this repeats, it is not "
+                               "a stale session"))
     ev.append(Evidence("handshake tries", lk.handshake_tries, None, ""))
     if lk.handshake_corrupt or lk.handshake_garbage:
         ev.append(Evidence("handshake damage", f"{lk.handshake_corrupt} checksum errors, "
@@ -365,7 +375,15 @@ def check_bumpers(obs: Observation) -> Check:
                             f"{','.join(map(str, extra))} set where {name} {fitted} says no "
                             "bumper is fitted")
             hint = "a reserved or unwired input reads triggered: check the wiring, or FrontBumps/RearBumps in FLASH"
-    if held:
+    span = round(_at_rest_span(obs), 3)
+    if held and span < STUCK_SECONDS:
+        verdict = verdict if verdict == FAIL else WARN
+        problems.append(f"bit{'s' if len(_bits(held, mask)) > 1 else ''} "
+                        f"{','.join(map(str, _bits(held, mask)))} pressed throughout a "
+                        f"{obs.seconds:.1f} s watch ({_sides(held)}): too short to tell a press "
+                        f"from a switch that hangs (watch {STUCK_SECONDS:g} s or more)")
+        hint = hint or "was something touching the robot? watch longer (--seconds) to tell"
+    elif held:
         verdict = FAIL
         problems.append(f"bit{'s' if len(_bits(held, mask)) > 1 else ''} "
                         f"{','.join(map(str, _bits(held, mask)))} held for the whole watch with no "
@@ -379,6 +397,13 @@ def check_bumpers(obs: Observation) -> Check:
     _io_cross_check(obs, held, ev, problems)
     summary = "; ".join(problems) if problems else "no bumper pressed at rest"
     return Check("bumpers", verdict, summary, ev, hint)
+
+
+def _at_rest_span(obs: Observation) -> float:
+    """Seconds the SIPs at rest cover: their number times the SIP cycle (each stands for one)."""
+    count = len(_values(obs, "stall_bumpers", at_rest=True))
+    cycle, _, _ = _setting(obs, "SipCycle")
+    return count * (cycle or BUILTIN_SIP_CYCLE) / 1000.0
 
 
 def _sides(bits: int) -> str:
@@ -482,10 +507,11 @@ def check_sonar(obs: Observation) -> Check:
                         f"reported but the parameter file says SonarNum {num}")
     sequences = _ping_sequences(obs)
     dead = [d for d in range(num) if d not in readings]
-    if dead and obs.seconds < interval:
+    if dead and obs.seconds < FIRES * interval:
         return Check("sonar", NOT_REPORTED, f"{len(readings)} of {num} discs fired in a "
-                     f"{obs.seconds:.2f} s watch, shorter than one disc interval", ev,
-                     "watch longer (--seconds)")
+                     f"{obs.seconds:.2f} s watch, shorter than {FIRES} disc intervals (disc"
+                     f"{'s' if len(dead) > 1 else ''} {','.join(map(str, dead))} not seen yet)",
+                     ev, "watch longer (--seconds; the default lets every disc fire twice)")
     if dead:
         verdict, hint = _dead(obs, dead, sequences, flags, problems, verdict)
     verdict = _stuck(readings, problems, verdict)
@@ -737,10 +763,13 @@ def _sonar_agree(obs: Observation, ev: list[Evidence], problems: list[str], verd
 
 def check_encoders(obs: Observation) -> Check:
     enc = obs.encoders
-    if not enc:
-        return _not_reported("encoders", "ENCODERpac")
     ev = [Evidence("commanded", obs.motion.get("what", "?"), None, "")]
     stopped = obs.motion.get("stopped", "")
+    if not enc and stopped:
+        return Check("encoders", NOT_REPORTED, f"the robot did not move ({stopped})",
+                     ev + [Evidence("run stopped", stopped)])
+    if not enc:
+        return _not_reported("encoders", "ENCODERpac")
     if stopped and not any(s.moving for s in obs.motion.get("sips", [])):
         return Check("encoders", NOT_REPORTED, f"the robot did not move ({stopped}), so the "
                      "encoders could not be followed", ev + [Evidence("run stopped", stopped)])

@@ -54,8 +54,9 @@ def _guarded(link: Any, command: int, arg: int | None = None) -> None:
 
 def open_link(url: str, *, baud_rates: list[int] | None, timeout: float,
               trace: Callable[[str], None] | None = None, log: Say | None = None,
-              clock: Callable[[], float] | None = None, say: Say | None = None) -> tuple[Any, Any, bool]:
-    """A connected link, its RobotInfo, and whether a stale session was retried.
+              clock: Callable[[], float] | None = None, say: Say | None = None) -> tuple[Any, Any, str]:
+    """A connected link, its RobotInfo, and the first handshake's error when a stale session
+    was retried ("" when the first handshake worked: the report keeps what the retry hid).
 
     A handshake that fails (ARCOS refusing a new connection until its close loop ran
     after the last client left) is retried once on the same port: CLOSE at every rate,
@@ -71,7 +72,7 @@ def open_link(url: str, *, baud_rates: list[int] | None, timeout: float,
 
     link = make()
     try:
-        return link, link.connect(), False
+        return link, link.connect(), ""
     except HandshakeError as exc:
         first = exc
     if say is not None:
@@ -79,12 +80,12 @@ def open_link(url: str, *, baud_rates: list[int] | None, timeout: float,
             f"{STALE_WAIT:g} s for the robot's close loop, then connecting again")
     try:
         _close_stale(link)
-        return link, link.connect(), True
+        return link, link.connect(), str(first) or "handshake failed"
     except LinkError:
         link.close()
     link = make()  # the transport itself may be gone (a TCP server that dropped us)
     try:
-        return link, link.connect(), True
+        return link, link.connect(), str(first) or "handshake failed"
     except LinkError as exc:
         link.close()
         exc.args = (f"{exc} (a second try after CLOSE and a {STALE_WAIT:g} s wait failed too)",)
@@ -173,11 +174,12 @@ def config_count_byte(config: Any) -> int:
     return len(build_config(config.values)) + len(config.extra) + 3
 
 
-def link_stats(link: Any, info: Any, obs: Observation, stale: bool) -> LinkStats:
+def link_stats(link: Any, info: Any, obs: Observation, stale: bool | str) -> LinkStats:
     stats = LinkStats(corrupt_frames=link.conn.corrupt_frames - info.corrupt_frames,
                       garbage_bytes=link.conn.garbage_bytes - info.garbage_bytes,
                       handshake_corrupt=info.corrupt_frames, handshake_garbage=info.garbage_bytes,
-                      handshake_tries=info.tries, stale_retry=stale, notes=list(info.notes))
+                      handshake_tries=info.tries, stale_retry=bool(stale),
+                      stale_error=stale if isinstance(stale, str) else "", notes=list(info.notes))
     if info.config is not None:
         stats.config_count = config_count_byte(info.config)
     if obs.sips:

@@ -67,6 +67,8 @@ class LinkStats:
     handshake_tries: int = 1
     #: the collector found a stale session: CLOSE sent, waited, connected again
     stale_retry: bool = False
+    #: the first handshake's error that the stale-session retry got past ("" if none)
+    stale_error: str = ""
     notes: list[str] = field(default_factory=list)
 
 

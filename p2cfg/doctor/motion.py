@@ -23,6 +23,9 @@ ENCODER = 19
 ENCODER_PACKET = 0x90
 #: how long the robot stands still between the two encoder readings at rest (seconds)
 REST_SECONDS = 0.5
+#: why nothing moves when CONFIG gave no TransVelMax
+NO_SPEED = ("no CONFIG TransVelMax: the speed limit cannot be capped to "
+            f"{SPEED} mm/s nor put back, so the robot was not driven")
 
 Say = Callable[[str], None]
 
@@ -52,8 +55,12 @@ def drive_checks(link: Any, obs: Observation, *, say: Say | None = None) -> None
     settings = Settings(distance=RUN_MM, max_speed=SPEED, allow_motion=True)
     check_request(["check"], settings, api=True)
     tell = say or (lambda _text: None)
-    tell(plan_text())
     live = dict(obs.config or {})
+    if not _known_speed(live):
+        obs.motion = {"what": "nothing", "sips": [], "rest": [], "stopped": NO_SPEED}
+        tell(f"doctor --allow-motion: not driving: {NO_SPEED}")
+        return
+    tell(plan_text())
     sips: list[SipSample] = []
 
     def on_sip(sip: Any) -> None:
@@ -93,6 +100,12 @@ def drive_checks(link: Any, obs: Observation, *, say: Say | None = None) -> None
         session.halt()
         if not (_last_flags(obs) & 1):  # the motors were off before: off again
             link.send(4, 0)
+
+
+def _known_speed(live: dict[str, Any]) -> bool:
+    """Whether CONFIG gave the speed limit the run caps (to SPEED) and puts back."""
+    value = live.get("TransVelMax")
+    return isinstance(value, int) and not isinstance(value, bool) and value > 0
 
 
 def _last_flags(obs: Observation) -> int:

@@ -300,7 +300,8 @@ def test_the_real_patrolbot_snapshot_decodes_as_the_spec_says() -> None:
     """flags 1029, stall value 4096, fault flags 0, charge state 3 (docked, float)."""
     snap = json.loads(SNAPSHOT.read_text())
     obs = Observation(name="patrolbot", robot_class="Pioneer", subclass=snap["subclass"],
-                      config=snap["config"], sips=[SipSample(0.0, snap["sip"])], seconds=0.0,
+                      config=snap["config"], seconds=1.0,  # the lab's idle reading, held 1 s
+                      sips=[SipSample(i / 10, snap["sip"]) for i in range(10)],
                       params={"Sonar parameters": {"SonarNum": 16}})
     got = {c.name: c for c in diagnose(obs)}
     want = snap["findings"]

@@ -1,0 +1,124 @@
+"""Hostile use of ``p2cfg doctor``: each test pins one problem an attack found (and its fix)."""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+import pytest
+from click.testing import CliRunner
+
+import p2cfg.doctor as doctor
+from p2cfg.cli import cli
+from p2cfg.commandtable import BY_NUMBER
+from p2cfg.doctor import FAIL, OK, WARN, Observation, SipSample
+from p2cfg.doctor.checks import check_bumpers, check_sonar
+
+SIM = "sim://p3dx-sh?clock=virtual"
+
+
+@pytest.fixture
+def sent(monkeypatch: pytest.MonkeyPatch) -> list[tuple[int, Any]]:
+    """Every command written to the robot."""
+    from p2cfg.link import Link
+
+    record: list[tuple[int, Any]] = []
+    original = Link._write
+
+    def write(self: Link, cmd: Any, port: Any = None, data: bytes | None = None) -> None:
+        record.append((cmd.command, cmd.arg))
+        original(self, cmd, port, data)
+
+    monkeypatch.setattr(Link, "_write", write)
+    return record
+
+
+def test_attack_doctor_01_seconds_nan_is_a_usage_error() -> None:
+    """click's FloatRange lets nan through (every comparison is False): exit 2, as for 0 or inf."""
+    result = CliRunner().invoke(cli, ["--port", SIM, "doctor", "--seconds", "nan", "-o", "json"])
+    assert result.exit_code == 2, result.output
+    doc = json.loads(result.stdout)
+    assert doc["ok"] is False and doc["error"]["exit"] == 2
+
+
+def test_attack_doctor_02_a_short_watch_does_not_make_a_healthy_link_slow() -> None:
+    """0.2 s holds one or two SIPs at 10/s: one SIP is not "under half the rate"."""
+    report = doctor.run(SIM, seconds=0.2)
+    assert report.check("link").verdict == OK, report.check("link").summary
+
+
+def _sonar_obs(seconds: float, seen: range) -> Observation:
+    sips = [SipSample(round(0.1 * (i + 1), 4), {"flags": 0x1E},
+                      tuple((d, 1000 + 10 * d + i) for d in seen))
+            for i in range(int(seconds * 10))]
+    return Observation(subclass="p3dx-sh", config={"SonarCycle": 40, "SipCycle": 100},
+                       sips=sips, seconds=seconds, params={"": {"SonarNum": 8}})
+
+
+def test_attack_doctor_03_a_disc_is_not_dead_before_it_could_fire_twice() -> None:
+    """Disc interval 0.32 s (8 discs x 40 ms): in 0.4 s a healthy disc may have fired once,
+    just before the watch began; it is judged dead only after two intervals (docs/doctor.md)."""
+    short = check_sonar(_sonar_obs(0.4, range(7)))
+    assert short.verdict != FAIL, short.summary
+    assert "7" in short.summary
+    long = check_sonar(_sonar_obs(1.0, range(7)))
+    assert long.verdict == FAIL and "disc 7 never fired" in long.summary
+
+
+def _bumper_obs(n: int) -> Observation:
+    sips = [SipSample(round(0.1 * (i + 1), 4), {"stall_bumpers": 0x0200}) for i in range(n)]
+    return Observation(subclass="p3dx-sh", config={"FrontBumps": 5, "RearBumps": 5,
+                                                    "SipCycle": 100},
+                       sips=sips, seconds=n / 10)
+
+
+def test_attack_doctor_04_a_bumper_held_briefly_is_not_stuck() -> None:
+    """A bumper bit held in the two SIPs of a 0.2 s watch was pressed, not proven stuck."""
+    brief = check_bumpers(_bumper_obs(2))
+    assert brief.verdict == WARN, brief.summary
+    assert "stuck" not in brief.summary
+    held = check_bumpers(_bumper_obs(10))
+    assert held.verdict == FAIL and "stuck" in held.summary
+
+
+def test_attack_doctor_05_no_config_means_no_run_at_an_unknown_speed(
+        sent: list[tuple[int, Any]], monkeypatch: pytest.MonkeyPatch) -> None:
+    """Without CONFIG the speed limit is unknown: it cannot be capped to the announced
+    150 mm/s nor put back, so nothing moves and the motion checks say why."""
+    import p2cfg.flash.push as push
+    from p2cfg.errors import LinkTimeout
+
+    def no_config(link: Any, info: Any, timeout: float) -> Any:
+        raise LinkTimeout("no CONFIG packet")
+
+    monkeypatch.setattr(push, "with_config", no_config)
+    report = doctor.run(SIM, allow_motion=True)
+    moving = [c for c in sent if c[0] in BY_NUMBER and BY_NUMBER[c[0]].moves_with(c[1])]
+    assert moving == []
+    for name in ("encoders", "stall-motion"):
+        check = report.check(name)
+        assert check.verdict == "not reported" and "CONFIG" in check.summary, check.summary
+
+
+def test_attack_doctor_06_a_stale_retry_keeps_the_first_failure(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """The retried handshake's first error is in the report, not only on stderr."""
+    from p2cfg.doctor import collect
+    from p2cfg.errors import HandshakeError
+    from p2cfg.link import Link
+
+    monkeypatch.setattr(collect, "STALE_WAIT", 0.01)
+    real = Link.connect
+    calls: list[int] = []
+
+    def connect(self: Link) -> Any:
+        calls.append(1)
+        if len(calls) == 1:
+            raise HandshakeError("checksum errors at 9600 baud: a noisy line")
+        return real(self)
+
+    monkeypatch.setattr(Link, "connect", connect)
+    doc = doctor.run(SIM).as_dict()
+    link = next(c for c in doc["checks"] if c["name"] == "link")
+    assert link["verdict"] == WARN
+    assert any("noisy line" in str(e["value"]) for e in link["evidence"]), link["evidence"]
