@@ -102,11 +102,17 @@ def _last(obs: Observation, name: str) -> int | None:
 
 def _setting(obs: Observation, *names: str) -> tuple[Any, str, str]:
     """(value, source, field name) of the first of ``names`` CONFIG, else the image, carries."""
-    for where, values in ((CONFIG, obs.config), (IMAGE, obs.image)):
+    for where, values in ((CONFIG, obs.config), (IMAGE, _own_image(obs))):
         for name in names:
             if values and isinstance(values.get(name), int) and not isinstance(values.get(name), bool):
                 return values[name], where, name
     return None, "", names[0]
+
+
+def _own_image(obs: Observation) -> dict[str, Any]:
+    """The FLASH image's values when the image is this robot's; {} for another robot's
+    (its Name or SubType differs: the config check says so and nothing else reads it)."""
+    return {} if _other_robot(obs) else (obs.image or {})
 
 
 def _param(obs: Observation, key: str) -> Any:
@@ -200,7 +206,7 @@ def check_link(obs: Observation) -> Check:
 
 def battery_system(obs: Observation) -> tuple[int, str]:
     """12 or 24 (volts) and why: BattConv of the FLASH image, else what the subclass implies."""
-    conv = (obs.image or {}).get("BattConv")
+    conv = _own_image(obs).get("BattConv")
     if isinstance(conv, int) and conv in (0, 1):
         return (24 if conv else 12), f"BattConv {conv}, {IMAGE}"
     sub = obs.subclass.lower()
@@ -443,7 +449,7 @@ def _io_cross_check(obs: Observation, held: int, ev: list[Evidence], problems: l
 
 def _ping_sequences(obs: Observation) -> dict[int, set[int]] | None:
     """Disc numbers (0-based) each array fires, from the image's Sonar1..Sonar4 (None: unknown)."""
-    image = obs.image or {}
+    image = _own_image(obs)
     if not any(f"Sonar{k}" in image for k in range(1, 5)):
         return None
     out: dict[int, set[int]] = {}

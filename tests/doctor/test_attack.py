@@ -122,3 +122,20 @@ def test_attack_doctor_06_a_stale_retry_keeps_the_first_failure(
     link = next(c for c in doc["checks"] if c["name"] == "link")
     assert link["verdict"] == WARN
     assert any("noisy line" in str(e["value"]) for e in link["evidence"]), link["evidence"]
+
+
+def test_attack_doctor_07_an_image_of_another_robot_is_read_by_no_check() -> None:
+    """Another robot's image (its Name differs) said "not compared", yet its BattConv 1 judged
+    a 12 V P3-DX on 24 V thresholds, and its FrontBumps and Sonar1 were used as this robot's."""
+    from p2cfg.doctor import diagnose
+
+    sips = [SipSample(i / 10, {"battery": 130, "battery_x10": 130, "flags": 0x1E,
+                               "stall_bumpers": 0}) for i in range(10)]
+    obs = Observation(name="Rover", subclass="p3dx-sh", sips=sips, seconds=1.0,
+                      config={"LowBattery": 115, "ShutdownVoltage": 105},
+                      image={"Name": "Scout", "BattConv": 1, "FrontBumps": 5})
+    checks = {c.name: c for c in diagnose(obs)}
+    battery = checks["battery"]
+    assert (battery.verdict, battery.summary) == (OK, "13.0 V on a 12 V system")
+    assert not any(e.source == "FLASH image" for c in checks.values() for e in c.evidence)
+    assert "of another robot" in checks["config"].summary
