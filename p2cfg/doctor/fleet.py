@@ -97,8 +97,10 @@ def fleet_doctor(fleet: FleetLike, settings: Settings | None = None, *,
     """Run the doctor on every robot of ``fleet`` at once; one result per robot, in order."""
     import time
 
+    from p2cfg.doctor import _check_seconds
     from p2cfg.errors import SettingError
 
+    seconds = _check_seconds(seconds)  # a usage error before any robot, not a "fail" per robot
     if settings is None:
         settings = Settings(jobs=DOCTOR_JOBS)
     elif not isinstance(settings, Settings):

@@ -139,3 +139,22 @@ def test_attack_doctor_07_an_image_of_another_robot_is_read_by_no_check() -> Non
     assert (battery.verdict, battery.summary) == (OK, "13.0 V on a 12 V system")
     assert not any(e.source == "FLASH image" for c in checks.values() for e in c.evidence)
     assert "of another robot" in checks["config"].summary
+
+
+def test_attack_doctor_08_fleet_doctor_refuses_bad_seconds_before_any_robot(
+        tmp_path: Any, sent: list[tuple[int, Any]]) -> None:
+    """--seconds nan (or the API's seconds=-5) connected to every robot and called each one
+    "fail", a health verdict for a usage error."""
+    from p2cfg.doctor.fleet import fleet_doctor
+    from p2cfg.errors import SettingError
+
+    path = tmp_path / "fleet.yaml"
+    path.write_text("kind: fleet\ndefaults: {simulator: true}\nrobots:\n  - name: Rover\n"
+                    f"    port: \"{SIM}&name=Rover\"\n")
+    result = CliRunner().invoke(cli, ["fleet", "doctor", str(path), "--seconds", "nan",
+                                      "-o", "json"])
+    assert result.exit_code == 2, result.output
+    assert json.loads(result.stdout)["error"]["exit"] == 2
+    with pytest.raises(SettingError, match="seconds=-5"):
+        fleet_doctor(path, seconds=-5)
+    assert sent == []
