@@ -663,17 +663,19 @@ def check_faults(obs: Observation) -> Check:
     named = [(b, FAULT_BITS[b]) for b in _bits(seen, 0xFFFF) if b not in FAULTS_ELSEWHERE]
     ev = [Evidence("FAULTFLAGS", f"{seen:#06x}" if faults else "not reported", None, SIP)]
     problems = [f"FAULTFLAGS bit {b}: {name}" for b, name in named]
+    mtx: list[str] = []
     if flags3:
         f3 = flags3[-1]
         ev.append(Evidence("FLAGS3", f"{f3:#010x}", None, SIP))
-        problems += [f"FLAGS3 bit {b}: {n}" for b, n in FLAGS3_BITS.items() if f3 & (1 << b)]
+        mtx += [f"FLAGS3 bit {b}: {n}" for b, n in FLAGS3_BITS.items() if f3 & (1 << b)]
         if not f3 & FLAGS3_ROTATION_LOOP:
-            problems.append("FLAGS3 bit 4 clear: rotation loop not enabled")
+            mtx.append("FLAGS3 bit 4 clear: rotation loop not enabled")
     else:
         ev.append(Evidence("FLAGS3", "not reported", None, ""))
+    problems += mtx
     if not problems:
         return Check("faults", OK, "no fault bits set", ev)
-    verdict = WARN if all(b in FAULTS_WARN for b, _ in named) and not flags3 else FAIL
+    verdict = WARN if all(b in FAULTS_WARN for b, _ in named) and not mtx else FAIL
     return Check("faults", verdict, "; ".join(problems), ev,
                  "see the controller's manual for each fault; a reset clears latched ones")
 

@@ -158,3 +158,15 @@ def test_attack_doctor_08_fleet_doctor_refuses_bad_seconds_before_any_robot(
     with pytest.raises(SettingError, match="seconds=-5"):
         fleet_doctor(path, seconds=-5)
     assert sent == []
+
+
+def test_attack_doctor_09_a_healthy_flags3_does_not_make_a_warning_a_failure() -> None:
+    """FAULTFLAGS bit 7 (encoder degradation) is a warn; on an MTX robot whose FLAGS3 is
+    healthy (bit 4 set: rotation loop on, nothing else) it was a fail."""
+    from p2cfg.doctor.checks import check_faults
+
+    sips = [SipSample(i / 10, {"fault_flags": 0x0080, "flags3": 0x10}) for i in range(10)]
+    check = check_faults(Observation(subclass="pioneer-lx", sips=sips, seconds=1.0))
+    assert (check.verdict, check.summary) == (WARN, "FAULTFLAGS bit 7: encoder degradation")
+    bad = [SipSample(i / 10, {"fault_flags": 0x0080, "flags3": 0x12}) for i in range(10)]
+    assert check_faults(Observation(sips=bad, seconds=1.0)).verdict == FAIL
