@@ -48,8 +48,12 @@ def _encoders(link: Any, timeout: float = 1.5) -> tuple[int, int] | None:
     return None
 
 
-def drive_checks(link: Any, obs: Observation, *, say: Say | None = None) -> None:
-    """Drive the short run and record what the motion checks read into ``obs``."""
+def drive_checks(link: Any, obs: Observation, *, say: Say | None = None,
+                 reconnect: Callable[[], Any] | None = None) -> None:
+    """Drive the short run and record what the motion checks read into ``obs``.
+
+    ``reconnect`` (``() -> (link, info, config values)``) connects again when the link is lost
+    during the run, to stop the robot and put its speed limit back."""
     from p2cfg.calibrate import MotionStopped, Session, Settings, check_request, ctrl_c_held
 
     settings = Settings(distance=RUN_MM, max_speed=SPEED, allow_motion=True)
@@ -66,11 +70,11 @@ def drive_checks(link: Any, obs: Observation, *, say: Say | None = None) -> None
     def on_sip(sip: Any) -> None:
         sips.append(SipSample(round(link.clock(), 4), dict(sip.fields), tuple(sip.sonar), sip.moving))
 
-    def reconnect() -> Any:
+    def no_reconnect() -> Any:
         raise MotionStopped("the link was lost during the run")
 
     session = Session(link, None, live, settings, measure=lambda _r: 0.0, say=tell,
-                      reconnect=reconnect, on_sip=on_sip, api=True)
+                      reconnect=reconnect or no_reconnect, on_sip=on_sip, api=True)
     snapshot = {k: live[k] for k in ("TransVelMax",) if k in live}
     obs.motion = {"what": f"{RUN_MM} mm straight forward", "sips": sips, "rest": []}
     try:
@@ -97,9 +101,23 @@ def drive_checks(link: Any, obs: Observation, *, say: Say | None = None) -> None
             tell(f"doctor: {what}")
         raise
     finally:
-        session.halt()
-        if not (_last_flags(obs) & 1):  # the motors were off before: off again
-            link.send(4, 0)
+        _finish(session, link, motors_were_on=bool(_last_flags(obs) & 1))
+
+
+def _finish(session: Any, link: Any, *, motors_were_on: bool) -> None:
+    """E_STOP, STOP and (if they were off) the motors off, on the link the session ended on
+    (a new one after a lost link, which is then closed); best effort after a failure."""
+    from p2cfg.errors import P2cfgError
+
+    session.halt()
+    try:
+        if not motors_were_on:  # the motors were off before: off again
+            session.link.send(4, 0)
+    except (P2cfgError, OSError):
+        pass  # the link is gone: the robot's watchdog stops it
+    finally:
+        if session.link is not link:
+            session.link.close()
 
 
 def _known_speed(live: dict[str, Any]) -> bool:

@@ -170,3 +170,25 @@ def test_attack_doctor_09_a_healthy_flags3_does_not_make_a_warning_a_failure() -
     assert (check.verdict, check.summary) == (WARN, "FAULTFLAGS bit 7: encoder degradation")
     bad = [SipSample(i / 10, {"fault_flags": 0x0080, "flags3": 0x12}) for i in range(10)]
     assert check_faults(Observation(sips=bad, seconds=1.0)).verdict == FAIL
+
+
+def test_attack_doctor_10_a_link_lost_mid_run_is_reconnected_to_stop_and_restore(
+        sent: list[tuple[int, Any]]) -> None:
+    """The link drops while MOVE runs: doctor connected again to send E_STOP, STOP and the
+    speed limit back where it differs (calibrate's recovery), instead of not even trying and
+    leaving it to the watchdog; the CLI still exits 3 with one JSON document."""
+    from p2cfg.errors import LinkError
+
+    said: list[str] = []
+    with pytest.raises(LinkError):
+        doctor.run(SIM + "&fault=disconnect:motion", allow_motion=True, say=said.append)
+    after = sent[sent.index((8, 200)) + 1:]
+    opened = after.index((1, None))  # OPEN of the new connection
+    tail = after[opened:]
+    # (a new sim:// link is a fresh robot whose CONFIG already says TransVelMax 750: nothing
+    # to push back; calibrate's push sends only what differs from the new CONFIG)
+    assert (55, None) in tail and (29, None) in tail, after
+    assert any("reconnected, stopped the robot" in s for s in said), said
+    result = CliRunner().invoke(cli, ["--port", SIM + "&fault=disconnect:motion", "doctor",
+                                      "--allow-motion", "-o", "json"])
+    assert result.exit_code == 3 and json.loads(result.stdout)["ok"] is False
