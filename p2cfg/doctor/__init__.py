@@ -94,7 +94,7 @@ def report_for(obs: Observation, *, motion: bool = False, notes: list[str] | Non
 
 
 def examine(link: Any, info: Any, *, seconds: float | None = None, image: str | None = None,
-            params_dir: str | None = None, stale: bool = False) -> Report:
+            params_dir: str | None = None, stale: bool | str = False) -> Report:
     """The doctor's report for a robot on a connected ``link`` (``info``: its RobotInfo)."""
     values = _image(image)
     obs = observe(link, info, seconds=_check_seconds(seconds), image=values, image_path=image,

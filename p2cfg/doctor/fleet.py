@@ -10,6 +10,8 @@ verdict of its checks (``ok``, ``warn``, ``fail``), or the fleet's own states
 
 from __future__ import annotations
 
+import contextlib
+from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
 
@@ -26,7 +28,6 @@ from p2cfg.fleet.ops import (
     RobotResult,
     Settings,
     identity_state,
-    session,
 )
 from p2cfg.fleet.run import StopClock, run_all
 
@@ -74,9 +75,10 @@ def _work(settings: Settings, seconds: float | None) -> Any:
         image = str(robot.image) if robot.image is not None and robot.image.is_file() else None
         params = str(robot.params) if robot.params is not None else None
         try:
-            with session(robot, settings, clock) as (link, info, _config):
+            with _doctor_session(robot, settings, clock) as (link, info, stale):
                 res.info = info
-                res.report = examine(link, info, seconds=seconds, image=image, params_dir=params)
+                res.report = examine(link, info, seconds=seconds, image=image, params_dir=params,
+                                     stale=stale)
         except ROBOT_FAILURES as exc:  # as the other fleet commands: the robot's state
             res.state = (INTERRUPTED if isinstance(exc, Interrupted) else
                          INVALID if isinstance(exc, PortURLError) else UNREACHABLE)
@@ -90,6 +92,29 @@ def _work(settings: Settings, seconds: float | None) -> Any:
         return res
 
     return work
+
+
+@contextlib.contextmanager
+def _doctor_session(robot: FleetRobot, settings: Settings,
+                    clock: StopClock) -> Iterator[tuple[Any, Any, str]]:
+    """A connected link to ``robot`` as ``p2cfg doctor`` opens one (a stale session is
+    closed, waited for and retried: :func:`p2cfg.doctor.collect.open_link`), its RobotInfo
+    with CONFIG (its serial, for :func:`identity_state`) and the stale retry's first error."""
+    from p2cfg.doctor.collect import open_link
+    from p2cfg.errors import LinkTimeout
+    from p2cfg.flash.push import with_config
+    from p2cfg.fleet.model import check_blank
+
+    check_blank(robot.url)
+    timeout = settings.timeout_for(robot)
+    link, info, stale = open_link(robot.url, baud_rates=settings.baud_rates_for(robot),
+                                  timeout=timeout, clock=clock)
+    with link:
+        try:
+            info, _config = with_config(link, info, min(timeout, 2.0))
+        except LinkTimeout:  # old firmware: its CONFIG checks say not reported
+            pass
+        yield link, info, stale
 
 
 def fleet_doctor(fleet: FleetLike, settings: Settings | None = None, *,

@@ -192,3 +192,18 @@ def test_attack_doctor_10_a_link_lost_mid_run_is_reconnected_to_stop_and_restore
     result = CliRunner().invoke(cli, ["--port", SIM + "&fault=disconnect:motion", "doctor",
                                       "--allow-motion", "-o", "json"])
     assert result.exit_code == 3 and json.loads(result.stdout)["ok"] is False
+
+
+def test_attack_doctor_11_fleet_doctor_retries_a_stale_session_as_doctor_does(
+        tmp_path: Any) -> None:
+    """A controller that refuses the first connection (stale_close=1) was "unreachable" (exit 3)
+    in fleet doctor, while p2cfg doctor closes, waits, retries and warns."""
+    path = tmp_path / "fleet.yaml"
+    path.write_text("kind: fleet\ndefaults: {simulator: true}\nrobots:\n  - name: Old\n"
+                    f"    port: \"{SIM}&name=Old&stale_close=1\"\n")
+    result = CliRunner().invoke(cli, ["fleet", "doctor", str(path), "-o", "json"])
+    assert result.exit_code == 0, result.output
+    robot = json.loads(result.stdout)["robots"][0]
+    assert robot["state"] == WARN
+    link = next(c for c in robot["doctor"]["checks"] if c["name"] == "link")
+    assert link["verdict"] == WARN and "stale session" in link["summary"]
