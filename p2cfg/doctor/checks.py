@@ -627,6 +627,7 @@ def check_temperature(obs: Observation) -> Check:
     flags = _last(obs, "flags")
     faults = _last(obs, "fault_flags")
     limit, src, _ = _setting(obs, "HighTemperatureShutdown")
+    limit = limit or None  # 0: no shutdown temperature set (as the battery thresholds' 0)
     ev = []
     hot_flag = flags is not None and bool(flags & HOT_BIT)
     hot_fault = faults is not None and bool(faults & 0x02)
@@ -649,6 +650,9 @@ def check_temperature(obs: Observation) -> Check:
     if limit is not None and now >= limit - TEMP_MARGIN:
         return Check("temperature", WARN, f"{now} C: within {TEMP_MARGIN} C of the shutdown "
                      f"temperature {limit} C", ev, "check the fans and vents")
+    if limit is None:
+        return Check("temperature", OK, f"{now} C; no HighTemperatureShutdown to compare with, "
+                     "the controller's high-temperature flags are clear", ev)
     return Check("temperature", OK, f"{now} C", ev)
 
 

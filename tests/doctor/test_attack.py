@@ -207,3 +207,15 @@ def test_attack_doctor_11_fleet_doctor_retries_a_stale_session_as_doctor_does(
     assert robot["state"] == WARN
     link = next(c for c in robot["doctor"]["checks"] if c["name"] == "link")
     assert link["verdict"] == WARN and "stale session" in link["summary"]
+
+
+def test_attack_doctor_12_a_shutdown_temperature_of_0_is_no_threshold() -> None:
+    """HighTemperatureShutdown 0 made 30 C a fail ("at or above 0 C") while the controller's own
+    flags said not hot; 0 is "not set", as for the battery thresholds (and the simulator)."""
+    report = doctor.run(SIM + "&HighTemperatureShutdown=0&temperature=30")
+    check = report.check("temperature")
+    assert (check.verdict, check.summary) == (OK, "30 C; no HighTemperatureShutdown to compare "
+                                              "with, the controller's high-temperature flags are "
+                                              "clear")
+    hot = doctor.run(SIM + "&temperature=85").check("temperature")
+    assert hot.verdict == FAIL
