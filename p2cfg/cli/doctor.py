@@ -6,7 +6,7 @@ import sys
 
 import click
 
-from p2cfg.cli._context import echo_json, get_app, handle_errors
+from p2cfg.cli._context import echo_json, emit_error_json, get_app, handle_errors
 
 
 @click.command("doctor")
@@ -53,14 +53,22 @@ def doctor(seconds: float | None, image: str | None, params_dir: str | None,
     Exit codes: 0 no check failed, 1 a check failed, 2 usage, 3 the robot
     could not be reached.
     """
+    from p2cfg.cli.calibrate import Signalled, _signals_stop
     from p2cfg.doctor import render, run
 
     if output is not None:
         fmt = output
     app = get_app()
-    report = run(app.port_url, seconds=seconds, image=image, params_dir=params_dir,
-                 allow_motion=allow_motion, baud_rates=app.baud_rates(), timeout=app.timeout,
-                 trace=app.trace_writer(), log=app.debug, say=app.info)
+    try:
+        with _signals_stop():  # SIGTERM/SIGHUP take Ctrl-C's way: stop, restore, CLOSE
+            report = run(app.port_url, seconds=seconds, image=image, params_dir=params_dir,
+                         allow_motion=allow_motion, baud_rates=app.baud_rates(),
+                         timeout=app.timeout, trace=app.trace_writer(), log=app.debug,
+                         say=app.info)
+    except Signalled as exc:
+        click.echo(f"p2cfg: terminated ({exc})", err=True)
+        emit_error_json("terminated", f"terminated ({exc})", 128 + exc.number)
+        sys.exit(128 + exc.number)
     if fmt == "json":
         echo_json(render.json_document(report))
     else:

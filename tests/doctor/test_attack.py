@@ -219,3 +219,35 @@ def test_attack_doctor_12_a_shutdown_temperature_of_0_is_no_threshold() -> None:
                                               "clear")
     hot = doctor.run(SIM + "&temperature=85").check("temperature")
     assert hot.verdict == FAIL
+
+
+def test_attack_doctor_13_sigterm_during_the_run_stops_and_restores(
+        sent: list[tuple[int, Any]], monkeypatch: pytest.MonkeyPatch) -> None:
+    """SIGTERM while MOVE runs took the default way out (the process died): no E_STOP, STOP,
+    speed limit or CLOSE.  It now takes Ctrl-C's way, as in calibrate: exit 143, one JSON
+    document."""
+    import os
+    import signal
+
+    from p2cfg.calibrate import Session
+
+    def straight(self: Session, mm: int) -> Any:
+        self.link.send(8, mm)  # MOVE goes out, then SIGTERM
+        os.kill(os.getpid(), signal.SIGTERM)
+        for _ in self.link.events(0.2):
+            pass
+        raise AssertionError("SIGTERM did not stop the run")
+
+    monkeypatch.setattr(Session, "straight", straight)
+    unhandled: list[int] = []
+    previous = signal.signal(signal.SIGTERM, lambda n, _f: unhandled.append(n))  # not the default
+    try:
+        result = CliRunner().invoke(cli, ["--port", SIM, "doctor", "--allow-motion", "-o", "json"])
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    assert unhandled == []
+    assert result.exit_code == 143, result.output
+    assert json.loads(result.stdout)["error"]["code"] == "terminated"
+    after = sent[sent.index((8, 200)):]
+    assert (55, None) in after and (29, None) in after and (6, 750) in after, after
+    assert after[-1][0] == 2  # CLOSE
