@@ -51,19 +51,19 @@ Say = Callable[[str], None]
 def _check_seconds(seconds: object) -> float | None:
     import math
 
-    from p2cfg.errors import SettingError
+    from p2cfg.errors import ArgumentError
 
     if seconds is None:
         return None
     if (isinstance(seconds, bool) or not isinstance(seconds, (int, float))
             or not math.isfinite(seconds) or not 0.1 <= seconds <= 600):
-        raise SettingError(f"seconds={seconds!r}: give 0.1..600 seconds (or None for the default)")
+        raise ArgumentError(f"seconds={seconds!r}: give 0.1..600 seconds (or None for the default)")
     return float(seconds)
 
 
 def observe(link: Any, info: Any, *, seconds: float | None = None,
             image: dict[str, Any] | None = None, image_path: str | None = None,
-            params_dir: str | None = None, stale: bool = False) -> Observation:
+            params_dir: str | None = None, stale: bool | str = False) -> Observation:
     """Collect an Observation on a connected link (nothing moves)."""
     from p2cfg.doctor import collect
     from p2cfg.errors import LinkTimeout
@@ -94,7 +94,7 @@ def report_for(obs: Observation, *, motion: bool = False, notes: list[str] | Non
 
 
 def examine(link: Any, info: Any, *, seconds: float | None = None, image: str | None = None,
-            params_dir: str | None = None, stale: bool = False) -> Report:
+            params_dir: str | None = None, stale: bool | str = False) -> Report:
     """The doctor's report for a robot on a connected ``link`` (``info``: its RobotInfo)."""
     values = _image(image)
     obs = observe(link, info, seconds=_check_seconds(seconds), image=values, image_path=image,
@@ -139,6 +139,24 @@ def run(url: str, *, seconds: float | None = None, image: str | None = None,
         if allow_motion:
             from p2cfg.doctor.motion import drive_checks
 
-            drive_checks(link, obs, say=say)
-    notes = ["stale session: sent CLOSE, waited, connected again"] if stale else []
+            drive_checks(link, obs, say=say,
+                         reconnect=lambda: _reconnect(url, baud_rates, timeout, trace, log))
+    notes = [f"stale session: the first handshake failed ({stale}); sent CLOSE, waited, "
+             "connected again"] if stale else []
     return report_for(obs, motion=allow_motion, notes=notes)
+
+
+def _reconnect(url: str, baud_rates: list[int] | None, timeout: float,
+               trace: Callable[[str], None] | None, log: Say | None) -> tuple[Any, Any, dict[str, Any]]:
+    """A new connection after the link was lost mid-run: (link, RobotInfo, CONFIG values), for
+    the motion run's recovery to stop the robot and put its speed limit back."""
+    from p2cfg.flash.push import with_config
+    from p2cfg.link import Link
+
+    link = Link(url, baud_rates=baud_rates, timeout=timeout, trace=trace, log=log)
+    try:
+        info, config = with_config(link, link.connect(), min(timeout, 2.0))
+    except BaseException:
+        link.close()
+        raise
+    return link, info, dict(config.values)

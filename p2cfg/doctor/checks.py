@@ -69,6 +69,11 @@ FIRMWARE_GYROS = (2, 3, 4)
 #: sonar ranges top out near 5 m: a reading at or above this is "maximum range"
 SONAR_MAX = 4999
 DISCS_PER_ARRAY = 8
+#: a disc is judged dead only after this many disc intervals (one may have fired just before
+#: the watch began, and its reading comes a SIP later)
+FIRES = 2
+#: a bumper bit held for less than this (seconds of SIPs) was pressed, not proven stuck
+STUCK_SECONDS = 1.0
 #: built-in SipCycle (ms) and SonarCycle (ms, legacy 40)
 BUILTIN_SIP_CYCLE, BUILTIN_SONAR_CYCLE = 100, 40
 #: temperature readings at or below this are "no sensor" (-128; p2cfg's simulator sends -127)
@@ -97,11 +102,17 @@ def _last(obs: Observation, name: str) -> int | None:
 
 def _setting(obs: Observation, *names: str) -> tuple[Any, str, str]:
     """(value, source, field name) of the first of ``names`` CONFIG, else the image, carries."""
-    for where, values in ((CONFIG, obs.config), (IMAGE, obs.image)):
+    for where, values in ((CONFIG, obs.config), (IMAGE, _own_image(obs))):
         for name in names:
             if values and isinstance(values.get(name), int) and not isinstance(values.get(name), bool):
                 return values[name], where, name
     return None, "", names[0]
+
+
+def _own_image(obs: Observation) -> dict[str, Any]:
+    """The FLASH image's values when the image is this robot's; {} for another robot's
+    (its Name or SubType differs: the config check says so and nothing else reads it)."""
+    return {} if _other_robot(obs) else (obs.image or {})
 
 
 def _param(obs: Observation, key: str) -> Any:
@@ -144,7 +155,8 @@ def check_link(obs: Observation) -> Check:
                      "hold it, or the firmware is stuck; power-cycle the controller")
     rate = n / max(obs.seconds, 1e-9)
     ev.append(Evidence("SIP rate", round(rate, 1), f"{expected:g}/s from SipCycle {cycle} ms", src))
-    if rate < 0.5 * expected:
+    # one SIP of slack: a short watch holds n or n+1 SIPs of a healthy robot by chance
+    if (n + 1) / max(obs.seconds, 1e-9) < 0.5 * expected:
         verdict = WARN
         problems.append(f"SIPs come at {rate:.1f}/s, under half of the {expected:g}/s SipCycle gives")
         hint = "a slow line (9600 baud with sonar) or a busy bridge; check --baud and the cable"
@@ -173,6 +185,10 @@ def check_link(obs: Observation) -> Check:
         hint = hint or ("ARCOS 2.1 and later refuse a new connection until their close loop ran "
                         "after the last client left: end clients with CLOSE, or wait before "
                         "reconnecting")
+        if lk.stale_error:
+            ev.append(Evidence("first handshake", lk.stale_error, None, "",
+                               "retried once after CLOSE and a wait; if this repeats, it is not "
+                               "a stale session"))
     ev.append(Evidence("handshake tries", lk.handshake_tries, None, ""))
     if lk.handshake_corrupt or lk.handshake_garbage:
         ev.append(Evidence("handshake damage", f"{lk.handshake_corrupt} checksum errors, "
@@ -190,7 +206,7 @@ def check_link(obs: Observation) -> Check:
 
 def battery_system(obs: Observation) -> tuple[int, str]:
     """12 or 24 (volts) and why: BattConv of the FLASH image, else what the subclass implies."""
-    conv = (obs.image or {}).get("BattConv")
+    conv = _own_image(obs).get("BattConv")
     if isinstance(conv, int) and conv in (0, 1):
         return (24 if conv else 12), f"BattConv {conv}, {IMAGE}"
     sub = obs.subclass.lower()
@@ -365,7 +381,15 @@ def check_bumpers(obs: Observation) -> Check:
                             f"{','.join(map(str, extra))} set where {name} {fitted} says no "
                             "bumper is fitted")
             hint = "a reserved or unwired input reads triggered: check the wiring, or FrontBumps/RearBumps in FLASH"
-    if held:
+    span = round(_at_rest_span(obs), 3)
+    if held and span < STUCK_SECONDS:
+        verdict = verdict if verdict == FAIL else WARN
+        problems.append(f"bit{'s' if len(_bits(held, mask)) > 1 else ''} "
+                        f"{','.join(map(str, _bits(held, mask)))} pressed throughout a "
+                        f"{obs.seconds:.1f} s watch ({_sides(held)}): too short to tell a press "
+                        f"from a switch that hangs (watch {STUCK_SECONDS:g} s or more)")
+        hint = hint or "was something touching the robot? watch longer (--seconds) to tell"
+    elif held:
         verdict = FAIL
         problems.append(f"bit{'s' if len(_bits(held, mask)) > 1 else ''} "
                         f"{','.join(map(str, _bits(held, mask)))} held for the whole watch with no "
@@ -379,6 +403,13 @@ def check_bumpers(obs: Observation) -> Check:
     _io_cross_check(obs, held, ev, problems)
     summary = "; ".join(problems) if problems else "no bumper pressed at rest"
     return Check("bumpers", verdict, summary, ev, hint)
+
+
+def _at_rest_span(obs: Observation) -> float:
+    """Seconds the SIPs at rest cover: their number times the SIP cycle (each stands for one)."""
+    count = len(_values(obs, "stall_bumpers", at_rest=True))
+    cycle, _, _ = _setting(obs, "SipCycle")
+    return count * (cycle or BUILTIN_SIP_CYCLE) / 1000.0
 
 
 def _sides(bits: int) -> str:
@@ -418,7 +449,7 @@ def _io_cross_check(obs: Observation, held: int, ev: list[Evidence], problems: l
 
 def _ping_sequences(obs: Observation) -> dict[int, set[int]] | None:
     """Disc numbers (0-based) each array fires, from the image's Sonar1..Sonar4 (None: unknown)."""
-    image = obs.image or {}
+    image = _own_image(obs)
     if not any(f"Sonar{k}" in image for k in range(1, 5)):
         return None
     out: dict[int, set[int]] = {}
@@ -482,10 +513,11 @@ def check_sonar(obs: Observation) -> Check:
                         f"reported but the parameter file says SonarNum {num}")
     sequences = _ping_sequences(obs)
     dead = [d for d in range(num) if d not in readings]
-    if dead and obs.seconds < interval:
+    if dead and obs.seconds < FIRES * interval:
         return Check("sonar", NOT_REPORTED, f"{len(readings)} of {num} discs fired in a "
-                     f"{obs.seconds:.2f} s watch, shorter than one disc interval", ev,
-                     "watch longer (--seconds)")
+                     f"{obs.seconds:.2f} s watch, shorter than {FIRES} disc intervals (disc"
+                     f"{'s' if len(dead) > 1 else ''} {','.join(map(str, dead))} not seen yet)",
+                     ev, "watch longer (--seconds; the default lets every disc fire twice)")
     if dead:
         verdict, hint = _dead(obs, dead, sequences, flags, problems, verdict)
     verdict = _stuck(readings, problems, verdict)
@@ -595,6 +627,7 @@ def check_temperature(obs: Observation) -> Check:
     flags = _last(obs, "flags")
     faults = _last(obs, "fault_flags")
     limit, src, _ = _setting(obs, "HighTemperatureShutdown")
+    limit = limit or None  # 0: no shutdown temperature set (as the battery thresholds' 0)
     ev = []
     hot_flag = flags is not None and bool(flags & HOT_BIT)
     hot_fault = faults is not None and bool(faults & 0x02)
@@ -617,6 +650,9 @@ def check_temperature(obs: Observation) -> Check:
     if limit is not None and now >= limit - TEMP_MARGIN:
         return Check("temperature", WARN, f"{now} C: within {TEMP_MARGIN} C of the shutdown "
                      f"temperature {limit} C", ev, "check the fans and vents")
+    if limit is None:
+        return Check("temperature", OK, f"{now} C; no HighTemperatureShutdown to compare with, "
+                     "the controller's high-temperature flags are clear", ev)
     return Check("temperature", OK, f"{now} C", ev)
 
 
@@ -631,17 +667,19 @@ def check_faults(obs: Observation) -> Check:
     named = [(b, FAULT_BITS[b]) for b in _bits(seen, 0xFFFF) if b not in FAULTS_ELSEWHERE]
     ev = [Evidence("FAULTFLAGS", f"{seen:#06x}" if faults else "not reported", None, SIP)]
     problems = [f"FAULTFLAGS bit {b}: {name}" for b, name in named]
+    mtx: list[str] = []
     if flags3:
         f3 = flags3[-1]
         ev.append(Evidence("FLAGS3", f"{f3:#010x}", None, SIP))
-        problems += [f"FLAGS3 bit {b}: {n}" for b, n in FLAGS3_BITS.items() if f3 & (1 << b)]
+        mtx += [f"FLAGS3 bit {b}: {n}" for b, n in FLAGS3_BITS.items() if f3 & (1 << b)]
         if not f3 & FLAGS3_ROTATION_LOOP:
-            problems.append("FLAGS3 bit 4 clear: rotation loop not enabled")
+            mtx.append("FLAGS3 bit 4 clear: rotation loop not enabled")
     else:
         ev.append(Evidence("FLAGS3", "not reported", None, ""))
+    problems += mtx
     if not problems:
         return Check("faults", OK, "no fault bits set", ev)
-    verdict = WARN if all(b in FAULTS_WARN for b, _ in named) and not flags3 else FAIL
+    verdict = WARN if all(b in FAULTS_WARN for b, _ in named) and not mtx else FAIL
     return Check("faults", verdict, "; ".join(problems), ev,
                  "see the controller's manual for each fault; a reset clears latched ones")
 
@@ -737,10 +775,13 @@ def _sonar_agree(obs: Observation, ev: list[Evidence], problems: list[str], verd
 
 def check_encoders(obs: Observation) -> Check:
     enc = obs.encoders
-    if not enc:
-        return _not_reported("encoders", "ENCODERpac")
     ev = [Evidence("commanded", obs.motion.get("what", "?"), None, "")]
     stopped = obs.motion.get("stopped", "")
+    if not enc and stopped:
+        return Check("encoders", NOT_REPORTED, f"the robot did not move ({stopped})",
+                     ev + [Evidence("run stopped", stopped)])
+    if not enc:
+        return _not_reported("encoders", "ENCODERpac")
     if stopped and not any(s.moving for s in obs.motion.get("sips", [])):
         return Check("encoders", NOT_REPORTED, f"the robot did not move ({stopped}), so the "
                      "encoders could not be followed", ev + [Evidence("run stopped", stopped)])
