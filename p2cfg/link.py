@@ -846,15 +846,18 @@ def _bounded_url(url: str, timeout: float) -> str:
 
 
 def _refused(exc: BaseException) -> bool:
-    """Whether opening failed because the TCP connection was refused (nobody listening)."""
+    """Whether opening failed because the TCP connection was refused (nobody listening) or
+    reset while it was made (a listener that closed with the connection in its backlog, as a
+    server does between clients)."""
     seen: BaseException | None = exc
     for _ in range(4):
         if seen is None:
             break
-        if isinstance(seen, ConnectionRefusedError):
+        if isinstance(seen, (ConnectionRefusedError, ConnectionResetError)):
             return True
         seen = seen.__cause__ or seen.__context__
-    return "connection refused" in str(exc).lower()
+    text = str(exc).lower()
+    return "connection refused" in text or "connection reset by peer" in text
 
 
 def _open_reason(url: str, exc: BaseException) -> str:

@@ -180,3 +180,18 @@ def test_a_refused_connection_is_retried_up_to_the_bound() -> None:
     assert "connection refused; retrying" in r.stderr
     assert 0.25 <= took < 0.3 + LOADED  # retried for the --timeout, then gave up
     assert errno.ECONNREFUSED  # the refusal is the kernel's, as with AMRISim between clients
+
+
+def test_a_connection_reset_while_opening_is_retried_like_a_refusal() -> None:
+    """Seen in the suite: a relistening server that closed its listener with our connection in
+    its backlog made the open fail 'Connection reset by peer', and p2cfg gave up (exit 3)."""
+    import serial
+
+    from p2cfg.link import _refused
+
+    assert _refused(serial.SerialException("Could not open port socket://127.0.0.1:1: "
+                                           "[Errno 104] Connection reset by peer"))
+    wrapped = serial.SerialException("could not open")
+    wrapped.__cause__ = ConnectionResetError(errno.ECONNRESET, "Connection reset by peer")
+    assert _refused(wrapped)
+    assert not _refused(serial.SerialException("[Errno 2] No such file or directory"))
