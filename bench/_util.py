@@ -71,3 +71,17 @@ def machine() -> str:
         pass
     return (f"{platform.system()} {platform.release()}, {os.cpu_count()} cores, {cpu}, "
             f"Python {platform.python_version()}")
+
+
+def start_sim(count: int, env: dict[str, str], cwd: Path) -> tuple[subprocess.Popen[str], list[str]]:
+    """``p2cfg sim --count COUNT`` on free TCP ports, and the addresses it prints."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "p2cfg", "-q", "sim", "--count", str(count), "--listen", "127.0.0.1:0"],
+        stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, cwd=str(cwd), env=env)
+    addresses = []
+    for _ in range(count):
+        line = proc.stdout.readline().strip() if proc.stdout else ""
+        if not line:
+            raise RuntimeError("p2cfg sim did not print its addresses")
+        addresses.append(line)
+    return proc, addresses

@@ -33,28 +33,15 @@ def _timed(argv: list[str], env: dict[str, str]) -> tuple[float, int]:
     return time.perf_counter() - t0, code
 
 
-def _start_sim(env: dict[str, str]) -> tuple[subprocess.Popen[str], list[str]]:
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "p2cfg", "-q", "sim", "--count", str(ROBOTS), "--listen", "127.0.0.1:0"],
-        stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, cwd=str(ROOT), env=env)
-    addresses = []
-    for _ in range(ROBOTS):
-        line = proc.stdout.readline().strip() if proc.stdout else ""
-        if not line:
-            raise RuntimeError("p2cfg sim did not print its addresses")
-        addresses.append(line)
-    return proc, addresses
-
-
 def run(quick: bool = False) -> list[dict]:
     sys.path.insert(0, str(ROOT))
-    from bench._util import process_env
+    from bench._util import process_env, start_sim
 
     env = process_env()
     env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
     repeat = 3 if quick else 7
     work = Path(tempfile.mkdtemp(prefix="p2cfg-doctor-bench-"))
-    sim, addresses = _start_sim(env)
+    sim, addresses = start_sim(ROBOTS, env, ROOT)
     p2cfg = [sys.executable, "-m", "p2cfg", "-q"]
     try:
         lines = ["kind: fleet", "defaults: {simulator: true}", "robots:"]
