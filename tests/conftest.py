@@ -71,22 +71,30 @@ def snapshot() -> tuple[set[threading.Thread], set[int], dict[int, str]]:
 def find_leaks(before: tuple[set[threading.Thread], set[int], dict[int, str]],
                grace: float = LEAK_GRACE) -> list[str]:
     """What was opened since ``before`` and is still open (waits up to ``grace`` s)."""
-    threads0, live0, fds0 = before
     deadline = time.monotonic() + grace
-    while True:
+    problems = _open_since(before)
+    while problems and time.monotonic() < deadline:
+        # collect only when something looks open: a full collection costs tens of ms in the
+        # suite's heap, which on every test was a sixth of the suite's CPU time
         gc.collect()
-        problems: list[str] = []
-        for t in _sim_threads() - threads0:
-            problems.append(f"simulator thread {t.name!r} still running")
-        for r in _sim_live():
-            if id(r) not in live0:
-                problems.append(f"simulator resource still open: {r!r}")
-        for fd, target in _fd_kinds().items():
-            if fds0.get(fd) != target:
-                problems.append(f"file descriptor {fd} ({target}) left open")
-        if not problems or time.monotonic() >= deadline:
-            return problems
-        time.sleep(0.02)
+        problems = _open_since(before)
+        if problems:
+            time.sleep(0.02)
+    return problems
+
+
+def _open_since(before: tuple[set[threading.Thread], set[int], dict[int, str]]) -> list[str]:
+    threads0, live0, fds0 = before
+    problems: list[str] = []
+    for t in _sim_threads() - threads0:
+        problems.append(f"simulator thread {t.name!r} still running")
+    for r in _sim_live():
+        if id(r) not in live0:
+            problems.append(f"simulator resource still open: {r!r}")
+    for fd, target in _fd_kinds().items():
+        if fds0.get(fd) != target:
+            problems.append(f"file descriptor {fd} ({target}) left open")
+    return problems
 
 
 @pytest.fixture(autouse=True)
