@@ -586,7 +586,7 @@ def load_params(*files: PathLike, check: bool = True) -> Params:
     that is not a parameter file (a ``.rop``, a FLASH image, a fleet file), raises
     :class:`~p2cfg.errors.ParamFileError`.
     """
-    from p2cfg import editing, layering
+    from p2cfg import layering, reading
 
     if not files:
         raise SettingError("load_params needs at least one file (a type file, then name files)")
@@ -602,7 +602,7 @@ def load_params(*files: PathLike, check: bool = True) -> Params:
                 hint="run p2cfg validate on the files for the full report, or pass check=False",
             )
     # the layering ``params show --effective`` does; each file is read just before it is merged
-    data, notes = layering.layer(editing.read_param_set(Path(n)).data for n in names)
+    data, notes = layering.layer(reading.read_param_set(Path(n)).data for n in names)
     return Params(data, files=names, notes=notes)
 
 

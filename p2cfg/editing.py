@@ -1,23 +1,22 @@
-"""Reading and editing settings in parameter files, in place and safely.
+"""Editing settings in parameter files and ``.rop`` files, in place and safely.
 
-* Keys are addressed as ARIA users know them: ``RobotRadius``, or
-  ``Section.Key`` where a key name repeats in several sections
-  (``Laser 2 parameters.LaserX``), case-insensitively, and list records by
-  their ``index`` field: ``SonarUnit[3].x``.
-* New values are typed by the schema, checked, and written by splicing the
-  new scalar text over the old value's exact span in the original text:
+* Keys are addressed as ARIA users know them (:mod:`p2cfg.addressing`):
+  ``RobotRadius``, ``Section.Key``, ``SonarUnit[3].x``.
+* New values are typed by the schema, checked (:mod:`p2cfg.scalars`), and written by
+  splicing the new scalar text over the old value's exact span in the original text:
   comments, key order, quoting and every untouched byte stay as they were (a
   one-value edit is a one-line diff).  Missing keys and sections are inserted
   in ARIA's order, with the file's own line ending (CRLF stays CRLF); a byte
   order mark stays.  The result is re-read with the same reader and validated
   before anything is written; the write is atomic.
+
+Reading values is :mod:`p2cfg.reading`.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import difflib
-import json
 import math
 import os
 import re
@@ -29,329 +28,16 @@ import yaml
 
 # the domain gives the write guard the document kinds (it lies below them: p2cfg.writeguard)
 from p2cfg import kinds as _kinds  # noqa: F401
+from p2cfg.addressing import display_path, get_path, parse_address, resolve, schema_of
 from p2cfg.errors import ParamFileError, SettingError
 from p2cfg.layering import layer as layer
 from p2cfg.layering import layering_warnings as layering_warnings
 from p2cfg.layering import merge as merge
 from p2cfg.layering import semantic_diff as semantic_diff
+from p2cfg.scalars import parse_value, plain_ok, render_scalar
 from p2cfg.validation.fast import json_equal
-from p2cfg.validation.schema import Schema, schema_for_kind
-from p2cfg.yamlio import (
-    YamlDoc,
-    YPath,
-    dotted_path,
-    load_yaml,
-    read_yaml,
-    type_plain_scalar,
-)
-
-_ADDR = re.compile(
-    r"\A(?:(?P<section>[^.\[\]=]+)\.)?(?P<key>[^.\[\]=]+)(?:\[(?P<index>-?\d+)\](?:\.(?P<field>[^.\[\]=]+))?)?\Z"
-)
-
-
-@dataclass(frozen=True)
-class Address:
-    text: str
-    section: str | None
-    key: str
-    index: int | None = None
-    field: str | None = None
-
-
-def parse_address(text: str) -> Address:
-    m = _ADDR.match(text.strip())
-    if not m:
-        raise SettingError(
-            f"{text!r} is not a key; write Key, Section.Key or List[index].field "
-            "(e.g. RobotRadius, 'Laser 2 parameters.LaserX', SonarUnit[3].x)"
-        )
-    idx = m.group("index")
-    return Address(
-        text,
-        m.group("section").strip() if m.group("section") else None,
-        m.group("key").strip(),
-        int(idx) if idx is not None else None,
-        m.group("field"),
-    )
-
-
-def _ci_find(name: str, names: list[str]) -> str | None:
-    if name in names:
-        return name
-    low = name.lower()
-    for n in names:
-        if n.lower() == low:
-            return n
-    return None
-
-
-def _suggest(name: str, names: list[str]) -> str:
-    lower = {n.lower(): n for n in names}
-    close = difflib.get_close_matches(name.lower(), list(lower), n=3, cutoff=0.6)
-    return f"; did you mean {', '.join(lower[c] for c in close)}?" if close else ""
-
-
-def _sections(data: Any, schema: Schema | None) -> list[str]:
-    names: list[str] = []
-    if isinstance(data, dict):
-        names.extend(k for k, v in data.items() if isinstance(v, dict) or v is None)
-    if schema is not None:
-        for k in schema.known_keys(()):
-            sub = schema.subschema((k,))
-            if isinstance(sub, dict) and sub.get("type") == "object" and k not in names:
-                names.append(k)
-    return names
-
-
-def _keys(data: Any, schema: Schema | None, section: str) -> list[str]:
-    names: list[str] = []
-    body = data.get(section) if isinstance(data, dict) else None
-    if isinstance(body, dict):
-        names.extend(body)
-    if schema is not None:
-        names.extend(k for k in schema.known_keys((section,)) if k not in names)
-    return names
-
-
-def resolve(data: Any, schema: Schema | None, addr: Address | str, *, editing: bool = True) -> YPath:
-    """The data path an address names, case-insensitively; SettingError if unknown or ambiguous.
-
-    ``editing`` False (reading) words a missing list entry as missing, not as one to add."""
-    if isinstance(addr, str):
-        addr = parse_address(addr)
-    top = data if isinstance(data, dict) else {}
-    if addr.section is None and addr.index is None:
-        bare = _top_level(top, schema, addr.key)
-        if bare is not None:
-            return bare
-    sections = _sections(data, schema)
-    if addr.section is not None:
-        path = _in_section(data, schema, sections, addr.section, addr.key)
-    else:
-        path = _in_some_section(data, schema, sections, addr.key)
-    if addr.index is not None:
-        path = _entry_path(top, schema, path, addr, editing)
-    return path
-
-
-def _top_level(top: dict[str, Any], schema: Schema | None, key: str) -> YPath | None:
-    """A bare key that is not in a section: a FLASH image's CONFIG field, else a top-level
-    scalar such as ``kind`` and ``name``; ``None`` if it is neither."""
-    if top.get("kind") == "flash-image":
-        field_path = _image_field(top, schema, key)
-        if field_path is not None:
-            return field_path
-    scalars = [k for k, v in top.items() if not isinstance(v, dict) and v is not None] + ["kind", "name"]
-    found = _ci_find(key, scalars)
-    return (found,) if found is not None else None
-
-
-def _in_section(data: Any, schema: Schema | None, sections: list[str], section_name: str,
-                key_name: str) -> YPath:
-    """``Section.Key``: both found case-insensitively, in the file or the schema."""
-    section = _ci_find(section_name, sections)
-    if section is None:
-        raise SettingError(f"unknown section {section_name!r}{_suggest(section_name, sections)}")
-    keys = _keys(data, schema, section)
-    key = _ci_find(key_name, keys)
-    if key is None:
-        raise SettingError(f"section {section!r} has no key {key_name!r}{_suggest(key_name, keys)}")
-    return (section, key)
-
-
-def _in_some_section(data: Any, schema: Schema | None, sections: list[str], key: str) -> YPath:
-    """A key without its section: the one section of the file (else of the schema) that has it."""
-    top = data if isinstance(data, dict) else {}
-    candidates = [
-        (s, k) for s in sections if isinstance(top.get(s), dict)
-        for k in [_ci_find(key, list(top[s]))] if k is not None
-    ]
-    if not candidates and schema is not None:
-        candidates = [
-            (s, k) for s in sections for k in [_ci_find(key, schema.known_keys((s,)))] if k is not None
-        ]
-    if not candidates:
-        every = sorted({k for s in sections for k in _keys(data, schema, s)})
-        raise SettingError(f"unknown key {key!r}{_suggest(key, every)}")
-    if len(candidates) > 1:
-        listed = ", ".join(f"{s}.{k}" for s, k in candidates)
-        raise SettingError(
-            f"{key!r} is in {len(candidates)} sections; say which: {listed}",
-            hint=f"e.g. '{candidates[0][0]}.{candidates[0][1]}'",
-        )
-    return candidates[0]
-
-
-def _entry_path(top: dict[Any, Any], schema: Schema | None, path: YPath, addr: Address,
-                editing: bool = True) -> YPath:
-    """``Key[index]`` (and ``.field``): the position of the list entry with that ``index``."""
-    entries = top.get(path[0], {}).get(path[1]) if isinstance(top.get(path[0]), dict) else None
-    if not isinstance(entries, list):
-        raise SettingError(
-            f"{dotted_path(path)} has no entries in this file, so there is no "
-            f"{addr.key}[{addr.index}]" + (" to change" if editing else ""),
-            hint="p2cfg edits list entries that exist; add the whole entry to the file by hand "
-            "(e.g. '- {index: 3, x: 170, \"y\": 27, th: 10}'), then set its fields" if editing else
-            "a name file holds only the entries it overrides; 'params show --effective TYPE NAME' "
-            "shows the merged list",
-        )
-    pos = next((i for i, e in enumerate(entries) if isinstance(e, dict) and e.get("index") == addr.index), None)
-    if pos is None:
-        have = ", ".join(str(e.get("index")) for e in entries if isinstance(e, dict))
-        raise SettingError(
-            f"{dotted_path(path)} has no entry with index {addr.index} (indexes: {have or 'none'})",
-            hint="p2cfg edits list entries that exist; add the whole entry to the file by hand, "
-            "then set its fields" if editing else "",
-        )
-    path = path + (pos,)
-    if addr.field is None:
-        return path
-    fields = list(entries[pos])
-    if schema is not None:
-        fields += [f for f in schema.known_keys(path) if f not in fields]
-    fname = _ci_find(addr.field, fields)
-    if fname is None:
-        raise SettingError(f"{dotted_path(path)} has no field {addr.field!r}{_suggest(addr.field, fields)}")
-    return path + (fname,)
-
-
-def _image_field(top: dict[str, Any], schema: Schema | None, key: str) -> YPath | None:
-    """In a FLASH image a bare key is a CONFIG field first (``Name`` is ``flash.Name``,
-    not the top-level ``name`` of parameter files)."""
-    body = top.get("flash")
-    found = _ci_find(key, list(body) if isinstance(body, dict) else [])
-    if found is None and schema is not None:
-        found = _ci_find(key, schema.known_keys(("flash",)))
-    return ("flash", found) if found is not None else None
-
-
-def display_path(data: Any, path: YPath) -> str:
-    """A path as the user addresses it: list positions shown as the entry's ``index``."""
-    out: list[Any] = []
-    node = data
-    for elem in path:
-        if isinstance(elem, int) and isinstance(node, list):
-            entry = node[elem] if 0 <= elem < len(node) else None
-            out.append(entry.get("index", elem) if isinstance(entry, dict) else elem)
-        else:
-            out.append(elem)
-        # _has() makes sure a list is only indexed by an int
-        node = cast(Any, node)[elem] if isinstance(node, (dict, list)) and _has(node, elem) else None
-    return dotted_path(tuple(out))
-
-
-def _has(node: Any, elem: Any) -> bool:
-    if isinstance(node, dict):
-        return elem in node
-    return isinstance(elem, int) and 0 <= elem < len(node)
-
-
-def get_path(data: Any, path: YPath) -> Any:
-    node = data
-    for elem in path:
-        if not isinstance(node, (dict, list)) or not _has(node, elem):
-            raise SettingError(f"{dotted_path(path)} is not set in this file")
-        node = cast(Any, node)[elem]  # _has() makes sure a list is only indexed by an int
-    return node
-
-
-def schema_of(doc: YamlDoc, *, default_kind: str = "robot-name") -> Schema | None:
-    kind = doc.kind or default_kind
-    try:
-        return schema_for_kind(kind)
-    except Exception:  # noqa: BLE001 - unknown kind or no schema: edit without one
-        return None
-
-
-# -- values ------------------------------------------------------------------------
-
-
-def _types(sub: Any) -> list[str]:
-    if not isinstance(sub, dict):
-        return []
-    t = sub.get("type")
-    if isinstance(t, str):
-        return [t]
-    if isinstance(t, list):
-        return [x for x in t if isinstance(x, str)]
-    if "enum" in sub and all(isinstance(e, str) for e in sub["enum"]):
-        return ["string"]
-    if "const" in sub and isinstance(sub["const"], str):
-        return ["string"]
-    return []
-
-
-def parse_value(text: str, sub: Any, where: str) -> Any:
-    """A value given on the command line, typed by the schema at that key."""
-    types = _types(sub)
-    stripped = text.strip()
-    if stripped[:1] in ("'", '"'):
-        doc = load_yaml(f"v: {stripped}\n", "<value>")
-        if doc.problems or not isinstance(doc.data, dict):
-            raise SettingError(f"{where}: cannot read the quoted value {text!r}")
-        return doc.data["v"]
-    if types == ["string"]:
-        return text
-    value, ambiguous = type_plain_scalar(stripped)
-    if ambiguous:
-        raise SettingError(f"{where}: {stripped!r} is ambiguous; write true/false, a plain number, or quote it")
-    if isinstance(value, str) and types and "string" not in types:
-        words = {"number": "a number", "integer": "an integer", "boolean": "true or false",
-                 "null": "empty (null)", "array": "a list", "object": "a mapping"}
-        expected = " or ".join(words.get(t, t) for t in types)
-        raise SettingError(f"{where}: {text!r} is not {expected}")
-    if types == ["number"] and isinstance(value, int) and not isinstance(value, bool):
-        value = float(value)
-    return value
-
-
-def _float_text(value: float) -> str:
-    if math.isnan(value):
-        return ".nan"
-    if math.isinf(value):
-        return ".inf" if value > 0 else "-.inf"
-    try:
-        from p2cfg.params.model import yaml_float
-
-        return yaml_float(value)
-    except ImportError:  # pragma: no cover
-        text = repr(value)
-        return text if "." in text else text + ".0"
-
-
-def _plain_ok(s: str) -> bool:
-    if not re.fullmatch(r"[A-Za-z/][A-Za-z0-9_./+-]*(?: [A-Za-z0-9_./+-]+)*", s):
-        return False
-    value, ambiguous = type_plain_scalar(s)
-    return not ambiguous and value == s and not s.endswith((":", "-"))
-
-
-def render_scalar(value: Any, *, style: str | None = None, given: str | None = None) -> str:
-    """YAML text for a scalar; strings keep the old quoting style when there was one."""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if value is None:
-        return "null"
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float):
-        if given is not None and "e" not in given.lower():  # as typed, but never with an exponent
-            v, amb = type_plain_scalar(given.strip())
-            if not amb and isinstance(v, float) and (v == value or (math.isnan(v) and math.isnan(value))):
-                return given.strip()
-        return _float_text(value)
-    if isinstance(value, str):
-        if style == "'" and "\n" not in value and all(ch.isprintable() for ch in value):
-            return "'" + value.replace("'", "''") + "'"
-        if style == '"' or not _plain_ok(value):
-            return json.dumps(value, ensure_ascii=False)
-        return value
-    raise SettingError(f"cannot write a {type(value).__name__} here; set one value at a time")
-
-
-# -- text edits ------------------------------------------------------------------
-
+from p2cfg.validation.schema import Schema
+from p2cfg.yamlio import YamlDoc, YPath, dotted_path, load_yaml, read_yaml
 
 _EOL = re.compile("\r\n|[\r\n]")
 
@@ -443,13 +129,13 @@ def _with_value(doc: YamlDoc, path: YPath, value: Any, given: str | None, schema
     parent = path[:-1]
     pnode = doc.node(parent) if parent else doc.root
     key = cast(str, path[-1])  # no int elements (checked above): mapping keys
-    key_text = render_scalar(key) if not _plain_ok(key) else key
+    key_text = render_scalar(key) if not plain_ok(key) else key
     nl = doc.newline
     if pnode is None:
         if len(parent) != 1:
             raise SettingError(f"{dotted_path(parent)} does not exist in this file")
         section = cast(str, parent[0])
-        section_key = section if _plain_ok(section) else render_scalar(section)
+        section_key = section if plain_ok(section) else render_scalar(section)
         block = f"{section_key}:{nl}  {key_text}: {scalar}{nl}"
         root = doc.root
         if root is None or not isinstance(root, yaml.MappingNode) or not root.value:
@@ -685,111 +371,3 @@ def _missing_directory(path: str | Path) -> str | None:
     if os.path.lexists(path) or parent.is_dir() or os.path.lexists(parent):
         return None
     return str(parent)
-
-
-# -- reading -----------------------------------------------------------------------
-
-
-def read_checked(path: str | Path) -> YamlDoc:
-    """A file that at least parses into a mapping (problems beyond that are allowed)."""
-    doc = read_yaml(path)
-    if not isinstance(doc.data, dict):
-        first = doc.problems[0] if doc.problems else None
-        why = f"{first.line}:{first.column}: {first.message}" if first else "not a mapping"
-        raise ParamFileError(f"cannot read: {why}", path=str(path))
-    return doc
-
-
-#: the kinds that hold ARIA parameters, which are layered, drawn and loaded
-PARAM_KINDS = ("robot-type", "robot-name")
-
-
-def read_param_set(path: str | Path) -> YamlDoc:
-    """A parameter file (kind robot-type or robot-name) that parses into a mapping.
-
-    A ``.rop`` file, a FLASH image, a fleet file or a file without ``kind`` raises
-    :class:`ParamFileError`: their keys are not ARIA parameters, so layering, drawing
-    or loading them would invent a robot from the defaults.
-    """
-    from p2cfg.flash.rop import is_rop
-
-    if is_rop(path):
-        import shlex
-
-        from p2cfg.text import safe
-
-        shown = safe(shlex.quote(str(path)))
-        raise ParamFileError("is a .rop file (the vendor tool's FLASH parameters), not a parameter "
-                             "file (kind robot-type or robot-name)", path=str(path),
-                             hint=f"p2cfg params show {shown} shows it; p2cfg robot show --diff {shown} "
-                             "compares it with a robot")
-    doc = read_checked(path)
-    kind = doc.data.get("kind")
-    if kind not in PARAM_KINDS:
-        from p2cfg.text import safe
-
-        what = f"a {safe(str(kind))} file" if isinstance(kind, str) else "a file without a kind: key"
-        raise ParamFileError(f"is {what}, not a parameter file (kind robot-type or robot-name)",
-                             path=str(path), hint="give the robot's type file, then its name file")
-    return doc
-
-
-def read_values(path: str | Path, keys: list[str]) -> list[tuple[str, Any]]:
-    """``(key as shown, value)`` for ``keys`` of a parameter file, FLASH image or ``.rop`` file."""
-    from p2cfg.flash.rop import is_rop
-
-    if is_rop(path):
-        return _rop_values(path, keys)
-    doc = read_checked(path)
-    return get_values(doc.data, schema_of(doc), keys)
-
-
-def _rop_values(path: str | Path, keys: list[str]) -> list[tuple[str, Any]]:
-    from p2cfg.flash.keys import lookup
-    from p2cfg.flash.rop import read_valid
-
-    values = read_valid(path).values
-    out = []
-    for key in keys:
-        spec = lookup(key)
-        if spec.key not in values:
-            raise SettingError(f"{spec.key}: not in {path} (a partial .rop file)")
-        out.append((spec.key, values[spec.key]))
-    return out
-
-
-def get_values(data: Any, schema: Schema | None, keys: list[str]) -> list[tuple[str, Any]]:
-    out = []
-    for key in keys:
-        ypath = resolve(data, schema, key, editing=False)
-        out.append((display_path(data, ypath), get_path(data, ypath)))
-    return out
-
-
-def show_text(data: Any) -> str:
-    """A compact YAML view of settings (no comments), as p2cfg writes them."""
-    lines: list[str] = []
-
-    def scalar(v: Any) -> str:
-        if isinstance(v, dict):
-            return "{" + ", ".join(
-                f"{k if _plain_ok(k) else render_scalar(k)}: {scalar(x)}" for k, x in v.items()
-            ) + "}"
-        if isinstance(v, list):
-            return "[" + ", ".join(scalar(x) for x in v) + "]"
-        return render_scalar(v)
-
-    for k, v in (data.items() if isinstance(data, dict) else []):
-        key = k if _plain_ok(k) else render_scalar(k)
-        if isinstance(v, dict):
-            lines.append(f"{key}:" + ("" if v else " {}"))
-            for k2, v2 in v.items():
-                key2 = k2 if _plain_ok(k2) else render_scalar(k2)
-                if isinstance(v2, list) and v2:
-                    lines.append(f"  {key2}:")
-                    lines.extend(f"    - {scalar(e)}" for e in v2)
-                else:
-                    lines.append(f"  {key2}: {scalar(v2)}")
-        else:
-            lines.append(f"{key}: {scalar(v)}")
-    return "\n".join(lines) + ("\n" if lines else "")

@@ -52,11 +52,13 @@ LAYERS: list[tuple[str, tuple[str, ...], str]] = [
      "how each document kind is recognised, read, checked beyond its schema and written"),
     ("domain", (
         "p2cfg.params", "p2cfg.flash", "p2cfg.fleet", "p2cfg.calibrate", "p2cfg.editing", "p2cfg.layering",
-        "p2cfg.doctor", "p2cfg.ros"),
+        "p2cfg.addressing", "p2cfg.scalars", "p2cfg.reading", "p2cfg.doctor", "p2cfg.ros"),
      # editing: byte-preserving edits of parameter files and .rop files, layered as
-     # params.model merges them (it imports params): a domain module; layering: parameter sets
-     # as wholes, layered and compared.  doctor and ros are
-     # the coming packages
+     # params.model merges them (it imports params): a domain module; addressing: Section.Key
+     # and List[index].field to data paths; scalars: values typed from the command line and
+     # written as YAML (floats as params.model writes them); reading: values and files read
+     # (.rop through flash), which imports neither editing nor layering; layering: parameter
+     # sets as wholes, layered and compared.  doctor and ros are the coming packages
      "what p2cfg does with robots and their files"),
     ("api", ("p2cfg.api", "p2cfg"),
      # "p2cfg" is the root package only (exactly): its lazy names are the public API

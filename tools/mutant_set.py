@@ -147,10 +147,10 @@ MUTATIONS: list[Mutation] = [
     m("yaml-ancestor", "p2cfg/yamlio.py", "            path = path[:-1]\n            key = False",
       "            return 1, 1", "a missing key placed at 1:1, not at its section", YAML),
     # ---------------------------------------------------------------- editing
-    m("edit-list-index", "p2cfg/editing.py", "isinstance(elem, int) and 0 <= elem < len(node)",
+    m("edit-list-index", "p2cfg/addressing.py", "isinstance(elem, int) and 0 <= elem < len(node)",
       "isinstance(elem, int) and 0 <= elem <= len(node)",
       "one past the end of a list", EDIT),
-    m("edit-neg-inf", "p2cfg/editing.py", 'return ".inf" if value > 0 else "-.inf"', 'return ".inf"',
+    m("edit-neg-inf", "p2cfg/scalars.py", 'return ".inf" if value > 0 else "-.inf"', 'return ".inf"',
       "-inf written as .inf", EDIT),
     # ---------------------------------------------------------------- params
     m("aria-int-max", "p2cfg/params/aria.py", "if value > INT_MAX or value < INT_MIN:",

@@ -12,7 +12,7 @@ from p2cfg.cli._context import echo_json, get_app, handle_errors, output_option
 
 
 def _value_text(value: Any) -> str:
-    from p2cfg.editing import show_text
+    from p2cfg.reading import show_text
 
     if isinstance(value, (dict, list)):
         import json
@@ -104,7 +104,7 @@ def show(files: tuple[str, ...], from_robot: bool, params_dir: str | None, effec
 
 def _show_layered(files: tuple[str, ...], output: str) -> None:
     """One parameter file, or several layered as :func:`p2cfg.load_params` layers them."""
-    from p2cfg import editing, layering
+    from p2cfg import layering, reading
     from p2cfg.text import safe
 
     docs = [_read(f, params_only=len(files) > 1).data for f in files]
@@ -117,7 +117,7 @@ def _show_layered(files: tuple[str, ...], output: str) -> None:
     if output == "json":
         echo_json(_jsonable(data))
     else:
-        click.echo(safe(editing.show_text(data), keep_newlines=True), nl=False)
+        click.echo(safe(reading.show_text(data), keep_newlines=True), nl=False)
 
 
 def _read_rop(path: str) -> dict[str, Any]:
@@ -194,12 +194,12 @@ def _read(path: str, *, params_only: bool = False) -> Any:
     YAML, schema and kind problems).  ``params_only`` refuses files that are not
     parameter files (layering and drawing need ARIA's keys).
     """
-    from p2cfg import editing
+    from p2cfg import reading
     from p2cfg.kinds import check_doc
     from p2cfg.text import safe
 
     path = _shipped_or(path)
-    doc = editing.read_param_set(path) if params_only else editing.read_checked(path)
+    doc = reading.read_param_set(path) if params_only else reading.read_checked(path)
     problems = [p for p in check_doc(doc) if p.severity == "error"]
     app = get_app()
     for problem in problems[:5]:
@@ -214,7 +214,7 @@ def _read(path: str, *, params_only: bool = False) -> Any:
 
 def _show_robot(params_dir: str | None, output: str) -> None:
     """The effective parameters for the robot on --port, as ``lookup`` resolves them."""
-    from p2cfg import editing
+    from p2cfg import reading
     from p2cfg.link import identify_robot
     from p2cfg.params.lookup import lookup
     from p2cfg.text import safe
@@ -232,7 +232,7 @@ def _show_robot(params_dir: str | None, output: str) -> None:
         echo_json(_jsonable({"robot": result.to_dict()["robot"], "files": [f.to_dict() for f in result.files],
                              "effective": result.to_dict()["effective"]}))
     else:
-        click.echo(safe(editing.show_text(result.effective), keep_newlines=True), nl=False)
+        click.echo(safe(reading.show_text(result.effective), keep_newlines=True), nl=False)
 
 
 @params.command("get")
@@ -250,13 +250,14 @@ def get(file: str, keys: tuple[str, ...], output: str) -> None:
       p2cfg params get params/p3dx-sh.yaml robotradius -o json
       p2cfg params get rover.rop Ticks/mm transVelMax
     """
-    from p2cfg import editing
+    from p2cfg import reading
+    from p2cfg.addressing import schema_of
     from p2cfg.text import safe
 
-    values = editing.read_values(file, list(keys)) if file.lower().endswith(".rop") else None
+    values = reading.read_values(file, list(keys)) if file.lower().endswith(".rop") else None
     if values is None:
         doc = _read(file)
-        values = editing.get_values(doc.data, editing.schema_of(doc), list(keys))
+        values = reading.get_values(doc.data, schema_of(doc), list(keys))
     if output == "json":
         echo_json(_jsonable({k: v for k, v in values}))
     elif len(values) == 1:

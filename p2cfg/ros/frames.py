@@ -481,8 +481,8 @@ def read_inputs(inputs: str | Sequence[str], params_dir: str | None = None,
     and no such file, a subclass name, looked up as ``p2cfg lookup --subclass`` does
     (``params_dir``), its files then layered under the other inputs.  What the lookup
     warns about is added to ``notes``."""
-    from p2cfg.editing import read_param_set
     from p2cfg.errors import ArgumentError
+    from p2cfg.reading import read_param_set
 
     items = [inputs] if isinstance(inputs, str) else list(inputs)
     if not items:

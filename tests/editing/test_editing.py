@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from p2cfg import editing, yamlio
+from p2cfg import addressing, editing, reading, yamlio
 from p2cfg.cli import cli
 from p2cfg.errors import SettingError
 from p2cfg.kinds import check as runner
@@ -49,6 +49,7 @@ def changed_lines(a: str, b: str) -> list[tuple[str, str]]:
 
 def test_validation_and_editing_use_the_same_reader():
     assert editing.read_yaml is yamlio.read_yaml
+    assert reading.read_yaml is yamlio.read_yaml
     assert runner.read_yaml is yamlio.read_yaml
     assert editing.load_yaml is yamlio.load_yaml
 
@@ -189,5 +190,5 @@ def test_show_effective_merges_by_section_key_and_index(tmp_path):
 def test_resolve_errors():
     doc = yamlio.load_yaml(HAND)
     with pytest.raises(SettingError, match="unknown section 'General setings'; did you mean General settings"):
-        editing.resolve(doc.data, None, "General setings.RobotRadius")
-    assert editing.resolve(doc.data, None, "general SETTINGS.robotwidth") == ("General settings", "RobotWidth")
+        addressing.resolve(doc.data, None, "General setings.RobotRadius")
+    assert addressing.resolve(doc.data, None, "general SETTINGS.robotwidth") == ("General settings", "RobotWidth")

@@ -6,8 +6,9 @@ import math
 
 import pytest
 
-from p2cfg.editing import get_path, render_scalar
+from p2cfg.addressing import get_path
 from p2cfg.errors import SettingError
+from p2cfg.scalars import render_scalar
 
 DATA = {"Sonar": {"SonarUnit": [{"x": 1}, {"x": 2}]}, "name": "Rover"}
 

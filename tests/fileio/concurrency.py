@@ -55,7 +55,7 @@ class Round:
 
 def concurrent_round(directory: Path) -> Round:
     """WRITERS ``params set conc.yaml KEY=100`` runs started at once on one file."""
-    from p2cfg.editing import read_checked
+    from p2cfg.reading import read_checked
 
     directory.mkdir(parents=True, exist_ok=True)
     target = directory / "conc.yaml"

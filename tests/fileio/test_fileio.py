@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from p2cfg import editing, fileio
+from p2cfg import editing, fileio, reading
 from p2cfg.errors import EXIT_USAGE, ParamFileError
 from p2cfg.fileio import FileBusy, WriteRefused, locked
 from tests.loadsafe import LOADED
@@ -75,7 +75,7 @@ def test_concurrent_set_values_threads_lose_nothing(tmp_path: Path) -> None:
     for t in threads:
         t.join(timeout=60)
     assert not errors
-    data = editing.read_checked(target).data
+    data = reading.read_checked(target).data
     got = {**data.get("General settings", {}), **data.get("Movement control parameters", {})}
     assert sorted(got) == sorted(KEYS)
 
