@@ -20,6 +20,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 _API = "p2cfg.api"
+_CALIBRATE = "p2cfg.calibrate.api"
 _ERRORS = "p2cfg.errors"
 _LAZY = {
     # p2cfg/version.py: a module of its own, so that the layers below may name the version
@@ -35,10 +36,10 @@ _LAZY = {
     "PushResult": _API,
     "PullResult": _API,
     "fleet": "p2cfg.fleet",
-    "calibrate_robot": _API,
-    "CalibrationReport": _API,
-    "CalibrationStep": _API,
-    "CalibrationRun": _API,
+    "calibrate_robot": _CALIBRATE,
+    "CalibrationReport": _CALIBRATE,
+    "CalibrationStep": _CALIBRATE,
+    "CalibrationRun": _CALIBRATE,
     "MeasurementRequest": "p2cfg.calibrate",
     "FieldResult": _API,
     "Sent": _API,
@@ -133,9 +134,6 @@ __all__ = [
 if TYPE_CHECKING:
     from p2cfg import fleet as fleet
     from p2cfg.api import (
-        CalibrationReport,
-        CalibrationRun,
-        CalibrationStep,
         FieldResult,
         Handshake,
         Identity,
@@ -146,13 +144,18 @@ if TYPE_CHECKING:
         PushResult,
         Robot,
         Sent,
-        calibrate_robot,
         connect,
         load_params,
         lookup,
         validate,
     )
     from p2cfg.calibrate import MeasurementRequest, MotionSettingError, MotionStopped
+    from p2cfg.calibrate.api import (
+        CalibrationReport,
+        CalibrationRun,
+        CalibrationStep,
+        calibrate_robot,
+    )
     from p2cfg.commandtable import ArgumentSyntaxError
     from p2cfg.errors import (
         ArgumentError,

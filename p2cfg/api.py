@@ -1,12 +1,14 @@
 """p2cfg's Python API: the names exported from :mod:`p2cfg` (documented in docs/api.md).
 
 Everything here is built on the library the CLI uses (:mod:`p2cfg.link`,
-:mod:`p2cfg.flash`, :mod:`p2cfg.params.lookup`, :mod:`p2cfg.validation`,
-:mod:`p2cfg.calibrate`); the ``identify``, ``lookup`` and ``validate`` commands
-call these functions, :meth:`Robot.pull` and ``robot pull`` write their files with
-:mod:`p2cfg.flash.pull`, :func:`load_params` and ``params show --effective`` layer with
-:func:`p2cfg.layering.layer`, and :func:`calibrate_robot` runs the session ``p2cfg
-calibrate`` runs, so a script and the CLI get the same answers.  Every error raised on purpose is a
+:mod:`p2cfg.flash`, :mod:`p2cfg.params.lookup`, :mod:`p2cfg.validation`); the
+``identify``, ``lookup`` and ``validate`` commands call these functions,
+:meth:`Robot.pull` and ``robot pull`` write their files with :mod:`p2cfg.flash.pull`,
+and :func:`load_params` and ``params show --effective`` layer with
+:func:`p2cfg.layering.layer`, so a script and the CLI get the same answers.
+:class:`Identity` is :mod:`p2cfg.identity`'s (calibration reports carry it too);
+calibration's names (:func:`p2cfg.calibrate_robot`, ``CalibrationReport``, ...) are
+:mod:`p2cfg.calibrate.api`'s, exported from :mod:`p2cfg` with these.  Every error raised on purpose is a
 :class:`p2cfg.errors.P2cfgError`; a robot that does not answer raises a
 :class:`p2cfg.errors.LinkError` (the CLI's exit code 3).
 
@@ -25,10 +27,10 @@ from typing import TYPE_CHECKING, Any
 
 from p2cfg import argcheck
 from p2cfg.errors import InvalidParams, RefusedCommand, SettingError
+from p2cfg.identity import Identity as Identity
+from p2cfg.identity import identity_of
 
 if TYPE_CHECKING:
-    from p2cfg.calibrate import MeasurementRequest
-    from p2cfg.calibrate import Report as CalibrateReport
     from p2cfg.doctor import Report as DoctorReport
     from p2cfg.flash import PushReport
     from p2cfg.link import Link, RobotInfo
@@ -36,9 +38,6 @@ if TYPE_CHECKING:
     from p2cfg.validation.runner import Report
 
 __all__ = [
-    "CalibrationReport",
-    "CalibrationRun",
-    "CalibrationStep",
     "FieldResult",
     "Handshake",
     "Identity",
@@ -49,7 +48,6 @@ __all__ = [
     "PushResult",
     "Robot",
     "Sent",
-    "calibrate_robot",
     "connect",
     "load_params",
     "lookup",
@@ -62,35 +60,6 @@ PathLike = str | os.PathLike[str]
 TraceFn = Callable[[str], None]
 
 # ---------------------------------------------------------------- the robot
-
-
-@dataclass(frozen=True)
-class Identity:
-    """Who the robot is: its SYNC2 reply, and the CONFIG fields that identify it."""
-
-    name: str
-    robot_class: str
-    subclass: str
-    #: ``None`` when the robot sent no CONFIG packet (very old firmware)
-    serial: str | None
-    firmware: str | None
-    #: the port URL as opened (``HOST:PORT`` becomes ``socket://HOST:PORT``)
-    port: str
-    #: whether the robot looks like a simulator rather than a real controller
-    simulator: bool
-    simulator_reason: str
-    #: the baud rate the handshake succeeded at (``None`` over TCP)
-    baud: int | None
-
-
-def _identity(robot: dict[str, Any]) -> Identity:
-    """An :class:`Identity` from ``RobotInfo.as_dict()`` (which calibration reports carry)."""
-    return Identity(
-        name=robot["name"], robot_class=robot["class"], subclass=robot["subclass"],
-        serial=robot["serial"], firmware=robot["firmware"], port=robot["port"],
-        simulator=robot["simulator"], simulator_reason=robot["simulator_reason"],
-        baud=robot["baud"],
-    )
 
 
 @dataclass(frozen=True)
@@ -200,7 +169,7 @@ class Robot:
         self._info = info
         self._lock = threading.RLock()
         self.allow_motion = allow_motion
-        self.identity = _identity(info.as_dict())
+        self.identity = identity_of(info.as_dict())
         self.handshake = Handshake(
             seconds=info.handshake_seconds, tries=info.tries,
             config_received=info.config is not None, notes=tuple(info.notes),
@@ -604,184 +573,3 @@ def load_params(*files: PathLike, check: bool = True) -> Params:
     # the layering ``params show --effective`` does; each file is read just before it is merged
     data, notes = layering.layer(reading.read_param_set(Path(n)).data for n in names)
     return Params(data, files=names, notes=notes)
-
-
-# ---------------------------------------------------------------- calibration
-
-
-@dataclass(frozen=True)
-class CalibrationRun:
-    """One run of a calibration step: what the robot's odometry said, and what was measured."""
-
-    #: what was measured: ``distance``, ``lateral offset`` (drift runs) or ``turn``
-    quantity: str
-    #: ``mm`` or ``degrees``
-    unit: str
-    #: what the robot's odometry says about ``quantity`` (the request's ``reported``)
-    reported: float
-    #: what ``measure`` returned for the run
-    measured: float
-    #: the lateral offset the odometry reports at the end of a straight run (mm, left positive)
-    reported_lateral: float
-
-    def as_dict(self) -> dict[str, Any]:
-        return {"quantity": self.quantity, "unit": self.unit, "reported": round(self.reported, 3),
-                "measured": self.measured, "reported_lateral": round(self.reported_lateral, 3)}
-
-
-@dataclass(frozen=True)
-class CalibrationStep:
-    """One step of a calibration (drift, ticks, revcount, gyro or check) and what it changed."""
-
-    step: str
-    #: what the robot did, e.g. ``2000 mm straight``
-    what: str
-    runs: tuple[CalibrationRun, ...]
-    #: the working values set, verified by read-back: field -> (old, new); empty for check
-    values: dict[str, tuple[int, int]]
-    #: how the new values were computed (empty for check)
-    formula: str
-    #: the one-line diffs written to ``image``
-    image_diff: tuple[str, ...]
-
-    def as_dict(self) -> dict[str, Any]:
-        return {"step": self.step, "what": self.what, "runs": [r.as_dict() for r in self.runs],
-                "values": {k: {"old": o, "new": n} for k, (o, n) in self.values.items()},
-                "formula": self.formula, "pushed": bool(self.values),
-                "image_diff": list(self.image_diff)}
-
-
-@dataclass(frozen=True)
-class CalibrationReport:
-    """The outcome of :func:`calibrate_robot`: the steps in order and the values to keep."""
-
-    identity: Identity
-    steps: tuple[CalibrationStep, ...]
-    #: the new FLASH values (the last one of each field calibrated): working values until
-    #: entered with ``vendor_step``
-    flash_values: dict[str, int]
-    #: how to make them permanent (the vendor tool; p2cfg never writes a controller's FLASH)
-    vendor_step: str
-    #: the FLASH image the values were written to, if any
-    image: str | None
-    #: the image's values that differed from the robot's and were pushed first (``TicksMM 128 -> 124``)
-    image_start: tuple[str, ...]
-    #: for a ``.rop`` image: the vendor step that applies it ("" otherwise)
-    image_vendor_step: str
-    #: DistConvFactor, AngleConvFactor, DiffConvFactor of the robot's parameter file
-    client_factors: dict[str, float]
-    #: what those factors mean for the new values
-    factor_notes: tuple[str, ...]
-    #: whether the robot is a simulator (the values then go into ``sim://MODEL?flash=IMAGE``)
-    simulator: bool
-
-    def as_dict(self) -> dict[str, Any]:
-        """JSON-ready, by the names of ``p2cfg calibrate -o json``'s document (without ``ok``):
-        ``robot`` is the identity's fields, and each run names its ``quantity`` and ``unit``
-        too (a drift run's ``reported`` is then the lateral offset, where the CLI gives the
-        distance)."""
-        import dataclasses
-
-        return {"robot": dataclasses.asdict(self.identity),
-                "steps": [s.as_dict() for s in self.steps],
-                "flash_values": dict(self.flash_values), "vendor_step": self.vendor_step,
-                "client_factors": dict(self.client_factors),
-                "factor_notes": list(self.factor_notes), "image": self.image,
-                "image_start": list(self.image_start), "simulator": self.simulator,
-                "image_vendor_step": self.image_vendor_step or None}
-
-
-def calibrate_robot(
-    url: str,
-    steps: str | Sequence[str],
-    *,
-    measure: Callable[[MeasurementRequest], float],
-    allow_motion: bool = False,
-    distance: int = 3000,
-    turns: int = 1,
-    runs: int = 1,
-    check_turn: bool = False,
-    max_speed: int = 250,
-    max_turn_speed: int = 40,
-    image: PathLike | None = None,
-    track: float | None = None,
-    drift_sign: int = 1,
-    timeout: float = 5.0,
-    baud: int | Sequence[int] | None = None,
-    say: TraceFn | None = None,
-    trace: TraceFn | None = None,
-) -> CalibrationReport:
-    """Calibrate odometry as ``p2cfg calibrate`` does, with the measurements from ``measure``.
-
-    Connects to ``url``, runs ``steps`` (``drift``, ``ticks``, ``revcount``, ``gyro``,
-    ``check``; one name or several, in order) in one connection and closes it.  At the
-    end of every run, with the robot at rest, ``measure(request)`` gets a
-    :class:`~p2cfg.MeasurementRequest` (the step, the run, the quantity, its unit and what
-    the odometry reports) and returns the measured number; check runs are measured too.
-    Each new value is range-checked, pushed as a working value and verified by reading
-    CONFIG back, and written to ``image`` (whose values are pushed first) when given.
-
-    Nothing moves unless ``allow_motion`` is ``True`` (``False``:
-    :class:`~p2cfg.errors.RefusedCommand`; any other value: a ``SettingError``; both
-    before anything connects).  ``distance``, ``turns``, ``runs``, ``max_speed``,
-    ``max_turn_speed`` and ``track`` out of range (0, negative, NaN, infinity) are a
-    ``SettingError`` (exit code 2) before anything connects; a speed above the robot's
-    TransVelMax or RotVelMax is said (``say``), and the robot's limit applies.  A stall, a bumper hit, a lost link, Ctrl-C or an exception
-    raised by ``measure`` sends E_STOP then STOP at once and restores the working values
-    from before the step; ``measure``'s exception and KeyboardInterrupt then propagate
-    unchanged, everything else as a :class:`~p2cfg.errors.P2cfgError` saying what was done.
-    ``distance`` (mm), ``turns``, ``runs``, ``check_turn`` (check turns instead of driving),
-    ``max_speed``, ``max_turn_speed``, ``track`` and ``drift_sign`` are the CLI's options;
-    ``say`` gets the narration the CLI prints to stderr, ``trace`` one line per packet.
-    When a step fails after others finished, the exception's ``partial_report`` is the
-    :class:`CalibrationReport` of those (their values stay pushed and written).
-    """
-    from p2cfg.calibrate import Settings, calibrate
-
-    if not callable(measure):
-        raise SettingError(f"measure must be a callable taking a MeasurementRequest, not {measure!r}")
-    names = [steps] if isinstance(steps, str) else list(steps)
-    settings = Settings.checked(
-        names, api=True, distance=distance, turns=turns, runs=runs, max_speed=max_speed,
-        max_turn_speed=max_turn_speed, drift_sign=drift_sign, track=track,
-        image=os.fspath(image) if image is not None else None, allow_motion=allow_motion,
-        check_turn=check_turn, measure_check=True,
-    )
-    try:
-        report = calibrate(url, names, settings, measure=measure, say=say or _quiet,
-                           baud_rates=_baud_rates(baud), timeout=timeout, trace=trace, api=True)
-    except BaseException as exc:
-        partial = getattr(exc, "partial_report", None)
-        if partial is not None:
-            exc.partial_report = _calibration_report(partial)  # type: ignore[attr-defined]
-        raise
-    return _calibration_report(report)
-
-
-def _quiet(_text: str) -> None:
-    pass
-
-
-def _calibration_report(report: CalibrateReport) -> CalibrationReport:
-    from p2cfg.calibrate import QUANTITY_UNITS, Run
-
-    def run_result(run: Run) -> CalibrationRun:
-        assert run.measured is not None  # the API measures every run (measure_check)
-        return CalibrationRun(run.quantity, QUANTITY_UNITS[run.quantity], run.odometry,
-                              run.measured, run.lateral)
-
-    identity = _identity(report.robot)
-    steps = tuple(
-        CalibrationStep(
-            step=s.step, what=s.what,
-            runs=tuple(run_result(run) for run in s.runs),
-            values=dict(s.values), formula=s.formula, image_diff=tuple(s.image_diff),
-        )
-        for s in report.steps
-    )
-    return CalibrationReport(
-        identity=identity, steps=steps, flash_values=dict(report.flash_values),
-        vendor_step=report.vendor_step, image=report.image, image_start=tuple(report.image_start),
-        image_vendor_step=report.image_vendor_step, client_factors=dict(report.client_factors),
-        factor_notes=tuple(report.factor_notes), simulator=report.simulator,
-    )

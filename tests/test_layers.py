@@ -35,7 +35,7 @@ LAYERS: list[tuple[str, tuple[str, ...], str]] = [
     ("link and files", (
         "p2cfg.link", "p2cfg.commandtable", "p2cfg.replies", "p2cfg.sim",
         "p2cfg.fileio", "p2cfg.writeguard", "p2cfg.yamlio", "p2cfg.validation",
-        "p2cfg.flash.fields", "p2cfg.flash.keys", "p2cfg.flash.rop"),
+        "p2cfg.flash.fields", "p2cfg.flash.keys", "p2cfg.flash.rop", "p2cfg.identity"),
      # link: the client over a port; replies: the reply packets commands wait for; commandtable: every client command as data (the
      # console's and push's vocabulary, over the protocol; it holds a command to the FLASH
      # field's safe range from flash.fields); sim: the controller at the other end of a
@@ -45,7 +45,9 @@ LAYERS: list[tuple[str, tuple[str, ...], str]] = [
      # the engine (schemas, the fast path, messages, reports; no kind).  flash.fields,
      # flash.keys and flash.rop are formats: the CONFIG field table and the .rop key table
      # from the schema, and the pure .rop reader/writer (Python loads the flash package's
-     # __init__ with them; its own imports are judged as the domain's)
+     # __init__ with them; its own imports are judged as the domain's).  identity: who a
+     # robot on a link is, as the API says it (p2cfg.Identity: Robot.identity, and the
+     # calibration report's, which calibrate.api builds below the API)
      "what talks to a robot, and what reads, checks and writes files"),
     ("document kinds", ("p2cfg.kinds",),
      # one module per kind and the registry (p2cfg/kinds/registry.py)

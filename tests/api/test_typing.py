@@ -64,7 +64,8 @@ def _mypy(tmp_path: Path, source: str) -> subprocess.CompletedProcess[str]:
     # while the rest of p2cfg is held to the project's own (non-strict) mypy settings
     cmd = [sys.executable, "-m", "mypy", "--strict", "--follow-imports=silent",
            "--no-error-summary", "--cache-dir", str(ROOT / ".mypy_cache" / "strict-api"),
-           str(script), "p2cfg/__init__.py", "p2cfg/api.py"]
+           str(script), "p2cfg/__init__.py", "p2cfg/api.py", "p2cfg/calibrate/api.py",
+           "p2cfg/identity.py"]
     return subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=110,
                           check=False)
 
