@@ -35,7 +35,7 @@ LAYERS: list[tuple[str, tuple[str, ...], str]] = [
     ("link and files", (
         "p2cfg.link", "p2cfg.commandtable", "p2cfg.replies", "p2cfg.sim",
         "p2cfg.fileio", "p2cfg.writeguard", "p2cfg.yamlio", "p2cfg.validation",
-        "p2cfg.flash.fields", "p2cfg.flash.keys", "p2cfg.flash.rop"),
+        "p2cfg.flash.fields", "p2cfg.flash.keys", "p2cfg.flash.rop", "p2cfg.identity"),
      # link: the client over a port; replies: the reply packets commands wait for; commandtable: every client command as data (the
      # console's and push's vocabulary, over the protocol; it holds a command to the FLASH
      # field's safe range from flash.fields); sim: the controller at the other end of a
@@ -45,18 +45,22 @@ LAYERS: list[tuple[str, tuple[str, ...], str]] = [
      # the engine (schemas, the fast path, messages, reports; no kind).  flash.fields,
      # flash.keys and flash.rop are formats: the CONFIG field table and the .rop key table
      # from the schema, and the pure .rop reader/writer (Python loads the flash package's
-     # __init__ with them; its own imports are judged as the domain's)
+     # __init__ with them; its own imports are judged as the domain's).  identity: who a
+     # robot on a link is, as the API says it (p2cfg.Identity: Robot.identity, and the
+     # calibration report's, which calibrate.api builds below the API)
      "what talks to a robot, and what reads, checks and writes files"),
     ("document kinds", ("p2cfg.kinds",),
      # one module per kind and the registry (p2cfg/kinds/registry.py)
      "how each document kind is recognised, read, checked beyond its schema and written"),
     ("domain", (
         "p2cfg.params", "p2cfg.flash", "p2cfg.fleet", "p2cfg.calibrate", "p2cfg.editing", "p2cfg.layering",
-        "p2cfg.doctor", "p2cfg.ros"),
+        "p2cfg.addressing", "p2cfg.scalars", "p2cfg.reading", "p2cfg.doctor", "p2cfg.ros"),
      # editing: byte-preserving edits of parameter files and .rop files, layered as
-     # params.model merges them (it imports params): a domain module; layering: parameter sets
-     # as wholes, layered and compared.  doctor and ros are
-     # the coming packages
+     # params.model merges them (it imports params): a domain module; addressing: Section.Key
+     # and List[index].field to data paths; scalars: values typed from the command line and
+     # written as YAML (floats as params.model writes them); reading: values and files read
+     # (.rop through flash), which imports neither editing nor layering; layering: parameter
+     # sets as wholes, layered and compared.  doctor and ros are the coming packages
      "what p2cfg does with robots and their files"),
     ("api", ("p2cfg.api", "p2cfg"),
      # "p2cfg" is the root package only (exactly): its lazy names are the public API
