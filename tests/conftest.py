@@ -4,12 +4,17 @@
   a user's clone does not have it).
 * an autouse leak check: a test that leaves simulator threads, open
   ``sim://`` ports or servers, sockets or pseudo-terminals behind fails.
+* a bytecode cache for the run where the environment turns it off (below).
 """
 
 from __future__ import annotations
 
+import atexit
 import gc
 import os
+import shutil
+import sys
+import tempfile
 import threading
 import time
 from pathlib import Path
@@ -18,6 +23,28 @@ import pytest
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 SHARED = REPO_ROOT.parent / "shared"
+
+
+
+def _bytecode_cache_for_this_run() -> None:
+    """With PYTHONDONTWRITEBYTECODE set (some sandboxes and CI images set it), every process
+    the suite starts (hundreds of ``p2cfg`` commands, the workers) compiled the package and
+    pytest rewrote every test module anew: a third of the suite's CPU time.  The suite then
+    keeps the bytecode in a directory of its own for this run only (PYTHONPYCACHEPREFIX,
+    removed at exit), so nothing is written beside the sources and no later run can read a
+    stale file.  The workers and every subprocess inherit it from the environment.
+    """
+    if not os.environ.get("PYTHONDONTWRITEBYTECODE") or os.environ.get("PYTEST_XDIST_WORKER"):
+        return
+    prefix = tempfile.mkdtemp(prefix="p2cfg-tests-pycache-")
+    atexit.register(shutil.rmtree, prefix, ignore_errors=True)
+    del os.environ["PYTHONDONTWRITEBYTECODE"]
+    os.environ["PYTHONPYCACHEPREFIX"] = prefix
+    sys.pycache_prefix = prefix
+    sys.dont_write_bytecode = False
+
+
+_bytecode_cache_for_this_run()
 
 #: seconds a test's resources get to close (threads joining, sockets closing)
 LEAK_GRACE = 2.0

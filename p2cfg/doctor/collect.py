@@ -126,7 +126,8 @@ def watch(link: Any, seconds: float, obs: Observation, *, start: float | None = 
     finally:
         if client_gyro:
             _guarded(link, GYRO, 0)
-    obs.seconds = link.clock() - start
+    # a read may end up to one read slice after the watch: what came after it is not counted
+    obs.seconds = min(link.clock() - start, seconds)
 
 
 def _collect(link: Any, start: float, seconds: float, obs: Observation) -> None:
@@ -134,6 +135,8 @@ def _collect(link: Any, start: float, seconds: float, obs: Observation) -> None:
 
     for event in link.events(max(0.0, start + seconds - link.clock())):
         t = link.clock() - start
+        if t > seconds:
+            continue
         if isinstance(event, SipReceived):
             sip = event.sip
             obs.sips.append(SipSample(round(t, 4), dict(sip.fields), tuple(sip.sonar), sip.moving))

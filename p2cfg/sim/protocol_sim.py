@@ -83,7 +83,11 @@ class VirtualClock:
     """Simulated time for ``sim://`` ports: it moves only when a port waits.
 
     A port on this clock never sleeps: a read that would wait jumps the clock to
-    the next byte or robot timer (or to the end of the read's timeout).  A
+    the end of what the robot is sending (the packet arrives whole, as from a USB
+    adapter's buffer), or else to the next robot timer, but never past the end of
+    the read's timeout: with the link's 20 ms reads, at most 20 ms of bytes come at
+    once.  (Jumping byte by byte made the link take one read per byte: half the
+    CPU time of a simulated calibration.)  A
     :class:`p2cfg.link.Link` on such a port keeps time by the same clock, so a
     60 s drive takes as long as its computation.
     """
@@ -226,6 +230,10 @@ class _Chunk:
 
     def next_arrival(self) -> float:
         return self.start + (self.pos + 1) * self.bt
+
+    def end(self) -> float:
+        """When the last byte of this chunk has arrived."""
+        return self.start + len(self.data) * self.bt
 
 
 class Serial(SerialBase):
@@ -427,7 +435,7 @@ class Serial(SerialBase):
                     break
                 if deadline is not None and now >= deadline:
                     break
-                upcoming = self._next_event_time()
+                upcoming = self._rx[0].end() if self._rx else self._next_event_time()
                 if deadline is not None:
                     upcoming = min(upcoming, deadline)
                 if upcoming == float("inf"):

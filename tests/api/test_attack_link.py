@@ -26,6 +26,22 @@ def idle(robot: p2cfg.Robot, seconds: float) -> None:
     clock.advance_to(clock() + seconds)
 
 
+def config_now(robot: p2cfg.Robot) -> dict[str, object]:
+    """robot.config(), read again once if it timed out.
+
+    On the worst lines here (30 % of frames with a bad checksum, or bytes dropped, at
+    9600 baud) a 159-byte CONFIG comes through whole about two times in five, so one
+    read in about fifty sees no good reply within its 10 s (which of them depends on the
+    exact timeline, not on the link).  The user's next read must then still be this
+    request's answer: the reply to the read that timed out may yet arrive, and must not
+    answer it.  Two timeouts in a row fail the test.
+    """
+    try:
+        return robot.config()
+    except p2cfg.LinkTimeout:
+        return robot.config()
+
+
 def test_attack_01_old_reply_after_an_idle_spell_does_not_answer_push() -> None:
     """#1: the handshake's extra CONFIG request is answered while nobody reads; 11 s
     later that buffered reply (TransVelMax 750) must not answer the push's read."""
@@ -88,7 +104,7 @@ def test_attack_02_late_and_garbled_replies_give_this_requests_answer(spec: str)
         for value in range(900, 908):
             robot.command("SETV", value)
             idle(robot, 0.2 * (value % 3))
-            assert robot.config()["TransVelMax"] == value
+            assert config_now(robot)["TransVelMax"] == value
 
 
 def test_attack_02_lost_reply_does_not_stretch_the_resend_wait() -> None:
@@ -126,4 +142,4 @@ def test_attack_01_02_random_faults_and_idle_spells_never_give_an_old_answer(tri
         for value, spell in zip(range(900, 912), idles, strict=True):
             robot.command("SETV", value)
             idle(robot, spell)
-            assert robot.config()["TransVelMax"] == value, url
+            assert config_now(robot)["TransVelMax"] == value, url

@@ -268,3 +268,29 @@ def test_sim_command_refuses_impossible_physics() -> None:
     result = CliRunner().invoke(cli, ["sim", "--track-scale", "0.1"])
     assert result.exit_code == 2
     assert "physics: track_scale 0.1 is not between 0.5 and 2" in result.output
+
+
+SYNC0_FRAME = bytes.fromhex("fafb03000000")  # the robot echoes it: 6 bytes, 6.25 ms at 9600
+
+
+@pytest.mark.parametrize("timeout, arrived", [(1.0, 6), (0.003, 2)])
+def test_a_read_on_the_virtual_clock_gets_the_packet_whole_but_never_waits_past_its_timeout(
+        timeout: float, arrived: int) -> None:
+    """A waiting read jumps to the last byte of what the robot is sending (not byte by
+    byte: one read per byte made the link's loop half of a simulated calibration's CPU
+    time), but no further than its timeout: then only the bytes arrived by then."""
+    install()
+    port = serial.serial_for_url("sim://p3dx-sh?clock=virtual", baudrate=9600, timeout=timeout)
+    try:
+        clock = port.virtual_clock
+        port.write(SYNC0_FRAME)
+        port.flush()
+        sent = clock()
+        first = port.read(1)
+        waited = clock() - sent
+        rest = port.read(port.in_waiting)
+    finally:
+        port.close()
+    assert first + rest == SYNC0_FRAME[:arrived]
+    byte = 10 / 9600
+    assert waited == pytest.approx(6 * byte if arrived == 6 else timeout, abs=byte / 2)
