@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import pytest
@@ -97,8 +98,11 @@ def _writers() -> list[str]:
     finally:
         sys.path.pop(0)
     domain = [name for name, _, _ in layers.LAYERS].index("domain")
-    return sorted(m for m in layers.MODULES if layers.layer_of(m) == domain
-                  and any(t in ("p2cfg.fileio", "p2cfg.writeguard") for t, _ in layers.imports_of(m)))
+    # only modules whose text names either are parsed (this runs at collection, in every worker)
+    named = [m for m in layers.MODULES if layers.layer_of(m) == domain
+             and re.search(r"\bfileio\b|\bwriteguard\b", layers.MODULES[m].read_text(encoding="utf-8"))]
+    return sorted(m for m in named
+                  if any(t in ("p2cfg.fileio", "p2cfg.writeguard") for t, _ in layers.imports_of(m)))
 
 
 @pytest.mark.parametrize("module", _writers())
