@@ -42,10 +42,17 @@ def rotation(roll: float, pitch: float, yaw: float) -> list[list[float]]:
             [-sp, cp * sr, cp * cr]]
 
 
+def plain_yaml(path: Path) -> Any:
+    """The file read with PyYAML's safe loader (libyaml's where PyYAML has it: the pure-Python
+    one was a third of this file's time)."""
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    return yaml.load(path.read_text(encoding="utf-8"), Loader=loader)  # noqa: S506 (a safe loader)
+
+
 def expected_from_file(path: Path) -> dict[str, tuple[tuple[float, ...], tuple[float, ...]]]:
     """Each sonar's and laser's pose read straight from the YAML (not through p2cfg):
     REP 103 from ARIA's mm/degrees; LaserFlipped is roll pi."""
-    data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    data = plain_yaml(path)
     out: dict[str, tuple[tuple[float, ...], tuple[float, ...]]] = {}
     for unit in (data.get("Sonar parameters") or {}).get("SonarUnit") or []:
         out[f"sonar_{unit['index']}"] = ((unit["x"] / 1000, unit["y"] / 1000),
@@ -100,7 +107,7 @@ def test_every_shipped_type_is_valid_urdf_with_the_files_poses(name: str, tmp_pa
     # every frame of the description, z included, as the model says
     for f in result.description.frames:
         pose_matches(robot, f.name, f.xyz[:2], f.rpy, f.xyz[2])
-    data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    data = plain_yaml(path)
     diff = data["Conversion factors"]["DiffConvFactor"]
     half = 2 / diff / 2 / 1000
     pose_matches(robot, "left_wheel", (0.0, half), (0.0, 0.0, 0.0))
