@@ -48,7 +48,8 @@ class _ParamsCommand(click.Command):
               help="Check the description's FRAME as ARIA's laser, laser_2, ..., sonar_N "
                    "(repeatable): --frame laser=laser_frame.")
 @click.option("--wheel-separation", type=click.FloatRange(min=0, min_open=True), metavar="M",
-              help="The measured wheel separation.  Default: 2/DiffConvFactor mm, derived.")
+              help="The measured wheel separation (a difference is a mismatch).  Default: "
+                   "2/DiffConvFactor mm, derived (a difference is a note).")
 @click.option("--xacro-arg", "xacro_args", multiple=True, metavar="NAME:=VALUE",
               help="A value for the xacro files' $(arg NAME) (repeatable), as xacro takes it.")
 @click.option("-o", "--output", "--format", "output", type=click.Choice(["text", "json", "github"]),
@@ -64,8 +65,10 @@ def check(descriptions: tuple[str, ...], params: tuple[str, ...], params_dir: st
     Each laser frame (laser, laser_2, ..., or the frame --frame names) is
     compared with LaserX/Y/Z, LaserTh and LaserFlipped (roll pi: a flipped
     laser turned by yaw pi is a mismatch); each sonar_N frame with SonarUnit N;
-    the wheel joints with their sides (left at +y) and separation (the
-    derived 2/DiffConvFactor unless --wheel-separation); each footprint and
+    the wheel joints with their sides (left at +y) and separation (with
+    --wheel-separation M; without it, with the derived 2/DiffConvFactor, and
+    then a difference is a note, not a mismatch: a derivation is not a
+    measurement; give --wheel-separation to compare strictly); each footprint and
     robot_radius with ARIA's rectangle and RobotRadius.  Poses are computed in
     base_link through the joint tree; heights from base_footprint when there
     is one.  What ARIA's files do not give (sonar
@@ -74,6 +77,8 @@ def check(descriptions: tuple[str, ...], params: tuple[str, ...], params_dir: st
 
     One line per mismatch: the description's file:line and value, the
     parameter file's line and value, in metres/radians and mm/degrees.
+    Notes and what was not compared go to stderr (-o json: "notes" and
+    "not_compared"; --format github: each note a ::notice).
     --params takes every argument after it up to the next option: give the
     DESCRIPTION files first.
 
@@ -136,7 +141,11 @@ def _github(result: Any) -> None:
     from p2cfg.text import safe
     from p2cfg.validation.report import _gh_data, _gh_prop
 
-    _side_notes(result)
+    app = get_app()
+    for line in result.not_compared:
+        app.info(f"not compared: {safe(line)}")
+    for line in result.notes:
+        click.echo(f"::notice title=ros check::{_gh_data(safe(line))}")
     for m in result.mismatches:
         line = f",line={m.where.line}" if m.where.line else ""
         message = m.text if m.where.line else str(m)

@@ -11,8 +11,8 @@ ros2_control YAML) and compares it with the expected description of the robot
 * each ``sonar_N`` frame with SonarUnit N (x, y and heading; ARIA gives no sonar height);
 * the wheel joints: a joint whose name says left must be at +y (REP 103), right at -y,
   and their separation, and every drive plugin's ``wheelSeparation`` or controller's
-  ``wheel_separation``, with the separation the files give or derive (2/DiffConvFactor,
-  said so);
+  ``wheel_separation``, with the separation ``wheel_separation`` gives (a mismatch) or the
+  files derive (2/DiffConvFactor: a difference from a derivation is a note, not a mismatch);
 * each ``footprint`` (its front, rear, left and right extents, and a polygon's cover of the
   corners) with ARIA's rectangle and
   each ``robot_radius`` with RobotRadius.
@@ -303,11 +303,17 @@ class _Checker:
             self.result.not_compared.append(f"{what}: the files give no wheel separation "
                                             "(no DiffConvFactor); give --wheel-separation M")
             return
-        if value.how == "derived":
-            self.result.notes.append(f"wheel separation {length(value.si)} is derived "
-                                     f"({value.rule}), not measured")
-        self.compare_length("wheel-separation", what, given, where, value, "wheel separation")
         self.result.compared.append(what)
+        if value.how != "derived":
+            self.compare_length("wheel-separation", what, given, where, value, "wheel separation")
+            return
+        self.result.notes.append(f"wheel separation {length(value.si)} is derived "
+                                 f"({value.rule}), not measured")
+        if abs(given - value.si) > self.tol_m + 1e-9:  # a derivation, not a measurement: a note
+            differs = Mismatch("wheel-separation", what, where, length(given), length(value.si),
+                               _source(value, "wheel separation"), self.off_m(given - value.si))
+            self.result.notes.append(f"{differs}; not a mismatch: {value.rule} is a derivation, "
+                                     "not a measurement (compare strictly with --wheel-separation M)")
 
     # -- footprint and radius --
 

@@ -220,21 +220,55 @@ def test_wheels_on_the_wrong_sides(tmp_path: Path) -> None:
         f"2 mismatches: {path} against p3dx-sh"]
 
 
-def test_wheel_separation_against_the_derived_value(tmp_path: Path) -> None:
-    # the vendor P3-DX: hubs at y = +/-0.15 and a drive plugin saying 0.158
+STRICT = ("; not a mismatch: 2/DiffConvFactor is a derivation, not a measurement (compare "
+          "strictly with --wheel-separation M)")
+
+
+def test_wheel_separation_against_the_derived_value_is_a_note(tmp_path: Path) -> None:
+    # changed rule: a difference from the derived 2/DiffConvFactor was a mismatch (exit 1);
+    # the spec says the derived value "is a derivation, not a measurement", so it is a note.
+    # The vendor P3-DX: hubs at y = +/-0.15 and a drive plugin saying 0.158
     path = robot(tmp_path, wheels(0.15, "p3dx_left", "p3dx_right"),
                  "  <gazebo><plugin name='drive' filename='libdiffdrive.so'>\n"
                  "    <wheelSeparation>0.158</wheelSeparation>\n  </plugin></gazebo>\n")
     code, out, err = run(path, "--params", P3DX)
-    assert code == 1
+    assert code == 0
+    assert out == [f"ok: {path} agree with p3dx-sh within 10 mm and 2 deg (3 compared)"]
     derived = f"wheel separation derived: 2/DiffConvFactor ({P3DX}:25)"
-    assert out == [
-        f"{path}:{line_of(path, 'p3dx_left_wheel_joint')}: wheel separation (joints) 0.3 m "
-        f"(300 mm), but {derived} says 0.3571 m (357.1 mm): off by 57.14 mm (tolerance 10 mm)",
-        f"{path}:{line_of(path, 'wheelSeparation')}: wheelSeparation 0.158 m (158 mm), but "
-        f"{derived} says 0.3571 m (357.1 mm): off by 199.1 mm (tolerance 10 mm)",
-        f"2 mismatches: {path} against p3dx-sh"]
+    assert (f"note: {path}:{line_of(path, 'p3dx_left_wheel_joint')}: wheel separation (joints) "
+            f"0.3 m (300 mm), but {derived} says 0.3571 m (357.1 mm): off by 57.14 mm "
+            f"(tolerance 10 mm){STRICT}\n") in err
+    assert (f"note: {path}:{line_of(path, 'wheelSeparation')}: wheelSeparation 0.158 m (158 mm), "
+            f"but {derived} says 0.3571 m (357.1 mm): off by 199.1 mm (tolerance 10 mm){STRICT}\n") in err
     assert "note: wheel separation 0.3571 m (357.1 mm) is derived (2/DiffConvFactor), not measured" in err
+
+
+def test_a_real_p3dx_track_is_a_note_in_json_and_github(tmp_path: Path) -> None:
+    # a realistic P3-DX URDF: hubs 0.33 m apart, ARIA's derived 357 mm
+    path = robot(tmp_path, wheels(0.165, "p3dx_left", "p3dx_right"))
+    note = (f"{path}:{line_of(path, 'p3dx_left_wheel_joint')}: wheel separation (joints) 0.33 m "
+            f"(330 mm), but wheel separation derived: 2/DiffConvFactor ({P3DX}:25) says 0.3571 m "
+            f"(357.1 mm): off by 27.14 mm (tolerance 10 mm){STRICT}")
+    code, out, _ = run(path, "--params", P3DX, "-o", "json")
+    doc = json.loads("\n".join(out))
+    assert code == 0 and doc["ok"] is True and doc["mismatches"] == [] and "error" not in doc
+    assert note in doc["notes"] and "wheel separation (joints)" in doc["compared"]
+    code, out, _ = run(path, "--params", P3DX, "--format", "github")
+    assert code == 0
+    assert f"::notice title=ros check::{note}" in out
+    assert out[-1] == f"ok: {path} agree with p3dx-sh within 10 mm and 2 deg (2 compared)"
+
+
+def test_a_given_wheel_separation_is_still_a_mismatch(tmp_path: Path) -> None:
+    path = robot(tmp_path, wheels(0.165))
+    code, out, err = run(path, "--params", P3DX, "--wheel-separation", "0.357")
+    assert code == 1
+    assert out == [
+        f"{path}:{line_of(path, 'left_wheel_joint')}: wheel separation (joints) 0.33 m (330 mm), "
+        "but wheel separation (given: --wheel-separation 0.357) says 0.357 m (357 mm): off by "
+        "27 mm (tolerance 10 mm)",
+        f"1 mismatch: {path} against p3dx-sh"]
+    assert "not a mismatch" not in err
 
 
 NAV2 = "local_costmap:\n  local_costmap:\n    ros__parameters:\n      footprint: \"{fp}\"\n"

@@ -70,4 +70,7 @@ def test_a_generated_urdf_checked_against_another_type_mismatches(tmp_path: Path
     urdf = tmp_path / "robot.urdf"
     urdf.write_text(ros.urdf(str(SHIPPED / "p3at-sh.yaml")).text)
     result = check(str(urdf), str(SHIPPED / "p3dx-sh.yaml"))
-    assert not result.ok and {"laser-pose", "sonar-pose", "wheel-separation"} <= {m.code for m in result.mismatches}
+    assert not result.ok and {"laser-pose", "sonar-pose"} <= {m.code for m in result.mismatches}
+    # changed rule: against p3dx-sh's derived 2/DiffConvFactor the P3-AT's track is a note
+    assert "wheel-separation" not in {m.code for m in result.mismatches}
+    assert any("not a mismatch: 2/DiffConvFactor is a derivation" in n for n in result.notes)
