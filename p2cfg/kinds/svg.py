@@ -1,7 +1,11 @@
-"""SVG drawings (``params plot -o x.svg``): written, never read.
+"""SVG drawings (``params plot --svg x.svg``): written, never read.
 
 Recognised by the name (``*.svg``) and the content (``<svg`` first): a README or an
-image's comment that mentions ``<svg`` further on is not a drawing.
+image's comment that mentions ``<svg`` further on is not a drawing.  The drawings p2cfg
+makes are also recognised whatever their name, by the comment p2cfg writes first in
+``<svg>`` (:func:`marked`), so ``--svg robot.png`` may replace its own drawing on the next
+run; another program's file under such a name is kept (the write guard's rule for a
+file of another kind under a name that does not say the writer's).
 """
 
 from __future__ import annotations
@@ -21,8 +25,19 @@ def is_svg_document(raw: bytes) -> bool:
     return _PROLOG.match(raw.removeprefix(b"\xef\xbb\xbf")[:65536]) is not None
 
 
+#: how p2cfg's drawings begin (p2cfg.params.plotsvg.MARK: the first thing in ``<svg>``)
+_MARK = re.compile(rb"\A(?:\xef\xbb\xbf)?(?:<\?xml[^>]*\?>\s*)?<svg\b[^>]*>\s*"
+                   rb"<!-- drawn by p2cfg params plot -->")
+
+
+def marked(raw: bytes) -> str | None:
+    """``"svg"`` for a drawing p2cfg made (``None``: not one)."""
+    return SVG if _MARK.match(raw) else None
+
+
 def recognise(path: str, raw: bytes) -> Recognised:
     return (SVG if is_svg_document(raw) else "other"), {}, ""
 
 
-KIND = Kind(SVG, "an SVG drawing", suffixes=(".svg",), yaml=False, recognise=recognise)
+KIND = Kind(SVG, "an SVG drawing", suffixes=(".svg",), yaml=False, recognise=recognise,
+            mark=marked)

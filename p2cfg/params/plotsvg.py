@@ -14,6 +14,10 @@ from collections.abc import Sequence
 from p2cfg.params.geometry import BUMPER_ARC, Geometry, Infrared, Laser, Sonar, bumper_angles
 from p2cfg.text import safe
 
+#: the comment p2cfg writes first in ``<svg>``: the write guard knows its own drawing by it
+#: under any name (p2cfg.kinds.svg), so a later run may replace it
+MARK = "<!-- drawn by p2cfg params plot -->"
+
 #: stroke colours of the first and the second robot (``--compare``)
 COLOURS = ("#1f5fbf", "#d9480f")
 WIDTH_PX = 720
@@ -242,7 +246,7 @@ def render_svg(geos: Sequence[Geometry]) -> str:
         '<?xml version="1.0" encoding="UTF-8"?>\n'
         f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="{_f(x0)} {_f(top)} {_f(width)} {_f(height)}" '
         f'width="{WIDTH_PX}" height="{round(WIDTH_PX * height / width)}" '
-        f'font-family="sans-serif">\n<title>{esc(" vs ".join(titles))}</title>\n'
+        f'font-family="sans-serif">\n{MARK}\n<title>{esc(" vs ".join(titles))}</title>\n'
         f'<rect x="{_f(x0)}" y="{_f(top)}" width="{_f(width)}" height="{_f(height)}" fill="white"/>\n'
         + "\n".join(lines) + "\n" + front + "\n" + body + "\n"
         + _scale_bar(x0 + pad, bottom - s.font * 0.8, s, width) + "\n</svg>\n"

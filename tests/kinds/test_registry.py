@@ -54,6 +54,10 @@ def test_the_name_says_the_kind(name: str, kind: str | None) -> None:
     (b"kind: fleet\nrobots: []\n", "x.rop", "fleet", {}),  # a YAML kind under a .rop name
     (b"<svg xmlns='http://www.w3.org/2000/svg'/>", "a.svg", "svg", {}),
     (b"# <svg> in a comment\n", "a.svg", "other", {}),
+    (b'<?xml version="1.0"?>\n<svg width="1">\n<!-- drawn by p2cfg params plot -->', "a.png", "svg", {}),
+    (b'<svg width="1"><!-- drawn by p2cfg params plot -->', "a", "svg", {}),
+    (b"<svg xmlns='http://www.w3.org/2000/svg'/>", "a.png", "other", {}),
+    (b'<svg><title/><!-- drawn by p2cfg params plot -->', "a.png", "other", {}),
     (b"anything", "Rover.p", "aria-p", {}),
     (b"just: text\n", "notes.yaml", "other", {}),
 ])

@@ -259,6 +259,46 @@ def test_writes_the_file_atomically(tmp_path):
     assert out.read_text().startswith("<?xml") and os.listdir(tmp_path) == ["robot.svg"]
 
 
+@pytest.mark.parametrize("name", ["robot.svg", "robot.png", "robot.drawing"])
+def test_a_second_run_replaces_its_own_drawing_under_any_name(tmp_path, name):
+    # --svg x.png ran once, then refused: p2cfg's own drawing was not recognised as its own
+    out = tmp_path / name
+    for _ in range(2):
+        r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(out))
+        assert (r.exit_code, r.stdout) == (0, ""), r.stderr
+        assert r.stderr.endswith(f"wrote {out}\n")
+    r = run("params", "plot", str(SHIPPED / "p3at-sh.yaml"), "--svg", str(out))
+    assert r.exit_code == 0 and "p3at-sh" in out.read_text() and os.listdir(tmp_path) == [name]
+
+
+PNG = b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR"
+
+
+@pytest.mark.parametrize("old", [PNG, b"<svg xmlns='http://www.w3.org/2000/svg'/>"])
+def test_another_program_s_file_under_another_name_is_kept(tmp_path, old):
+    # a picture, or an SVG p2cfg did not draw (no mark), under a name that says no drawing
+    out = tmp_path / "robot.png"
+    out.write_bytes(old)
+    for force in ([], ["--force"]):
+        r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(out), *force)
+        assert r.exit_code == 2 and r.stderr.endswith(
+            f"p2cfg: error: {out}: is a file p2cfg did not write; p2cfg never replaces it with an "
+            "SVG drawing, not even with --force\n  hint: give another file name\n")
+        assert out.read_bytes() == old
+
+
+def test_another_program_s_file_under_an_svg_name_needs_force(tmp_path):
+    out = tmp_path / "robot.svg"
+    out.write_bytes(PNG)
+    r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(out))
+    assert r.exit_code == 2 and r.stderr.endswith(
+        f"p2cfg: error: {out}: is a file p2cfg did not write, not an SVG drawing; not replacing "
+        "it\n  hint: give another file name, or --force to replace it\n")
+    assert out.read_bytes() == PNG
+    r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(out), "--force")
+    assert r.exit_code == 0 and out.read_text().startswith("<?xml")
+
+
 def test_refuses_read_only_unless_forced(tmp_path):
     out = tmp_path / "robot.svg"
     out.write_text("keep me")
