@@ -121,8 +121,10 @@ def _keep_unwritable(values: dict[str, Any], old: Image) -> tuple[dict[str, Any]
         if why is None or before is None or spec.check(before) is not None:
             continue
         out[key] = before
-        notes.append(f"not the robot's values: {key}: {why}, which a .rop cannot hold; kept "
-                     f"{before!r} from the image there (fleet audit will report it)")
+        notes.append(f"not the robot's values: {key}: {why}, which a .rop cannot hold (the image "
+                     f"was converted from one); kept {before!r} from the image there, so "
+                     f"{old.path} and the robot differ on {key}: 'p2cfg robot show --diff "
+                     f"{old.path}' lists it")
     return out, notes
 
 

@@ -250,3 +250,23 @@ def test_working_note_is_plain():
     assert "last until" not in WORKING_NOTE
     assert "ARCOScf" in WORKING_NOTE and "never writes a real controller's FLASH" in WORKING_NOTE
     assert "p2oscf" not in WORKING_NOTE  # no public source confirms that tool's name
+
+
+def test_pull_onto_a_converted_image_says_what_it_kept_and_how_to_see_it(run, tmp_path, monkeypatch):
+    # was "(fleet audit will report it)": robot pull has no fleet; say what happened and what to do
+    monkeypatch.chdir(tmp_path)
+    rop = Path(__file__).resolve().parents[1] / "data" / "rop" / "p3at-factory.rop"
+    assert run("robot", "convert", str(rop), "conv.flash.yaml").exit_code == 0
+    conv = tmp_path / "conv.flash.yaml"
+    conv.write_text(conv.read_text().replace("3AT0412", "SIM0001"))  # the simulator's serial
+    result = run("robot", "pull", "conv.flash.yaml", "--force", port="sim://p3at-sh?name=Pioneer3AT&pace=0")
+    assert result.exit_code == 0, result.output
+    tail = ("which a .rop cannot hold (the image was converted from one); kept {old} from the "
+            "image there, so conv.flash.yaml and the robot differ on {key}: 'p2cfg robot show "
+            "--diff conv.flash.yaml' lists it")
+    assert result.output.splitlines()[1:] == [
+        "  kept from the image there: its rop: section (63 .rop values CONFIG does not carry, 4 comments)",
+        "  not the robot's values: GyroCW: 0 is outside range [1, 2000], " + tail.format(old=940, key="GyroCW"),
+        "  not the robot's values: GyroCCW: 0 is outside range [1, 2000], " + tail.format(old=950, key="GyroCCW")]
+    assert "fleet" not in result.output
+    assert read_image(conv).values["GyroCW"] == 940
