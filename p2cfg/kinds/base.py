@@ -23,6 +23,9 @@ Recognised = tuple[str, dict[str, str], str]
 #: the name a YAML name says when it says no kind: any YAML kind
 ANY_YAML = "yaml"
 YAML_SUFFIXES = (".yaml", ".yml")
+#: the rest of a start tag after its name (``<svg``, ``<robot``), attribute by attribute: a
+#: mark must follow the tag's ``>``, not a ``>`` in a quoted value or a ``/>`` (attackpolish #1)
+START_TAG_REST = rb"""(?:\s+[^\s=/>"']+\s*=\s*(?:"[^"]*"|'[^']*'))*\s*>"""
 
 
 @dataclass(frozen=True)

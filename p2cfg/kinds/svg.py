@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import re
 
-from p2cfg.kinds.base import Kind, Recognised
+from p2cfg.kinds.base import START_TAG_REST, Kind, Recognised
 
 SVG = "svg"
 
@@ -26,8 +26,8 @@ def is_svg_document(raw: bytes) -> bool:
 
 
 #: how p2cfg's drawings begin (p2cfg.params.plotsvg.MARK: the first thing in ``<svg>``)
-_MARK = re.compile(rb"\A(?:\xef\xbb\xbf)?(?:<\?xml[^>]*\?>\s*)?<svg\b[^>]*>\s*"
-                   rb"<!-- drawn by p2cfg params plot -->")
+_MARK = re.compile(rb"\A(?:\xef\xbb\xbf)?(?:<\?xml[^>]*\?>\s*)?<svg" + START_TAG_REST
+                   + rb"\s*<!-- drawn by p2cfg params plot -->")
 
 
 def marked(raw: bytes) -> str | None:

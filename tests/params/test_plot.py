@@ -274,7 +274,15 @@ def test_a_second_run_replaces_its_own_drawing_under_any_name(tmp_path, name):
 PNG = b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR"
 
 
-@pytest.mark.parametrize("old", [PNG, b"<svg xmlns='http://www.w3.org/2000/svg'/>"])
+FORGED = [  # another program's SVG with the mark text where p2cfg never writes it (attackpolish #1)
+    b'<svg xmlns="http://www.w3.org/2000/svg" data-note="a><!-- drawn by p2cfg params plot -->">'
+    b'<rect width="9"/></svg>',  # inside an attribute of <svg> (a '>' in a quoted value)
+    b'<svg xmlns="http://www.w3.org/2000/svg"/>\n<!-- drawn by p2cfg params plot -->\n',  # after it
+    b'<svg-notes><!-- drawn by p2cfg params plot --></svg-notes>',  # not even an SVG
+]
+
+
+@pytest.mark.parametrize("old", [PNG, b"<svg xmlns='http://www.w3.org/2000/svg'/>", *FORGED])
 def test_another_program_s_file_under_another_name_is_kept(tmp_path, old):
     # a picture, or an SVG p2cfg did not draw (no mark), under a name that says no drawing
     out = tmp_path / "robot.png"
