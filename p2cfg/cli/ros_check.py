@@ -68,7 +68,8 @@ def check(descriptions: tuple[str, ...], params: tuple[str, ...], params_dir: st
     the wheel joints with their sides (left at +y) and separation (with
     --wheel-separation M; without it, with the derived 2/DiffConvFactor, and
     then a difference is a note, not a mismatch: a derivation is not a
-    measurement; give --wheel-separation to compare strictly); each footprint and
+    measurement; give --wheel-separation to compare strictly; the
+    description's own separations must still agree); each footprint and
     robot_radius with ARIA's rectangle and RobotRadius.  Poses are computed in
     base_link through the joint tree; heights from base_footprint when there
     is one.  What ARIA's files do not give (sonar

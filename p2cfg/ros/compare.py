@@ -12,7 +12,8 @@ ros2_control YAML) and compares it with the expected description of the robot
 * the wheel joints: a joint whose name says left must be at +y (REP 103), right at -y,
   and their separation, and every drive plugin's ``wheelSeparation`` or controller's
   ``wheel_separation``, with the separation ``wheel_separation`` gives (a mismatch) or the
-  files derive (2/DiffConvFactor: a difference from a derivation is a note, not a mismatch);
+  files derive (2/DiffConvFactor: a difference from a derivation is a note, not a mismatch,
+  but the description's own separations must agree with each other);
 * each ``footprint`` (its front, rear, left and right extents, and a polygon's cover of the
   corners) with ARIA's rectangle and
   each ``robot_radius`` with RobotRadius.
@@ -142,6 +143,8 @@ class _Checker:
         self.rename = rename
         self.result = result
         self.skipped: dict[str, list[str]] = {}
+        #: the description's first wheel separation: the others must agree with it
+        self.first_separation: tuple[float, Where, str] | None = None
 
     def skip(self, what: str, name: str, why: str) -> None:
         """Something not compared, grouped by ``what``: ``z (...) of sonar_0 .. sonar_15``."""
@@ -299,6 +302,8 @@ class _Checker:
 
     def separation(self, given: float, where: Where, what: str) -> None:
         value = self.exp.wheel_separation
+        if value.how != "given":  # no measurement to compare with: each must agree with the first
+            self.agree(given, where, what)
         if value.how == "assumed":
             self.result.not_compared.append(f"{what}: the files give no wheel separation "
                                             "(no DiffConvFactor); give --wheel-separation M")
@@ -314,6 +319,20 @@ class _Checker:
                                _source(value, "wheel separation"), self.off_m(given - value.si))
             self.result.notes.append(f"{differs}; not a mismatch: {value.rule} is a derivation, "
                                      "not a measurement (compare strictly with --wheel-separation M)")
+
+    def agree(self, given: float, where: Where, what: str) -> None:
+        """A wheel separation the description contradicts itself with (attackpolish #2): the
+        spec's P3-DX drive plugin (0.158 m) against its own hubs (0.30 m) is a mismatch,
+        whatever a derived value says."""
+        if self.first_separation is None:
+            self.first_separation = (given, where, what)
+            return
+        first, first_where, first_what = self.first_separation
+        if abs(given - first) > self.tol_m + 1e-9:
+            self.add(Mismatch("wheel-separation", what, where, length(given), length(first),
+                              f"{_where(first_where)} {first_what}", self.off_m(given - first),
+                              "the description's own wheel separations disagree",
+                              numbers=(given, first, "m")))
 
     # -- footprint and radius --
 

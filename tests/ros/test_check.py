@@ -232,8 +232,14 @@ def test_wheel_separation_against_the_derived_value_is_a_note(tmp_path: Path) ->
                  "  <gazebo><plugin name='drive' filename='libdiffdrive.so'>\n"
                  "    <wheelSeparation>0.158</wheelSeparation>\n  </plugin></gazebo>\n")
     code, out, err = run(path, "--params", P3DX)
-    assert code == 0
-    assert out == [f"ok: {path} agree with p3dx-sh within 10 mm and 2 deg (3 compared)"]
+    # but the plugin contradicts the description's own hubs (the spec's known defect): that
+    # is a mismatch whatever the reference (attackpolish #2: it exited 0)
+    joints = f"{path}:{line_of(path, 'p3dx_left_wheel_joint')}"
+    assert code == 1
+    assert out == [f"{path}:{line_of(path, 'wheelSeparation')}: wheelSeparation 0.158 m (158 mm), "
+                   f"but {joints} wheel separation (joints) says 0.3 m (300 mm): off by 142 mm "
+                   "(tolerance 10 mm); hint: the description's own wheel separations disagree",
+                   f"1 mismatch: {path} against p3dx-sh"]
     derived = f"wheel separation derived: 2/DiffConvFactor ({P3DX}:25)"
     assert (f"note: {path}:{line_of(path, 'p3dx_left_wheel_joint')}: wheel separation (joints) "
             f"0.3 m (300 mm), but {derived} says 0.3571 m (357.1 mm): off by 57.14 mm "
@@ -257,6 +263,26 @@ def test_a_real_p3dx_track_is_a_note_in_json_and_github(tmp_path: Path) -> None:
     assert code == 0
     assert f"::notice title=ros check::{note}" in out
     assert out[-1] == f"ok: {path} agree with p3dx-sh within 10 mm and 2 deg (2 compared)"
+
+
+def test_a_controller_that_contradicts_the_urdf_is_a_mismatch_in_json(tmp_path: Path) -> None:
+    # attackpolish #2: each differed from the derived 357 mm, so both were notes: exit 0
+    path = robot(tmp_path, wheels(0.165, "p3dx_left", "p3dx_right"))
+    ctl = tmp_path / "ctl.yaml"
+    ctl.write_text("diff_drive_controller:\n  ros__parameters:\n    wheel_separation: 0.4\n")
+    code, out, err = run(path, str(ctl), "--params", P3DX, "-o", "json")
+    doc = json.loads("\n".join(out))
+    assert code == 1 and doc["ok"] is False and doc["error"]["code"] == "mismatch"
+    assert [m["message"] for m in doc["mismatches"]] == [
+        f"{ctl}:3: diff_drive_controller.ros__parameters.wheel_separation 0.4 m (400 mm), but "
+        f"{path}:{line_of(path, 'p3dx_left_wheel_joint')} wheel separation (joints) says 0.33 m "
+        "(330 mm): off by 70 mm (tolerance 10 mm); hint: the description's own wheel separations "
+        "disagree"]
+    assert len([n for n in doc["notes"] if n.endswith(STRICT)]) == 2
+    # within the tolerance of each other: still notes only
+    ctl.write_text("diff_drive_controller:\n  ros__parameters:\n    wheel_separation: 0.335\n")
+    code, out, _ = run(path, str(ctl), "--params", P3DX)
+    assert code == 0 and out[-1].startswith("ok: ")
 
 
 def test_a_given_wheel_separation_is_still_a_mismatch(tmp_path: Path) -> None:
