@@ -111,10 +111,13 @@ def _keep_unwritable(values: dict[str, Any], old: Image) -> tuple[dict[str, Any]
     """The robot's ``values`` onto a converted image (``old`` has a ``rop:`` section): a
     value a ``.rop`` cannot hold (GyroCW 0) leaves the old one (of its ``rop:`` section or
     its values), as a ``.rop`` pull does (attack #7); and notes saying so."""
+    import shlex
+
     from .keys import by_config
 
     out, notes = dict(values), []
     held = dict(old.rop.get("values") or {})
+    typed = shlex.quote(str(old.path))  # a command the user can paste (attackpolish #3)
     for key, spec in by_config().items():
         why = spec.check(values[key]) if key in values else None
         before = held.get(spec.key, old.values.get(key))
@@ -123,8 +126,8 @@ def _keep_unwritable(values: dict[str, Any], old: Image) -> tuple[dict[str, Any]
         out[key] = before
         notes.append(f"not the robot's values: {key}: {why}, which a .rop cannot hold (the image "
                      f"was converted from one); kept {before!r} from the image there, so "
-                     f"{old.path} and the robot differ on {key}: 'p2cfg robot show --diff "
-                     f"{old.path}' lists it")
+                     f"{old.path} and the robot differ on {key}: p2cfg robot show --diff "
+                     f"{typed} lists it")
     return out, notes
 
 

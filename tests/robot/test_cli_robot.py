@@ -262,11 +262,28 @@ def test_pull_onto_a_converted_image_says_what_it_kept_and_how_to_see_it(run, tm
     result = run("robot", "pull", "conv.flash.yaml", "--force", port="sim://p3at-sh?name=Pioneer3AT&pace=0")
     assert result.exit_code == 0, result.output
     tail = ("which a .rop cannot hold (the image was converted from one); kept {old} from the "
-            "image there, so conv.flash.yaml and the robot differ on {key}: 'p2cfg robot show "
-            "--diff conv.flash.yaml' lists it")
+            "image there, so conv.flash.yaml and the robot differ on {key}: p2cfg robot show "
+            "--diff conv.flash.yaml lists it")
     assert result.output.splitlines()[1:] == [
         "  kept from the image there: its rop: section (63 .rop values CONFIG does not carry, 4 comments)",
         "  not the robot's values: GyroCW: 0 is outside range [1, 2000], " + tail.format(old=940, key="GyroCW"),
         "  not the robot's values: GyroCCW: 0 is outside range [1, 2000], " + tail.format(old=950, key="GyroCCW")]
     assert "fleet" not in result.output
     assert read_image(conv).values["GyroCW"] == 940
+
+
+def test_the_command_in_that_note_is_quoted_for_the_shell(run, tmp_path, monkeypatch):
+    # attackpolish #3: under a name with a space the note said 'p2cfg robot show --diff my
+    # conv.flash.yaml', a command that does not run; the house quotes a path (shlex), as
+    # p2cfg.reading's hint does
+    monkeypatch.chdir(tmp_path)
+    rop = Path(__file__).resolve().parents[1] / "data" / "rop" / "p3at-factory.rop"
+    name = "my conv.flash.yaml"
+    assert run("robot", "convert", str(rop), name).exit_code == 0
+    conv = tmp_path / name
+    conv.write_text(conv.read_text().replace("3AT0412", "SIM0001"))
+    result = run("robot", "pull", name, "--force", port="sim://p3at-sh?name=Pioneer3AT&pace=0")
+    assert result.exit_code == 0, result.output
+    assert result.output.splitlines()[2].endswith(
+        "so my conv.flash.yaml and the robot differ on GyroCW: p2cfg robot show --diff "
+        "'my conv.flash.yaml' lists it")
