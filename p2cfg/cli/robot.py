@@ -301,7 +301,7 @@ def _pull_image(app: AppContext, file: str | None, force: bool, output: str) -> 
         kept = pulled.write(force=force)
     if output == "json":
         echo_json({"file": target, "robot": info.as_dict(), "fields": len(image.values),
-                   "absent": image.absent, "problems": problems,
+                   "absent": image.absent, "problems": problems, "notes": kept,
                    **outcome(not problems, "invalid",
                              f"the robot's values do not validate ({len(problems)} problems); "
                              "the file is written anyway")})

@@ -287,3 +287,19 @@ def test_the_command_in_that_note_is_quoted_for_the_shell(run, tmp_path, monkeyp
     assert result.output.splitlines()[2].endswith(
         "so my conv.flash.yaml and the robot differ on GyroCW: p2cfg robot show --diff "
         "'my conv.flash.yaml' lists it")
+
+
+def test_pull_o_json_onto_a_converted_image_carries_the_notes(run, tmp_path, monkeypatch):
+    # attackpolish #4: -o json printed none of them: a script never learnt that GyroCW in
+    # the file is not the robot's (text mode says so)
+    monkeypatch.chdir(tmp_path)
+    rop = Path(__file__).resolve().parents[1] / "data" / "rop" / "p3at-factory.rop"
+    assert run("robot", "convert", str(rop), "conv.flash.yaml").exit_code == 0
+    conv = tmp_path / "conv.flash.yaml"
+    conv.write_text(conv.read_text().replace("3AT0412", "SIM0001"))
+    result = run("robot", "pull", "conv.flash.yaml", "--force", "-o", "json",
+                 port="sim://p3at-sh?name=Pioneer3AT&pace=0")
+    doc = json.loads(result.stdout)
+    assert result.exit_code == 0 and doc["ok"] is True
+    assert [n.split(":")[1].strip() for n in doc["notes"]] == ["its rop", "GyroCW", "GyroCCW"]
+    assert doc["notes"][1].endswith("p2cfg robot show --diff conv.flash.yaml lists it")
