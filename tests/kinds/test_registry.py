@@ -52,7 +52,8 @@ def test_the_name_says_the_kind(name: str, kind: str | None) -> None:
     (b"name: Rover\n", "a.flash.yaml", "unreadable", {}),
     (b"kind: workflow\n", "ci.yml", "workflow", {}),
     (b"kind: fleet\nrobots: []\n", "x.rop", "fleet", {}),  # a YAML kind under a .rop name
-    (b"<svg xmlns='http://www.w3.org/2000/svg'/>", "a.svg", "svg", {}),
+    (b"<svg xmlns='http://www.w3.org/2000/svg'/>", "a.svg", "other", {}),  # not p2cfg's (attackpolish #5)
+    (b"<svg xmlns='http://www.w3.org/2000/svg'>\n<!-- drawn by p2cfg params plot -->", "a.svg", "svg", {}),
     (b"# <svg> in a comment\n", "a.svg", "other", {}),
     (b'<?xml version="1.0"?>\n<svg width="1">\n<!-- drawn by p2cfg params plot -->', "a.png", "svg", {}),
     (b'<svg width="1"><!-- drawn by p2cfg params plot -->', "a", "svg", {}),

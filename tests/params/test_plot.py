@@ -253,7 +253,7 @@ def test_svg_to_stdout_and_json(monkeypatch):
 
 def test_writes_the_file_atomically(tmp_path):
     out = tmp_path / "robot.svg"
-    out.write_text("<svg>old</svg>")  # a drawing: only a drawing replaces it (the write guard)
+    out.write_text("<svg>\n<!-- drawn by p2cfg params plot -->old</svg>")  # p2cfg's drawing
     r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(out))
     assert r.exit_code == 0 and r.stdout == ""
     assert out.read_text().startswith("<?xml") and os.listdir(tmp_path) == ["robot.svg"]
@@ -293,6 +293,27 @@ def test_another_program_s_file_under_another_name_is_kept(tmp_path, old):
             f"p2cfg: error: {out}: is a file p2cfg did not write; p2cfg never replaces it with an "
             "SVG drawing, not even with --force\n  hint: give another file name\n")
         assert out.read_bytes() == old
+
+
+INKSCAPE = (b'<?xml version="1.0"?>\n<!-- Created with Inkscape -->\n<svg xmlns="http://www.w3.org/2000/svg">'
+            b'<defs/>\n<!-- drawn by p2cfg params plot -->\n<path d="M0 0h9"/></svg>\n')
+
+
+@pytest.mark.parametrize("old", [b"<svg xmlns='http://www.w3.org/2000/svg'><path d='M0 0h9'/></svg>",
+                                 INKSCAPE, *FORGED[:2]])
+def test_another_program_s_svg_under_an_svg_name_needs_force(tmp_path, old):
+    # attackpolish #5: any SVG under *.svg was replaced without a word (a logo, a drawing
+    # edited in Inkscape, which moves p2cfg's mark); as the ros kinds do for *.urdf, a file
+    # without p2cfg's mark under its name is someone's own: only --force replaces it
+    out = tmp_path / "robot.svg"
+    out.write_bytes(old)
+    r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(out))
+    assert r.exit_code == 2 and r.stderr.endswith(
+        f"p2cfg: error: {out}: is a file p2cfg did not write, not an SVG drawing; not replacing "
+        "it\n  hint: give another file name, or --force to replace it\n")
+    assert out.read_bytes() == old
+    r = run("params", "plot", str(SHIPPED / "p3dx-sh.yaml"), "--svg", str(out), "--force")
+    assert r.exit_code == 0 and out.read_text().startswith("<?xml")
 
 
 def test_another_program_s_file_under_an_svg_name_needs_force(tmp_path):

@@ -365,18 +365,22 @@ def _aria_export() -> list[Cell]:
     ]
 
 
+#: p2cfg's own drawing: its mark first in <svg> (an SVG without it is someone's: attackpolish #5)
+OWN_SVG = "<svg x='1'>\n<!-- drawn by p2cfg params plot -->\n</svg>\n"
+
+
 def _plot() -> list[Cell]:
     def run(target: Path) -> Setup:
         return Setup(["params", "plot", str(REPO / "params" / "p3dx-sh.yaml"), "--svg", str(target)], target)
 
     return [
-        Cell("params plot --svg", CASES[0], 0, "", lambda d: run(write(d / "r.svg", "<svg x='1'></svg>\n")),
+        Cell("params plot --svg", CASES[0], 0, "", lambda d: run(write(d / "r.svg", OWN_SVG)),
              changed=True, content="<svg"),
         Cell("params plot --svg", CASES[1], 2, "the name says a YAML file",
              lambda d: run(fleet(d, "x.flash.yaml"))),
         Cell("params plot --svg", CASES[2], None, "n/a: a drawing is no robot's"),
         Cell("params plot --svg", CASES[3], 2, "is read-only",
-             lambda d: run(write(d / "r.svg", "<svg x='1'></svg>\n", 0o444))),
+             lambda d: run(write(d / "r.svg", OWN_SVG, 0o444))),
         Cell("params plot --svg", CASES[4], 2, "is a file p2cfg did not write, not an SVG drawing",
              lambda d: run(write(d / "r.svg", "my notes\n"))),
         Cell("params plot --svg", CASES[5], None, "n/a: one target"),
