@@ -17,6 +17,7 @@ import sys
 import tempfile
 import threading
 import time
+import weakref
 from pathlib import Path
 
 import pytest
@@ -91,11 +92,16 @@ def _sim_live() -> list[object]:
     return live_resources()
 
 
-def snapshot() -> tuple[set[threading.Thread], set[int], dict[int, str]]:
-    return _sim_threads(), {id(r) for r in _sim_live()}, _fd_kinds()
+#: what was open: simulator threads, simulator resources (held weakly, by identity: an id
+#: can be reused by a new port once the old one is collected), sockets and ptys by fd
+Snapshot = tuple[set[threading.Thread], "weakref.WeakSet[object]", dict[int, str]]
 
 
-def find_leaks(before: tuple[set[threading.Thread], set[int], dict[int, str]],
+def snapshot() -> Snapshot:
+    return _sim_threads(), weakref.WeakSet(_sim_live()), _fd_kinds()
+
+
+def find_leaks(before: Snapshot,
                grace: float = LEAK_GRACE) -> list[str]:
     """What was opened since ``before`` and is still open (waits up to ``grace`` s)."""
     deadline = time.monotonic() + grace
@@ -110,13 +116,13 @@ def find_leaks(before: tuple[set[threading.Thread], set[int], dict[int, str]],
     return problems
 
 
-def _open_since(before: tuple[set[threading.Thread], set[int], dict[int, str]]) -> list[str]:
+def _open_since(before: Snapshot) -> list[str]:
     threads0, live0, fds0 = before
     problems: list[str] = []
     for t in _sim_threads() - threads0:
         problems.append(f"simulator thread {t.name!r} still running")
     for r in _sim_live():
-        if id(r) not in live0:
+        if r not in live0:
             problems.append(f"simulator resource still open: {r!r}")
     for fd, target in _fd_kinds().items():
         if fds0.get(fd) != target:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import gc
+
 import pytest
 import serial
 
@@ -46,3 +48,33 @@ def test_shared_dir_fixture(shared_dir) -> None:
 @pytest.mark.allow_leaks
 def test_allow_leaks_marker_exists() -> None:
     pass
+
+
+def test_a_leak_at_the_address_of_collected_garbage_is_still_a_leak() -> None:
+    """The check runs a collection only when something looks open, so an open port that
+    only a collection frees (a reference cycle) can still be in the next test's snapshot;
+    when the collection comes during that test and a new port lands at the freed address,
+    the snapshot must not take the new port for the old one."""
+    gc.disable()
+    opened: list[serial.SerialBase] = []
+    try:
+        old = serial.serial_for_url("sim://p3dx-sh")
+        old.cycle = old  # type: ignore[attr-defined]  # garbage that only a collection frees
+        addr = id(old)
+        del old
+        before = snapshot()
+        gc.collect()
+        for _ in range(500):
+            opened.append(serial.serial_for_url("sim://p3dx-sh"))
+            if id(opened[-1]) == addr:
+                break
+        if id(opened[-1]) != addr:
+            pytest.skip("the allocator did not reuse the freed address")
+        for port in opened[:-1]:
+            port.close()
+        del opened[:-1]
+        assert any("simulator resource still open" in p for p in find_leaks(before, grace=0.05))
+    finally:
+        gc.enable()
+        for port in opened:
+            port.close()
