@@ -26,6 +26,9 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 SHARED = REPO_ROOT.parent / "shared"
 
 
+#: the name of a run's bytecode cache in the temp dir: PREFIX<pid of the run>-<random>
+PYCACHE_PREFIX = "p2cfg-tests-pycache-"
+
 
 def _bytecode_cache_for_this_run() -> None:
     """With PYTHONDONTWRITEBYTECODE set (some sandboxes and CI images set it), every process
@@ -33,16 +36,40 @@ def _bytecode_cache_for_this_run() -> None:
     pytest rewrote every test module anew: a third of the suite's CPU time.  The suite then
     keeps the bytecode in a directory of its own for this run only (PYTHONPYCACHEPREFIX,
     removed at exit), so nothing is written beside the sources and no later run can read a
-    stale file.  The workers and every subprocess inherit it from the environment.
+    stale file.  The workers and every subprocess inherit it from the environment.  A run
+    killed before its exit handler (SIGKILL) leaves its directory: the next run removes it.
     """
     if not os.environ.get("PYTHONDONTWRITEBYTECODE") or os.environ.get("PYTEST_XDIST_WORKER"):
         return
-    prefix = tempfile.mkdtemp(prefix="p2cfg-tests-pycache-")
+    sweep_stale_bytecode_caches(Path(tempfile.gettempdir()))
+    prefix = tempfile.mkdtemp(prefix=f"{PYCACHE_PREFIX}{os.getpid()}-")
     atexit.register(shutil.rmtree, prefix, ignore_errors=True)
     del os.environ["PYTHONDONTWRITEBYTECODE"]
     os.environ["PYTHONPYCACHEPREFIX"] = prefix
     sys.pycache_prefix = prefix
     sys.dont_write_bytecode = False
+
+
+def sweep_stale_bytecode_caches(tmp: Path) -> list[Path]:
+    """Remove the run caches in ``tmp`` whose run is gone; the ones removed.  (Removing one
+    by mistake, a pid from another pid namespace, costs that run only recompiling.)"""
+    removed = []
+    for path in sorted(tmp.glob(f"{PYCACHE_PREFIX}*")):
+        pid, dash, _ = path.name[len(PYCACHE_PREFIX):].partition("-")
+        if dash and pid.isdigit() and not _alive(int(pid)):
+            shutil.rmtree(path, ignore_errors=True)
+            removed.append(path)
+    return removed
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
 
 
 _bytecode_cache_for_this_run()
