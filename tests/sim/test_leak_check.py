@@ -78,3 +78,17 @@ def test_a_leak_at_the_address_of_collected_garbage_is_still_a_leak() -> None:
         gc.enable()
         for port in opened:
             port.close()
+
+
+def test_a_port_only_a_collection_frees_is_collected_not_reported() -> None:
+    """The check collects garbage when something looks open, so a dropped port in a
+    reference cycle (closed when collected) is not a leak, as before."""
+    gc.disable()
+    try:
+        before = snapshot()
+        port = serial.serial_for_url("sim://p3dx-sh")
+        port.cycle = port  # type: ignore[attr-defined]
+        del port
+        assert find_leaks(before, grace=0.5) == []
+    finally:
+        gc.enable()
