@@ -8,6 +8,7 @@ import pytest
 import serial
 
 from p2cfg.sim import install
+from p2cfg.sim.protocol_sim import Serial
 from p2cfg.sim.robot import SimRobot
 from p2cfg.sim.server import SimServer
 from tests.conftest import find_leaks, snapshot
@@ -57,6 +58,7 @@ def test_a_leak_at_the_address_of_collected_garbage_is_still_a_leak() -> None:
     the snapshot must not take the new port for the old one."""
     gc.disable()
     opened: list[serial.SerialBase] = []
+    fillers: list[serial.SerialBase] = []
     try:
         old = serial.serial_for_url("sim://p3dx-sh")
         old.cycle = old  # type: ignore[attr-defined]  # garbage that only a collection frees
@@ -64,15 +66,18 @@ def test_a_leak_at_the_address_of_collected_garbage_is_still_a_leak() -> None:
         del old
         before = snapshot()
         gc.collect()
-        for _ in range(500):
-            opened.append(serial.serial_for_url("sim://p3dx-sh"))
-            if id(opened[-1]) == addr:
+        # the freed block comes back once the blocks of its size before it are taken: take
+        # them with closed ports, then open the one at the freed address
+        for _ in range(50000):
+            port = Serial()
+            if id(port) == addr:
+                port.port = "sim://p3dx-sh"
+                port.open()
+                opened.append(port)
                 break
-        if id(opened[-1]) != addr:
+            fillers.append(port)
+        if not opened:
             pytest.skip("the allocator did not reuse the freed address")
-        for port in opened[:-1]:
-            port.close()
-        del opened[:-1]
         assert any("simulator resource still open" in p for p in find_leaks(before, grace=0.05))
     finally:
         gc.enable()
@@ -92,3 +97,4 @@ def test_a_port_only_a_collection_frees_is_collected_not_reported() -> None:
         assert find_leaks(before, grace=0.5) == []
     finally:
         gc.enable()
+
