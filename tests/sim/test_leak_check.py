@@ -97,4 +97,3 @@ def test_a_port_only_a_collection_frees_is_collected_not_reported() -> None:
         assert find_leaks(before, grace=0.5) == []
     finally:
         gc.enable()
-
