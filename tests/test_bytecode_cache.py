@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.conftest import PYCACHE_PREFIX, sweep_stale_bytecode_caches
+from tests.conftest import PYCACHE_PREFIX, REPO_ROOT, sweep_stale_bytecode_caches
 
 
 def _dead_pid() -> int:
@@ -45,3 +45,32 @@ def test_this_run_names_its_cache_by_its_pid() -> None:
         pytest.skip("PYTHONDONTWRITEBYTECODE was not set: the run keeps no cache of its own")
     pid = int(Path(prefix).name[len(PYCACHE_PREFIX):].split("-", 1)[0])
     assert pid in (os.getpid(), os.getppid())  # the main process (-n 0) or a worker's parent
+
+
+def _run_with_the_suites_conftest(tmp_path: Path, expected: int) -> subprocess.CompletedProcess[str]:
+    env = dict(os.environ, PYTHONPATH=str(REPO_ROOT), PYTHONDONTWRITEBYTECODE="1", EXPECTED=str(expected))
+    env.pop("PYTHONPYCACHEPREFIX", None)
+    return subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-p", "tests.conftest",
+         "--rootdir", str(tmp_path), str(tmp_path / "test_value.py")],
+        cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
+
+
+def test_a_module_changed_between_runs_keeping_its_size_and_mtime_is_read_anew(tmp_path: Path) -> None:
+    """What tools/mutants.py relies on (it runs each mutant's tests with bytecode writing off,
+    so a stale .pyc never hides a mutant): the suite's bytecode cache lasts one run, so a
+    source changed between runs is compiled again even when its size and mtime (the only
+    things a .pyc is checked against) are the same."""
+    module = tmp_path / "planted_value.py"
+    (tmp_path / "test_value.py").write_text(
+        "import os\n\nimport planted_value\n\n\ndef test_value():\n"
+        "    assert planted_value.VALUE == int(os.environ['EXPECTED'])\n")
+    module.write_text("VALUE = 1\n")
+    stamp = module.stat()
+    first = _run_with_the_suites_conftest(tmp_path, 1)
+    assert first.returncode == 0, first.stdout + first.stderr
+    module.write_text("VALUE = 2\n")
+    os.utime(module, ns=(stamp.st_atime_ns, stamp.st_mtime_ns))
+    second = _run_with_the_suites_conftest(tmp_path, 2)
+    assert second.returncode == 0, second.stdout + second.stderr
+    assert not list(tmp_path.rglob("*.pyc")), "bytecode was written beside the sources"
