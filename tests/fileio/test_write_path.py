@@ -15,6 +15,7 @@ from pathlib import Path
 import pytest
 
 from p2cfg import fileio
+from p2cfg import kinds as _kinds  # noqa: F401  # the write guard needs the kinds (alone, too)
 
 TEXT = "kind: robot-name\nname: Rover\n"
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 
+from p2cfg import kinds as _kinds  # noqa: F401  # the guard needs the kinds (a test run alone, too)
 from p2cfg import writeguard as wg
 
 # the kinds' names as files say them (kind: ...), spelled out: the same in every layout
