@@ -4,7 +4,8 @@
   a user's clone does not have it).
 * an autouse leak check: a test that leaves simulator threads, open
   ``sim://`` ports or servers, sockets or pseudo-terminals behind fails.
-* a bytecode cache for the run where the environment turns it off (below).
+* a bytecode cache for the run where the environment turns it off, and Ctrl-C deliverable
+  where the suite was started with it ignored (below).
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import atexit
 import gc
 import os
 import shutil
+import signal
 import sys
 import tempfile
 import threading
@@ -73,6 +75,19 @@ def _alive(pid: int) -> bool:
 
 
 _bytecode_cache_for_this_run()
+
+
+def _ctrl_c_deliverable() -> None:
+    """A suite started in the background by a shell without job control (``nohup pytest &``,
+    some CI runners) inherits SIGINT ignored, and every process it starts would ignore
+    Ctrl-C too (an ignored signal survives exec): the tests of what Ctrl-C does would then
+    hang or fail.  The suite restores Python's own handler; its processes start with the
+    default, so Python installs its handler in them as usual."""
+    if signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
+_ctrl_c_deliverable()
 
 #: seconds a test's resources get to close (threads joining, sockets closing)
 LEAK_GRACE = 2.0
