@@ -592,6 +592,12 @@ class Link:
         self._read_began = None
         self.open()
 
+    def _reset_before_reply(self) -> bool:
+        """A TCP link lost before the robot sent a byte, within the retry bound: the server
+        reset it (on our first write or read), so connecting again may work."""
+        return (self.bytes_in == 0 and scheme_of(self.url) in ("socket", "rfc2217")
+                and self.clock() < (self._retry_until or 0.0))
+
     def _handshake(self) -> RobotInfo:
         start = self.clock()
         hs = ClientHandshake(
@@ -606,7 +612,12 @@ class Link:
         while True:
             for action in actions:
                 if isinstance(action, Send):
-                    self._write(action.command, data=action.data)
+                    try:
+                        self._write(action.command, data=action.data)
+                    except ConnectionLost as exc:
+                        if self._reset_before_reply():
+                            raise _ResetBeforeReply(str(exc)) from exc
+                        raise
                 elif isinstance(action, SetBaud):
                     self._set_baud(action.rate)
                 elif isinstance(action, FlushInput):
@@ -617,8 +628,7 @@ class Link:
             try:
                 data = self._read(hs.wait_until)
             except ConnectionLost as exc:
-                if (self.bytes_in == 0 and scheme_of(self.url) in ("socket", "rfc2217")
-                        and self.clock() < (self._retry_until or 0.0)):
+                if self._reset_before_reply():
                     raise _ResetBeforeReply(str(exc)) from exc
                 tries = hs.attempts.tries
                 raise HandshakeError(

@@ -195,3 +195,34 @@ def test_a_connection_reset_while_opening_is_retried_like_a_refusal() -> None:
     wrapped.__cause__ = ConnectionResetError(errno.ECONNRESET, "Connection reset by peer")
     assert _refused(wrapped)
     assert not _refused(serial.SerialException("[Errno 2] No such file or directory"))
+
+
+def test_a_connection_reset_at_the_first_write_is_connected_again() -> None:
+    """Seen beside a CPU hog: the relistening server's reset came before p2cfg wrote its first
+    SYNC0, so the write failed ('Connection reset by peer') and identify gave up (exit 3)."""
+    import serial
+
+    from p2cfg.link import Link
+
+    proc = _start_sim("--listen", "127.0.0.1:0")
+    notes: list[str] = []
+    try:
+        assert proc.stdout is not None
+        url = "socket://" + proc.stdout.readline().strip()
+        with Link(url, timeout=3, log=notes.append) as link:
+            real, writes = link.port.write, []
+
+            def reset_once(data: bytes) -> int:
+                writes.append(data)
+                if len(writes) == 1:
+                    raise serial.SerialException("write failed: [Errno 104] Connection reset by peer")
+                return real(data)
+
+            link.port.write = reset_once
+            info = link.connect()
+        assert info.identity.subclass == "p3dx-sh" and link.port is None
+        assert len(writes) == 1  # the port written to again is a new connection
+        assert any("reset the connection before answering; connecting again" in n for n in notes)
+    finally:
+        proc.send_signal(signal.SIGTERM)
+        proc.communicate(timeout=10)
