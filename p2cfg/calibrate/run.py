@@ -34,8 +34,7 @@ def calibrate(url: str, steps: list[str], settings: Settings, *, ask: Ask | None
     a callback's own) carries the report of the finished steps, whose values stay
     pushed and written, as ``partial_report`` (its message names them too).
     """
-    from p2cfg.flash.push import with_config
-    from p2cfg.link import Link
+    from p2cfg.flash.push import connect_with_config
     from p2cfg.text import unset_or
 
     if (ask is None) == (measure is None):
@@ -46,14 +45,7 @@ def calibrate(url: str, steps: list[str], settings: Settings, *, ask: Ask | None
     assert measure is not None
 
     def connect() -> tuple[Any, Any, dict[str, Any]]:
-        link = Link(url, baud_rates=baud_rates, timeout=timeout, trace=trace)
-        try:
-            # a late CONFIG goes into the RobotInfo too: its serial and firmware come from it
-            info, config = with_config(link, link.connect(), min(timeout, 2.0))
-        except BaseException:
-            link.close()
-            raise
-        return link, info, dict(config.values)
+        return connect_with_config(url, baud_rates=baud_rates, timeout=timeout, trace=trace)
 
     start_values = image_values(settings.image) if settings.image else {}
     link, info, live = connect()

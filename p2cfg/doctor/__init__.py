@@ -138,25 +138,11 @@ def run(url: str, *, seconds: float | None = None, image: str | None = None,
                       params_dir=params_dir, stale=stale)
         if allow_motion:
             from p2cfg.doctor.motion import drive_checks
+            from p2cfg.flash.push import connect_with_config
 
             drive_checks(link, obs, say=say,
-                         reconnect=lambda: _reconnect(url, baud_rates, timeout, trace, log))
+                         reconnect=lambda: connect_with_config(url, baud_rates=baud_rates,
+                                                               timeout=timeout, trace=trace, log=log))
     notes = [f"stale session: the first handshake failed ({stale}); sent CLOSE, waited, "
              "connected again"] if stale else []
     return report_for(obs, motion=allow_motion, notes=notes)
-
-
-def _reconnect(url: str, baud_rates: list[int] | None, timeout: float,
-               trace: Callable[[str], None] | None, log: Say | None) -> tuple[Any, Any, dict[str, Any]]:
-    """A new connection after the link was lost mid-run: (link, RobotInfo, CONFIG values), for
-    the motion run's recovery to stop the robot and put its speed limit back."""
-    from p2cfg.flash.push import with_config
-    from p2cfg.link import Link
-
-    link = Link(url, baud_rates=baud_rates, timeout=timeout, trace=trace, log=log)
-    try:
-        info, config = with_config(link, link.connect(), min(timeout, 2.0))
-    except BaseException:
-        link.close()
-        raise
-    return link, info, dict(config.values)

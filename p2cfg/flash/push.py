@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -408,6 +409,25 @@ def with_config(link: Any, info: Any, timeout: float) -> tuple[Any, Any]:
         return info, info.config
     config = read_config(link, timeout)
     return dataclasses.replace(info, config=config), config
+
+
+def connect_with_config(url: str, *, baud_rates: list[int] | None, timeout: float,
+                        trace: Callable[[str], None] | None = None,
+                        log: Callable[[str], None] | None = None) -> tuple[Any, Any, dict[str, Any]]:
+    """A new connection to ``url`` with its CONFIG: ``(link, RobotInfo, CONFIG values)``.
+
+    What a run that drives (calibrate, doctor --allow-motion) opens at its start and again
+    after the link was lost mid-run, to stop the robot and put its speed limit back.  The
+    link is closed when the handshake or the CONFIG fails."""
+    from p2cfg.link import Link
+
+    link = Link(url, baud_rates=baud_rates, timeout=timeout, trace=trace, log=log)
+    try:
+        info, config = with_config(link, link.connect(), min(timeout, 2.0))
+    except BaseException:
+        link.close()
+        raise
+    return link, info, dict(config.values)
 
 
 def _refused_note(step: Step) -> str:
