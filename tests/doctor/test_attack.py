@@ -17,22 +17,6 @@ from p2cfg.doctor.checks import check_bumpers, check_sonar
 SIM = "sim://p3dx-sh?clock=virtual"
 
 
-@pytest.fixture
-def sent(monkeypatch: pytest.MonkeyPatch) -> list[tuple[int, Any]]:
-    """Every command written to the robot."""
-    from p2cfg.link import Link
-
-    record: list[tuple[int, Any]] = []
-    original = Link._write
-
-    def write(self: Link, cmd: Any, port: Any = None, data: bytes | None = None) -> None:
-        record.append((cmd.command, cmd.arg))
-        original(self, cmd, port, data)
-
-    monkeypatch.setattr(Link, "_write", write)
-    return record
-
-
 def test_attack_doctor_01_seconds_nan_is_a_usage_error() -> None:
     """click's FloatRange lets nan through (every comparison is False): exit 2, as for 0 or inf."""
     result = CliRunner().invoke(cli, ["--port", SIM, "doctor", "--seconds", "nan", "-o", "json"])

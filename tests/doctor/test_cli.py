@@ -105,22 +105,6 @@ def doctor_errors() -> Any:
     return p2cfg.errors
 
 
-@pytest.fixture
-def sent(monkeypatch: pytest.MonkeyPatch) -> list[tuple[int, Any]]:
-    """Every command any Link writes, handshake included."""
-    from p2cfg.link import Link
-
-    record: list[tuple[int, Any]] = []
-    original = Link._write
-
-    def write(self: Link, cmd: Any, port: Any = None, data: bytes | None = None) -> None:
-        record.append((cmd.command, cmd.arg))
-        original(self, cmd, port, data)
-
-    monkeypatch.setattr(Link, "_write", write)
-    return record
-
-
 @pytest.mark.parametrize("extra", ["", "&GyroType=1", "&stale_close=1", "&estop=1&stall=left"])
 def test_no_motion_command_is_sent_without_allow_motion(sent: list[tuple[int, Any]],
                                                          extra: str) -> None:
