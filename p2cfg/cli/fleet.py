@@ -196,18 +196,23 @@ def _status_rows(result: Any) -> list[list[str]]:
     return rows
 
 
-def _render_status(result: Any) -> None:
+def _render_table(result: Any, rows: list[list[str]], notes_of: Callable[[Any], list[str]]) -> None:
+    """A fleet run's table, then each robot's notes under its name and state, then the summary."""
     from p2cfg.text import safe
 
-    for line in _table(_status_rows(result)):
+    for line in _table(rows):
         click.echo(line)
     for res in result.robots:
-        notes = _notes(res)
+        notes = notes_of(res)
         if notes:
             click.echo(f"{safe(res.robot.name)}: {res.state}")
             for line in notes:
                 click.echo(line)
     click.echo(_summary(result))
+
+
+def _render_status(result: Any) -> None:
+    _render_table(result, _status_rows(result), _notes)
 
 
 # ---------------------------------------------------------------- commands
@@ -574,17 +579,8 @@ def push_cmd(fleet_file: str, only: tuple[str, ...], dry_run: bool, force: bool,
 
 def _render_doctor(result: Any) -> None:
     from p2cfg.doctor.fleet import notes, table_rows
-    from p2cfg.text import safe
 
-    for line in _table(table_rows(result)):
-        click.echo(line)
-    for res in result.robots:
-        lines = notes(res)
-        if lines:
-            click.echo(f"{safe(res.robot.name)}: {res.state}")
-            for line in lines:
-                click.echo(line)
-    click.echo(_summary(result))
+    _render_table(result, table_rows(result), notes)
 
 
 @fleet.command("doctor")
